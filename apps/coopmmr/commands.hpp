@@ -1,0 +1,22 @@
+#pragma once
+// What each subcommand does, as functions returning the exit status
+// (contract: 0 success, 1 no solution, 2 invalid input).
+
+#include <string>
+
+namespace coopmmr::app {
+
+enum ExitCode : int { kExitOk = 0, kExitNoSolution = 1, kExitInvalid = 2 };
+
+struct Verbosity {
+  bool quiet = false;
+  bool verbose = false;
+};
+
+/// `coopmmr plan SCENARIO --out DIR`.
+int PlanCommand(const std::string& scenario, const std::string& out_dir, const Verbosity& v);
+
+/// `coopmmr scenarios`: the built-in scenario names.
+int ListScenariosCommand();
+
+}  // namespace coopmmr::app

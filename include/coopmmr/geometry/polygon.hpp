@@ -1,0 +1,45 @@
+#pragma once
+// Conversions between user vertex lists and Boost.Geometry polygons, and the
+// few polygon predicates the planners need.
+
+#include <string>
+#include <vector>
+
+#include "coopmmr/geometry/types.hpp"
+
+namespace coopmmr::geometry {
+
+/// Signed area of a simple polygon given as an open vertex list: > 0 when
+/// counter-clockwise.
+double SignedArea(const VertexList& vertices);
+
+/// A closed, counter-clockwise Boost polygon with the same vertices.
+/// @pre vertices.size() >= 3.
+Polygon ToPolygon(const VertexList& vertices);
+
+/// The axis-aligned rectangle [min, max] as a polygon.
+Polygon ToPolygon(const Box& box);
+
+/// Open vertex list (closing point dropped) of a ring, in ring order.
+VertexList OpenVertices(const Ring& ring);
+
+/// True when the vertex list is a simple polygon: >= 3 vertices, non-zero
+/// area, no two non-adjacent edges touching, no repeated vertex. When false
+/// and `why` is given, `why` says what is wrong.
+bool IsSimplePolygon(const VertexList& vertices, std::string* why = nullptr);
+
+/// Vertices of the region where its boundary turns clockwise (interior angle
+/// above 180 degrees), on every ring, holes included. Turns within
+/// `tolerance` (a sine of the turn angle) of straight do not count.
+/// @pre polygon is correctly oriented (bg::correct).
+std::vector<Vec2> ReflexVertices(const Polygon& polygon, double tolerance = 1e-12);
+
+/// Drops consecutive duplicate points and vertices on the line through their
+/// neighbours (going straight on, or doubling back as a spike), within
+/// `tolerance` metres, keeping the ring closed.
+void RemoveCollinear(Ring& ring, double tolerance = 1e-12);
+
+/// Distance from p to the segment [a, b].
+double DistanceToSegment(const Vec2& p, const Vec2& a, const Vec2& b);
+
+}  // namespace coopmmr::geometry

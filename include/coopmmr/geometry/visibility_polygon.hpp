@@ -1,0 +1,24 @@
+#pragma once
+// The exact visibility polygon of a point in a polygonal region.
+
+#include "coopmmr/geometry/types.hpp"
+
+namespace coopmmr::geometry {
+
+/// V(o) = { x : the closed segment [o, x] lies in the closed region }.
+///
+/// Built by an angular sweep: between two consecutive directions towards
+/// boundary vertices the nearest boundary edge does not change, so each such
+/// wedge of V(o) is exactly the triangle of o and that edge's stretch between
+/// the two rays. O(V E) for V vertices and E edges. Vertices of the region
+/// that bound V(o) are reproduced exactly.
+///
+/// A viewpoint on the boundary (a vertex or an edge, as path points are when
+/// the formation radius is 0) sees only into the region's side; V(o) then
+/// has o as a vertex.
+///
+/// @pre o lies in the closed, bounded `region`.
+/// @returns V(o), counter-clockwise, simple; empty when o is outside.
+Polygon VisibilityPolygon(const MultiPolygon& region, const Vec2& o);
+
+}  // namespace coopmmr::geometry

@@ -1,0 +1,91 @@
+#pragma once
+// The offline stage (paper Section 3.1): dilate, shortest path, convex
+// regions, reference.
+
+#include <string>
+#include <vector>
+
+#include "coopmmr/geometry/convexify.hpp"
+#include "coopmmr/geometry/dilation.hpp"
+#include "coopmmr/geometry/hpolygon.hpp"
+#include "coopmmr/geometry/types.hpp"
+#include "coopmmr/global/reference.hpp"
+
+namespace coopmmr::global {
+
+using geometry::Vec2;
+
+/// What the offline stage plans for: a disc of radius formation_radius about
+/// the object's centre moving from start to goal.
+struct GlobalProblem {
+  geometry::Box workspace;                       ///< its border is a wall
+  std::vector<geometry::VertexList> obstacles;   ///< simple polygons, any orientation
+  Vec2 start = Vec2::Zero();
+  Vec2 goal = Vec2::Zero();
+  double formation_radius = 0.0;  ///< r_f >= 0
+  double v_op = 0.15;             ///< m/s, > 0
+  double dt = 0.25;               ///< s, > 0
+};
+
+struct GlobalPlannerOptions {
+  /// Arc vertices per full circle of the dilation. Default 32.
+  geometry::DilationOptions dilation;
+  /// Tolerances of the convexification. Defaults as documented there.
+  geometry::ConvexifyOptions convexify;
+  /// On failure, search for the widest formation that would pass and say
+  /// where the gap is (costs ~20 extra path searches). Default true.
+  bool diagnose_failure = true;
+
+  /// True when every option is usable; otherwise false with `error` set.
+  bool IsValid(std::string* error) const;
+};
+
+enum class GlobalPlanStatus {
+  kSolved,
+  kInvalidProblem,  ///< the problem itself is malformed (see reason)
+  kStartBlocked,    ///< the formation disc does not fit at the start
+  kGoalBlocked,     ///< ... at the goal
+  kNoPath,          ///< start and goal are not connected for this radius
+};
+
+const char* ToString(GlobalPlanStatus status);
+
+struct ConvexRegion {
+  int segment = 0;  ///< path segment it was built around
+  geometry::HPolygon polygon;
+  geometry::Ellipse base_ellipse;
+  int cuts = 0;     ///< tangent cuts made
+};
+
+struct GlobalPlanTiming {
+  double path = 0.0;       ///< s: dilation, free space, visibility graph, search
+  double regions = 0.0;    ///< s: visibility polygons, unions, convexification
+  double reference = 0.0;  ///< s
+  double total() const { return path + regions + reference; }
+};
+
+struct GlobalPlan {
+  GlobalPlanStatus status = GlobalPlanStatus::kInvalidProblem;
+  std::string reason;  ///< empty when solved
+  double dilation_radius = 0.0;
+  std::vector<Vec2> path;
+  double path_length = 0.0;
+  std::vector<ConvexRegion> regions;
+  Reference reference;
+  geometry::MultiPolygon dilated_obstacles;  ///< for pictures and checks
+  int graph_nodes = 0, graph_edges = 0;
+  GlobalPlanTiming timing;
+
+  bool ok() const { return status == GlobalPlanStatus::kSolved; }
+  /// One line: status, path length, regions, time.
+  std::string BriefReport() const;
+  /// Several lines: every stage, every region.
+  std::string FullReport() const;
+};
+
+/// Runs the offline stage. Never throws for a well-formed problem; a problem
+/// without a solution comes back with its status and a reason naming where
+/// it fails (for kNoPath: the widest formation that would pass and the gap).
+GlobalPlan PlanGlobal(const GlobalProblem& problem, const GlobalPlannerOptions& options = {});
+
+}  // namespace coopmmr::global

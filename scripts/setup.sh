@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package coopmmr needs to build, test and benchmark.
+# Run as root on a fresh machine; safe to run again (apt-get skips what is there).
+set -euo pipefail
+
+packages=(
+  build-essential cmake ninja-build pkg-config git
+  libeigen3-dev            # linear algebra
+  coinor-libipopt-dev      # NLP solver (with MUMPS)
+  libboost-dev libboost-graph-dev   # Boost.Geometry, Boost.Graph (header-only parts)
+  libyaml-cpp-dev          # scenarios
+  nlohmann-json3-dev       # outputs
+  libcli11-dev             # command line
+  libfmt-dev libspdlog-dev # messages
+  libgtest-dev libgmock-dev libbenchmark-dev  # tests and benchmarks
+  libompl-dev              # sampling-based baseline (bench only)
+)
+
+if [ "$(id -u)" -ne 0 ]; then
+  echo "setup.sh: run as root (it calls apt-get install)" >&2
+  exit 1
+fi
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup.sh: all ${#packages[@]} packages already installed"
+  exit 0
+fi
+echo "setup.sh: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+apt-get update -qq
+apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Builds and runs the whole test suite: the Release build, then the same
+# tests under AddressSanitizer + UndefinedBehaviorSanitizer (on fewer
+# generated maps, as sanitized code runs ~5x slower).
+#   bash scripts/test.sh            both
+#   COOPMMR_SKIP_SANITIZE=1 bash scripts/test.sh   Release only
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup.sh
+jobs=$(nproc)
+
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
+cmake --build build -j "$jobs"
+ctest --test-dir build --output-on-failure -j "$jobs"
+
+if [ "${COOPMMR_SKIP_SANITIZE:-0}" != 1 ]; then
+  cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCOOPMMR_SANITIZE=ON -DCOOPMMR_BUILD_BENCH=OFF
+  cmake --build build-sanitize -j "$jobs"
+  COOPMMR_TEST_MAPS=300 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+    ctest --test-dir build-sanitize --output-on-failure -j "$jobs"
+fi

@@ -1,0 +1,33 @@
+add_library(coopmmr
+  geometry/polygon.cpp
+  geometry/hpolygon.cpp
+  geometry/ellipse.cpp
+  geometry/dilation.cpp
+  geometry/visibility_graph.cpp
+  geometry/visibility_polygon.cpp
+  geometry/convexify.cpp
+  scenario/dynamic_obstacle.cpp
+  scenario/load.cpp
+  scenario/random_map.cpp
+  robot/kinematics.cpp
+  robot/formation.cpp
+  global/reference.cpp
+  global/planner.cpp
+  global/from_scenario.cpp
+  io/atomic_file.cpp
+  io/plan_json.cpp
+  io/plan_svg.cpp
+)
+add_library(coopmmr::coopmmr ALIAS coopmmr)
+target_include_directories(coopmmr PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(coopmmr PUBLIC Eigen3::Eigen Boost::boost fmt::fmt
+                      PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
+# Boost.Geometry default-constructs points; Eigen would leave them
+# uninitialised. Zeroing costs nothing measurable here and removes that UB.
+target_compile_definitions(coopmmr PUBLIC BOOST_ALLOW_DEPRECATED_HEADERS EIGEN_INITIALIZE_MATRICES_BY_ZERO
+                           # Boost 1.74 otherwise snaps overlay points to an integer grid
+                           # (~1e-5 m here); later Boost releases drop that by default.
+                           BOOST_GEOMETRY_NO_ROBUSTNESS)
+coopmmr_warnings(coopmmr)

@@ -1,0 +1,259 @@
+#include "coopmmr/geometry/convexify.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <sstream>
+#include <fmt/format.h>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <stdexcept>
+
+#include "coopmmr/geometry/polygon.hpp"
+
+namespace coopmmr::geometry {
+namespace {
+
+constexpr double kCutInset = 1e-9;    // m
+constexpr double kSameVertex = 1e-9;  // m
+constexpr double kSliver = 1e-9;      // m: edges and bumps below this are rounding
+constexpr double kTurn = 1e-9;        // rad
+
+// Removes rounding debris (spikes, near-duplicate points, near-straight vertices)
+// that Boost's clipping leaves where a cut passes through a vertex.
+void CleanRings(Polygon& poly) {
+  bg::remove_spikes(poly);  // zero-width antennas where a ring doubles back
+  RemoveCollinear(poly.outer(), kSliver);
+  for (Ring& h : poly.inners()) RemoveCollinear(h, kSliver);
+}
+
+std::string WktOf(const Polygon& p) {
+  std::ostringstream out;
+  out.precision(17);
+  out << bg::wkt(p);
+  return out.str();
+}
+
+struct Corner {
+  Vec2 p, prev, next;
+};
+
+std::vector<Corner> ConcaveCorners(const Polygon& poly, double tol) {
+  std::vector<Corner> out;
+  auto ring = [&](const Ring& r) {
+    const VertexList v = OpenVertices(r);
+    const std::size_t n = v.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec2& prev = v[(i + n - 1) % n];
+      const Vec2& next = v[(i + 1) % n];
+      const Vec2 e1 = v[i] - prev, e2 = next - v[i];
+      if (Cross(e1, e2) < -tol * e1.norm() * e2.norm()) out.push_back({v[i], prev, next});
+    }
+  };
+  ring(poly.outer());
+  for (const Ring& h : poly.inners()) ring(h);
+  return out;
+}
+
+// The convex polygon { x in box : n.x <= c } (Sutherland-Hodgman on a box).
+Polygon HalfPlaneInBox(const Vec2& n, double c, const Box& box) {
+  const Vec2& lo = box.min_corner();
+  const Vec2& hi = box.max_corner();
+  const VertexList corners{lo, {hi.x(), lo.y()}, hi, {lo.x(), hi.y()}};
+  VertexList out;
+  for (std::size_t i = 0; i < 4; ++i) {
+    const Vec2& a = corners[i];
+    const Vec2& b = corners[(i + 1) % 4];
+    const double fa = n.dot(a) - c, fb = n.dot(b) - c;
+    if (fa <= 0) out.push_back(a);
+    if ((fa < 0 && fb > 0) || (fa > 0 && fb < 0)) out.push_back(a + fa / (fa - fb) * (b - a));
+  }
+  Polygon p;
+  for (const Vec2& v : out) p.outer().push_back(v);
+  if (!out.empty()) p.outer().push_back(out.front());
+  bg::correct(p);
+  return p;
+}
+
+// The line through a concave corner on the segment: its normal points into
+// the corner's blocked cone as squarely as the segment allows.
+Vec2 NormalOnSegment(const Corner& c, const Vec2& p0, const Vec2& p1) {
+  const Vec2 m = ((c.prev - c.p).normalized() + (c.next - c.p).normalized());
+  const Vec2 bisector = m.norm() > 1e-12 ? m.normalized() : Perp(c.next - c.p).normalized();
+  std::vector<Vec2> candidates{bisector};
+  for (const Vec2* q : {&p0, &p1}) {
+    const Vec2 r = *q - c.p;
+    if (r.norm() > 1e-12) {
+      candidates.push_back(Perp(r).normalized());
+      candidates.push_back(-Perp(r).normalized());
+    }
+  }
+  auto keeps_segment = [&](const Vec2& n) {
+    return n.dot(p0 - c.p) <= 1e-12 && n.dot(p1 - c.p) <= 1e-12;
+  };
+  Vec2 best = Perp(p1 - p0).normalized();
+  double best_score = -std::numeric_limits<double>::infinity();
+  for (const Vec2& n : candidates) {
+    if (keeps_segment(n) && n.dot(bisector) > best_score) {
+      best_score = n.dot(bisector);
+      best = n;
+    }
+  }
+  // A segment lying on the cut line (it runs along an obstacle edge) would
+  // make the line overlap that edge, which Boost's overlay mishandles; turn
+  // the line about x* by a hair so the segment lies strictly inside.
+  // Only where x* ends the segment: a segment passing through x* must stay
+  // on the line on both sides.
+  const bool at_end = std::min((p0 - c.p).norm(), (p1 - c.p).norm()) <= 1e-12;
+  const Vec2& far = (p0 - c.p).norm() > (p1 - c.p).norm() ? p0 : p1;
+  const Vec2 r = far - c.p;
+  if (at_end && r.norm() > 1e-12 && std::abs(best.dot(r)) <= 1e-12 * r.norm()) {
+    for (double turn : {kTurn, -kTurn}) {
+      const Vec2 n = Eigen::Rotation2D<double>(turn) * best;
+      if (n.dot(r) < 0) return n;
+    }
+  }
+  return best;
+}
+
+// Kappa_0 of Algorithm 2: semi-major a along the segment, b from the concave
+// vertex touched first. Grows a as Algorithm 2 does while no vertex fits.
+std::optional<Ellipse> BaseEllipse(const std::vector<Vec2>& candidates, const Vec2& p0, const Vec2& p1,
+                                   double r_f, double eps) {
+  if (candidates.empty()) return std::nullopt;
+  Ellipse e;
+  e.center = 0.5 * (p0 + p1);
+  const double len = (p1 - p0).norm();
+  e.major_axis = len > 1e-12 ? Vec2((p1 - p0) / len) : Vec2::UnitX();
+  e.a = std::max(0.5 * len + r_f, 1e-9);
+  for (int grow = 0; grow < 64; ++grow) {
+    double best_b = std::numeric_limits<double>::infinity();
+    double nearest = std::numeric_limits<double>::infinity();
+    for (const Vec2& v : candidates) {
+      const Vec2 l = e.ToLocal(v);
+      nearest = std::min(nearest, l.norm());
+      if (std::abs(l.x()) >= e.a * (1.0 - eps) || std::abs(l.y()) <= 0.0) continue;
+      best_b = std::min(best_b, std::abs(l.y()) / std::sqrt(1.0 - (l.x() / e.a) * (l.x() / e.a)));
+    }
+    if (std::isfinite(best_b)) {
+      e.b = best_b;
+      return e;
+    }
+    e.a = std::max(1.5 * nearest, 2.0 * e.a);
+  }
+  return std::nullopt;
+}
+
+Polygon KeepPieceWithSegment(const MultiPolygon& pieces, const Vec2& p0, const Vec2& p1) {
+  const Vec2 mid = 0.5 * (p0 + p1);
+  const Polygon* best = nullptr;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (const Polygon& piece : pieces) {
+    const double d = bg::distance(mid, piece) + bg::distance(p0, piece) + bg::distance(p1, piece);
+    if (d < best_d) {
+      best_d = d;
+      best = &piece;
+    }
+  }
+  return best ? *best : Polygon{};
+}
+
+HPolygon ToHPolygon(Polygon poly) {
+  RemoveCollinear(poly.outer(), 1e-10);
+  VertexList v = OpenVertices(poly.outer());
+  if (SignedArea(v) < 0) std::reverse(v.begin(), v.end());
+  return HPolygon::FromConvexVertices(v);
+}
+
+}  // namespace
+
+ConvexifyResult ConvexifyAroundSegment(const Polygon& polygon, const Vec2& p0, const Vec2& p1, double r_f,
+                                       const ConvexifyOptions& options) {
+  const Vec2 mid = 0.5 * (p0 + p1);
+  if (!bg::covered_by(mid, polygon) && bg::distance(mid, polygon) > kSliver)
+    throw std::invalid_argument("ConvexifyAroundSegment: the segment is not inside the polygon");
+  Box box;
+  bg::envelope(polygon, box);
+  bg::expand(box, Box(box.min_corner() - Vec2(1, 1), box.max_corner() + Vec2(1, 1)));
+
+  ConvexifyResult result;
+  Polygon current = polygon;
+  std::optional<Ellipse> base;
+  std::vector<Vec2> used;  // corners already cut at: each is cut once
+  std::string failure;
+  const std::size_t cap = 4 * (bg::num_points(polygon) + 4);
+  for (std::size_t iter = 0; iter < cap; ++iter) {
+    std::vector<Corner> corners = ConcaveCorners(current, options.straight_tolerance);
+    std::erase_if(corners, [&](const Corner& c) {
+      return std::any_of(used.begin(), used.end(), [&](const Vec2& u) { return (u - c.p).norm() < kSameVertex; });
+    });
+    if (corners.empty()) {
+      result.converged = true;
+      break;
+    }
+    const Corner* chosen = nullptr;
+    Vec2 normal;
+    for (const Corner& c : corners) {
+      if (DistanceToSegment(c.p, p0, p1) <= options.on_segment_tolerance) {
+        chosen = &c;
+        normal = NormalOnSegment(c, p0, p1);
+        break;
+      }
+    }
+    if (chosen == nullptr) {
+      if (!base) {
+        std::vector<Vec2> pts;
+        for (const Corner& c : corners) pts.push_back(c.p);
+        base = BaseEllipse(pts, p0, p1, r_f, options.epsilon);
+        if (!base) {
+          failure = "no ellipse fits the concave vertices";
+          break;
+        }
+        result.base_ellipse = *base;
+      }
+      double best = std::numeric_limits<double>::infinity();
+      for (const Corner& c : corners) {
+        const double m = base->Metric(c.p);
+        if (m < best) {
+          best = m;
+          chosen = &c;
+        }
+      }
+      if (chosen == nullptr) {  // every metric NaN: degenerate ellipse
+        chosen = &corners.front();
+        normal = NormalOnSegment(*chosen, p0, p1);
+      } else {
+        normal = base->OutwardNormal(chosen->p);
+      }
+    }
+    // Cut a hair inside x* when the segment allows, so that rounding cannot
+    // leave x* (or a sliver beside it) on the kept side.
+    double offset = normal.dot(chosen->p);
+    const double segment_reach = std::max(normal.dot(p0), normal.dot(p1));
+    if (offset - segment_reach > 2 * kCutInset) offset -= kCutInset;
+    used.push_back(chosen->p);
+    result.cuts.push_back({normal, offset, chosen->p});
+    MultiPolygon pieces;
+    bg::intersection(current, HalfPlaneInBox(normal, offset, box), pieces);
+    current = KeepPieceWithSegment(pieces, p0, p1);
+    CleanRings(current);
+    if (current.outer().empty()) {
+      failure = fmt::format("the cut at ({}, {}) left no piece holding the segment", chosen->p.x(), chosen->p.y());
+      break;
+    }
+  }
+  if (!result.converged) {
+    if (failure.empty()) failure = fmt::format("{} cuts left concave vertices", result.cuts.size());
+    throw std::runtime_error(fmt::format("ConvexifyAroundSegment from ({}, {}) to ({}, {}): {}", p0.x(), p0.y(),
+                                         p1.x(), p1.y(), failure));
+  }
+  try {
+    result.region = ToHPolygon(current);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(fmt::format("ConvexifyAroundSegment from ({}, {}) to ({}, {}): {} in {}", p0.x(), p0.y(),
+                                         p1.x(), p1.y(), e.what(), WktOf(current)));
+  }
+  return result;
+}
+
+}  // namespace coopmmr::geometry

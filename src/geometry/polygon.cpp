@@ -1,0 +1,129 @@
+#include "coopmmr/geometry/polygon.hpp"
+
+#include <cmath>
+#include <fmt/format.h>
+
+namespace coopmmr::geometry {
+
+double SignedArea(const VertexList& v) {
+  double twice = 0.0;
+  for (std::size_t i = 0; i < v.size(); ++i) twice += Cross(v[i], v[(i + 1) % v.size()]);
+  return 0.5 * twice;
+}
+
+Polygon ToPolygon(const VertexList& vertices) {
+  Polygon poly;
+  for (const Vec2& p : vertices) poly.outer().push_back(p);
+  bg::correct(poly);  // closes the ring and makes it counter-clockwise
+  return poly;
+}
+
+Polygon ToPolygon(const Box& box) {
+  const Vec2& lo = box.min_corner();
+  const Vec2& hi = box.max_corner();
+  return ToPolygon(VertexList{lo, {hi.x(), lo.y()}, hi, {lo.x(), hi.y()}});
+}
+
+VertexList OpenVertices(const Ring& ring) {
+  VertexList out(ring.begin(), ring.end());
+  if (out.size() > 1 && out.front() == out.back()) out.pop_back();
+  return out;
+}
+
+namespace {
+
+bool SegmentsTouch(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
+  return bg::intersects(Segment(a, b), Segment(c, d));
+}
+
+}  // namespace
+
+bool IsSimplePolygon(const VertexList& v, std::string* why) {
+  auto fail = [why](std::string message) {
+    if (why) *why = std::move(message);
+    return false;
+  };
+  const std::size_t n = v.size();
+  if (n < 3) return fail(fmt::format("a polygon needs at least 3 vertices, this one has {}", n));
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j)
+      if ((v[i] - v[j]).norm() < 1e-12) return fail(fmt::format("vertices {} and {} coincide", i, j));
+  // Non-adjacent edges must not touch at all (that would pinch or cross).
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = i + 2; j < n; ++j) {
+      if (i == 0 && j == n - 1) continue;  // adjacent across the closing edge
+      if (SegmentsTouch(v[i], v[(i + 1) % n], v[j], v[(j + 1) % n]))
+        return fail(fmt::format("edges {}-{} and {}-{} intersect (self-intersecting polygon)", i,
+                                (i + 1) % n, j, (j + 1) % n));
+    }
+  }
+  // Adjacent edges folding back onto each other overlap along a stretch.
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2& p = v[(i + n - 1) % n];
+    const Vec2& c = v[i];
+    const Vec2& q = v[(i + 1) % n];
+    const Vec2 e1 = c - p, e2 = q - c;
+    if (std::abs(Cross(e1, e2)) <= 1e-12 * e1.norm() * e2.norm() && e1.dot(e2) < 0)
+      return fail(fmt::format("the boundary doubles back on itself at vertex {}", i));
+  }
+  if (std::abs(SignedArea(v)) < 1e-12) return fail("the polygon has zero area");
+  return true;
+}
+
+namespace {
+
+void AppendReflex(const Ring& ring, double tolerance, std::vector<Vec2>& out) {
+  const VertexList v = OpenVertices(ring);
+  const std::size_t n = v.size();
+  if (n < 3) return;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 e1 = v[i] - v[(i + n - 1) % n];
+    const Vec2 e2 = v[(i + 1) % n] - v[i];
+    const double scale = e1.norm() * e2.norm();
+    if (scale <= 0.0) continue;
+    if (Cross(e1, e2) < -tolerance * scale) out.push_back(v[i]);
+  }
+}
+
+}  // namespace
+
+std::vector<Vec2> ReflexVertices(const Polygon& polygon, double tolerance) {
+  std::vector<Vec2> out;
+  AppendReflex(polygon.outer(), tolerance, out);
+  for (const Ring& hole : polygon.inners()) AppendReflex(hole, tolerance, out);
+  return out;
+}
+
+void RemoveCollinear(Ring& ring, double tolerance) {
+  VertexList v = OpenVertices(ring);
+  bool changed = true;
+  while (changed && v.size() > 3) {
+    changed = false;
+    for (std::size_t i = 0; i < v.size() && v.size() > 3; ++i) {
+      const std::size_t n = v.size();
+      const Vec2& p = v[(i + n - 1) % n];
+      const Vec2& q = v[(i + 1) % n];
+      const bool duplicate = (v[i] - p).norm() <= tolerance;
+      const double chord = (q - p).norm();
+      // On the line through its neighbours: going straight on, or doubling
+      // back (a spike); either way the triangle it spans has no area.
+      const bool straight = chord > 0.0 && std::abs(Orient(p, q, v[i])) <= tolerance * chord;
+      if (duplicate || straight) {
+        v.erase(v.begin() + static_cast<std::ptrdiff_t>(i));
+        changed = true;
+        --i;
+      }
+    }
+  }
+  ring.assign(v.begin(), v.end());
+  if (!v.empty()) ring.push_back(v.front());
+}
+
+double DistanceToSegment(const Vec2& p, const Vec2& a, const Vec2& b) {
+  const Vec2 ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (a + t * ab - p).norm();
+}
+
+}  // namespace coopmmr::geometry

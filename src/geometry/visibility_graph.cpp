@@ -1,0 +1,179 @@
+#include "coopmmr/geometry/visibility_graph.hpp"
+
+#include <algorithm>
+#include <boost/graph/adjacency_list.hpp>
+#include <boost/graph/dijkstra_shortest_paths.hpp>
+#include <cmath>
+
+#include "coopmmr/geometry/polygon.hpp"
+
+namespace coopmmr::geometry {
+
+const char* ToString(PathStatus status) {
+  switch (status) {
+    case PathStatus::kFound: return "found";
+    case PathStatus::kStartOutside: return "start_outside";
+    case PathStatus::kGoalOutside: return "goal_outside";
+    case PathStatus::kDisconnected: return "disconnected";
+  }
+  return "unknown";
+}
+
+namespace {
+
+constexpr double kTouch = 1e-10;  // m: closer than this to a line counts as on it
+
+struct Edge {
+  Vec2 p, q;
+};
+
+template <typename F>
+void ForEachEdge(const MultiPolygon& region, F&& f) {
+  auto ring_edges = [&](const Ring& ring) {
+    for (std::size_t i = 0; i + 1 < ring.size(); ++i) f(ring[i], ring[i + 1]);
+  };
+  for (const Polygon& poly : region) {
+    ring_edges(poly.outer());
+    for (const Ring& hole : poly.inners()) ring_edges(hole);
+  }
+}
+
+// Sign of the orientation of c relative to a->b, zero within kTouch metres.
+int Side(const Vec2& a, const Vec2& b, const Vec2& c) {
+  const double len = (b - a).norm();
+  const double o = Orient(a, b, c);
+  if (std::abs(o) <= kTouch * std::max(len, 1e-300)) return 0;
+  return o > 0 ? 1 : -1;
+}
+
+}  // namespace
+
+bool SegmentInRegion(const MultiPolygon& region, const Vec2& a, const Vec2& b) {
+  const Vec2 ab = b - a;
+  const double len2 = ab.squaredNorm();
+  std::vector<double> cuts{0.0, 1.0};
+  bool blocked = false;
+  ForEachEdge(region, [&](const Vec2& p, const Vec2& q) {
+    if (blocked) return;
+    const int sp = Side(a, b, p), sq = Side(a, b, q);
+    const int sa = Side(p, q, a), sb = Side(p, q, b);
+    if (sp * sq < 0 && sa * sb < 0) {
+      blocked = true;  // proper crossing
+      return;
+    }
+    // Boundary vertices on the segment split it into stretches to test.
+    for (const Vec2* v : {&p, &q}) {
+      if (len2 > 0.0 && Side(a, b, *v) == 0) {
+        const double t = (*v - a).dot(ab) / len2;
+        if (t > 0.0 && t < 1.0) cuts.push_back(t);
+      }
+    }
+  });
+  if (blocked) return false;
+  std::sort(cuts.begin(), cuts.end());
+  for (std::size_t i = 0; i + 1 < cuts.size(); ++i) {
+    if (cuts[i + 1] - cuts[i] < 1e-12) continue;
+    const Vec2 mid = a + 0.5 * (cuts[i] + cuts[i + 1]) * ab;
+    // A stretch along a boundary edge has its midpoint on the boundary,
+    // where rounding can put it 1e-17 m outside.
+    if (!bg::covered_by(mid, region) && bg::distance(mid, region) > kTouch) return false;
+  }
+  return true;
+}
+
+namespace {
+
+struct Node {
+  Vec2 p;
+  Vec2 prev, next;  // ring neighbours; unused for start and goal
+  bool on_ring = false;
+};
+
+// A line through a ring vertex can be part of a shortest path only if both
+// of the vertex's neighbours lie on one side of it (or on it).
+bool TangentAt(const Node& n, const Vec2& other) {
+  if (!n.on_ring) return true;
+  const int s1 = Side(n.p, other, n.prev);
+  const int s2 = Side(n.p, other, n.next);
+  return s1 * s2 >= 0;
+}
+
+std::vector<Node> CollectNodes(const MultiPolygon& region) {
+  std::vector<Node> nodes;
+  auto ring_nodes = [&](const Ring& ring) {
+    const VertexList v = OpenVertices(ring);
+    const std::size_t n = v.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec2& prev = v[(i + n - 1) % n];
+      const Vec2& next = v[(i + 1) % n];
+      const Vec2 e1 = v[i] - prev, e2 = next - v[i];
+      if (Cross(e1, e2) < -1e-12 * e1.norm() * e2.norm()) nodes.push_back({v[i], prev, next, true});
+    }
+  };
+  for (const Polygon& poly : region) {
+    ring_nodes(poly.outer());
+    for (const Ring& hole : poly.inners()) ring_nodes(hole);
+  }
+  return nodes;
+}
+
+}  // namespace
+
+ShortestPathResult ShortestPath(const MultiPolygon& free_space, const Vec2& start, const Vec2& goal) {
+  ShortestPathResult result;
+  if (!bg::covered_by(start, free_space)) {
+    result.status = PathStatus::kStartOutside;
+    return result;
+  }
+  if (!bg::covered_by(goal, free_space)) {
+    result.status = PathStatus::kGoalOutside;
+    return result;
+  }
+  if (SegmentInRegion(free_space, start, goal)) {
+    result.status = PathStatus::kFound;
+    result.path = {start, goal};
+    result.length = (goal - start).norm();
+    result.graph_nodes = 2;
+    result.graph_edges = 1;
+    return result;
+  }
+  std::vector<Node> nodes = CollectNodes(free_space);
+  const int s = static_cast<int>(nodes.size());
+  nodes.push_back({start, {}, {}, false});
+  nodes.push_back({goal, {}, {}, false});
+  const int g = s + 1;
+
+  using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::undirectedS, boost::no_property,
+                                      boost::property<boost::edge_weight_t, double>>;
+  Graph graph(nodes.size());
+  int edges = 0;
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    for (std::size_t j = i + 1; j < nodes.size(); ++j) {
+      if (!TangentAt(nodes[i], nodes[j].p) || !TangentAt(nodes[j], nodes[i].p)) continue;
+      if (!SegmentInRegion(free_space, nodes[i].p, nodes[j].p)) continue;
+      boost::add_edge(i, j, (nodes[i].p - nodes[j].p).norm(), graph);
+      ++edges;
+    }
+  }
+  std::vector<double> dist(nodes.size());
+  std::vector<std::size_t> pred(nodes.size());
+  boost::dijkstra_shortest_paths(graph, static_cast<std::size_t>(s),
+                                 boost::predecessor_map(pred.data()).distance_map(dist.data()));
+  result.graph_nodes = static_cast<int>(nodes.size());
+  result.graph_edges = edges;
+  if (!std::isfinite(dist[static_cast<std::size_t>(g)]) ||
+      dist[static_cast<std::size_t>(g)] == std::numeric_limits<double>::max()) {
+    result.status = PathStatus::kDisconnected;
+    return result;
+  }
+  for (std::size_t v = static_cast<std::size_t>(g);; v = pred[v]) {
+    result.path.push_back(nodes[v].p);
+    if (v == static_cast<std::size_t>(s)) break;
+  }
+  std::reverse(result.path.begin(), result.path.end());
+  result.length = dist[static_cast<std::size_t>(g)];
+  result.status = PathStatus::kFound;
+  return result;
+}
+
+}  // namespace coopmmr::geometry

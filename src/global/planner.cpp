@@ -1,0 +1,228 @@
+#include "coopmmr/global/planner.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+#include <map>
+#include <stdexcept>
+
+#include "coopmmr/geometry/polygon.hpp"
+#include "coopmmr/geometry/visibility_graph.hpp"
+#include "coopmmr/geometry/visibility_polygon.hpp"
+
+namespace coopmmr::global {
+
+namespace bg = boost::geometry;
+using geometry::MultiPolygon;
+using geometry::Polygon;
+
+const char* ToString(GlobalPlanStatus status) {
+  switch (status) {
+    case GlobalPlanStatus::kSolved: return "solved";
+    case GlobalPlanStatus::kInvalidProblem: return "invalid_problem";
+    case GlobalPlanStatus::kStartBlocked: return "start_blocked";
+    case GlobalPlanStatus::kGoalBlocked: return "goal_blocked";
+    case GlobalPlanStatus::kNoPath: return "no_path";
+  }
+  return "unknown";
+}
+
+bool GlobalPlannerOptions::IsValid(std::string* error) const {
+  auto fail = [error](const std::string& m) {
+    if (error) *error = m;
+    return false;
+  };
+  if (dilation.points_per_circle < 8) return fail("dilation.points_per_circle must be >= 8");
+  if (!(convexify.epsilon > 0 && convexify.epsilon < 1)) return fail("convexify.epsilon must be in (0, 1)");
+  if (!(convexify.on_segment_tolerance >= 0)) return fail("convexify.on_segment_tolerance must be >= 0");
+  if (!(convexify.straight_tolerance >= 0)) return fail("convexify.straight_tolerance must be >= 0");
+  return true;
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
+
+std::vector<Polygon> ToPolygons(const std::vector<geometry::VertexList>& obstacles) {
+  std::vector<Polygon> out;
+  for (const auto& o : obstacles) out.push_back(geometry::ToPolygon(o));
+  return out;
+}
+
+struct PathSearch {
+  MultiPolygon dilated, free;
+  geometry::ShortestPathResult result;
+};
+
+PathSearch SearchPath(const GlobalProblem& p, const std::vector<Polygon>& obstacles, double radius,
+                      const GlobalPlannerOptions& o) {
+  PathSearch s;
+  s.dilated = geometry::DilateObstacles(obstacles, radius, o.dilation);
+  s.free = geometry::FreeSpace(p.workspace, s.dilated, radius);
+  s.result = geometry::ShortestPath(s.free, p.start, p.goal);
+  return s;
+}
+
+// Distance from x to the nearest obstacle or wall.
+double Clearance(const Vec2& x, const MultiPolygon& obstacles, const geometry::Box& ws) {
+  double c = std::min({x.x() - ws.min_corner().x(), ws.max_corner().x() - x.x(), x.y() - ws.min_corner().y(),
+                       ws.max_corner().y() - x.y()});
+  if (!obstacles.empty()) c = std::min(c, bg::distance(x, obstacles));
+  return c;
+}
+
+// Widest formation that still connects start and goal, and where its route
+// is tightest: the gap that is too narrow.
+std::string DiagnoseNoPath(const GlobalProblem& p, const std::vector<Polygon>& obstacles,
+                           const GlobalPlannerOptions& o) {
+  if (SearchPath(p, obstacles, 0.0, o).result.status != geometry::PathStatus::kFound)
+    return "the goal is walled off: no path exists even for a point";
+  double lo = 0.0, hi = p.formation_radius;
+  for (int it = 0; it < 18; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    if (SearchPath(p, obstacles, mid, o).result.status == geometry::PathStatus::kFound) lo = mid;
+    else hi = mid;
+  }
+  const PathSearch widest = SearchPath(p, obstacles, lo, o);
+  const MultiPolygon united = geometry::UniteObstacles(obstacles);
+  Vec2 where = p.start;
+  double tightest = std::numeric_limits<double>::infinity();
+  const auto& path = widest.result.path;
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    for (int k = 0; k <= 400; ++k) {
+      const Vec2 x = path[i] + (k / 400.0) * (path[i + 1] - path[i]);
+      const double c = Clearance(x, united, p.workspace);
+      if (c < tightest) {
+        tightest = c;
+        where = x;
+      }
+    }
+  }
+  return fmt::format(
+      "no path for formation radius r_f = {:.3f} m: the widest route from start to goal squeezes through a gap of "
+      "about {:.3f} m near ({:.2f}, {:.2f}); the formation needs 2 r_f = {:.3f} m (it would pass with r_f <= {:.3f} m)",
+      p.formation_radius, 2 * tightest, where.x(), where.y(), 2 * p.formation_radius, lo);
+}
+
+std::string BlockedReason(const char* which, const Vec2& x, const GlobalProblem& p,
+                          const std::vector<Polygon>& obstacles) {
+  const double c = Clearance(x, geometry::UniteObstacles(obstacles), p.workspace);
+  return fmt::format("the formation's circle (r_f = {:.3f} m) about the {} ({:.2f}, {:.2f}) hits an obstacle or the "
+                     "border: clearance there is only {:.3f} m",
+                     p.formation_radius, which, x.x(), x.y(), c);
+}
+
+// V(w_i) ∪ V(w_i+1), the piece holding the segment. Boost's overlay can
+// fail on near-collinear edges of the two views; a result that is not a
+// single valid polygon with the area a union must have is refused, and the
+// larger view alone, which is free and holds the whole segment too, is used.
+Polygon UnionAroundSegment(const Polygon& a, const Polygon& b, const Vec2& p0, const Vec2& p1) {
+  const double area_a = bg::area(a), area_b = bg::area(b);
+  const Polygon& larger = area_a >= area_b ? a : b;
+  MultiPolygon both;
+  bg::union_(a, b, both);
+  const Vec2 mid = 0.5 * (p0 + p1);
+  const Polygon* around = nullptr;
+  for (const Polygon& piece : both)
+    if (bg::covered_by(mid, piece)) around = &piece;
+  if (around == nullptr) return larger;
+  const double area = bg::area(*around);
+  const double slack = 1e-9 * (1.0 + area_a + area_b);
+  if (!bg::is_valid(*around) || area < std::max(area_a, area_b) - slack || area > area_a + area_b + slack)
+    return larger;
+  return *around;
+}
+
+std::vector<ConvexRegion> BuildRegions(const GlobalProblem& p, const std::vector<Polygon>& obstacles,
+                                       const std::vector<Vec2>& path, const GlobalPlannerOptions& o) {
+  // Visibility among the undilated obstacles and the border.
+  MultiPolygon free0;
+  bg::difference(geometry::ToPolygon(p.workspace), geometry::UniteObstacles(obstacles), free0);
+  std::vector<Polygon> views;
+  for (const Vec2& w : path) views.push_back(geometry::VisibilityPolygon(free0, w));
+  std::vector<ConvexRegion> regions;
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    const Polygon around = UnionAroundSegment(views[i], views[i + 1], path[i], path[i + 1]);
+    const geometry::ConvexifyResult c =
+        geometry::ConvexifyAroundSegment(around, path[i], path[i + 1], p.formation_radius, o.convexify);
+    regions.push_back({static_cast<int>(i), c.region, c.base_ellipse, static_cast<int>(c.cuts.size())});
+  }
+  return regions;
+}
+
+}  // namespace
+
+GlobalPlan PlanGlobal(const GlobalProblem& p, const GlobalPlannerOptions& o) {
+  GlobalPlan plan;
+  plan.dilation_radius = p.formation_radius;
+  std::string why;
+  if (!o.IsValid(&why)) {
+    plan.reason = "invalid options: " + why;
+    return plan;
+  }
+  if (!(p.formation_radius >= 0) || !(p.v_op > 0) || !(p.dt > 0)) {
+    plan.reason = "formation_radius must be >= 0 and v_op, dt > 0";
+    return plan;
+  }
+  const std::vector<Polygon> obstacles = ToPolygons(p.obstacles);
+
+  const auto t0 = Clock::now();
+  PathSearch search = SearchPath(p, obstacles, p.formation_radius, o);
+  const auto t1 = Clock::now();
+  plan.timing.path = Seconds(t0, t1);
+  plan.dilated_obstacles = std::move(search.dilated);
+  plan.graph_nodes = search.result.graph_nodes;
+  plan.graph_edges = search.result.graph_edges;
+  switch (search.result.status) {
+    case geometry::PathStatus::kFound: break;
+    case geometry::PathStatus::kStartOutside:
+      plan.status = GlobalPlanStatus::kStartBlocked;
+      plan.reason = BlockedReason("start", p.start, p, obstacles);
+      return plan;
+    case geometry::PathStatus::kGoalOutside:
+      plan.status = GlobalPlanStatus::kGoalBlocked;
+      plan.reason = BlockedReason("goal", p.goal, p, obstacles);
+      return plan;
+    case geometry::PathStatus::kDisconnected:
+      plan.status = GlobalPlanStatus::kNoPath;
+      plan.reason = o.diagnose_failure ? DiagnoseNoPath(p, obstacles, o)
+                                       : "start and goal are not connected for this formation radius";
+      return plan;
+  }
+  plan.path = search.result.path;
+  plan.path_length = search.result.length;
+
+  plan.regions = BuildRegions(p, obstacles, plan.path, o);
+  const auto t2 = Clock::now();
+  plan.timing.regions = Seconds(t1, t2);
+
+  std::vector<geometry::HPolygon> hpolys;
+  for (const ConvexRegion& r : plan.regions) hpolys.push_back(r.polygon);
+  plan.reference = BuildReference(plan.path, hpolys, p.v_op, p.dt);
+  plan.timing.reference = Seconds(t2, Clock::now());
+  plan.status = GlobalPlanStatus::kSolved;
+  return plan;
+}
+
+std::string GlobalPlan::BriefReport() const {
+  if (!ok()) return fmt::format("global plan: {} ({})", ToString(status), reason);
+  return fmt::format("global plan: solved, r_f {:.3f} m, path {:.3f} m in {} segments, {} convex regions, "
+                     "reference {:.3f} m / {:.1f} s, {:.3f} ms",
+                     dilation_radius, path_length, path.size() - 1, regions.size(), reference.length,
+                     reference.duration(), 1e3 * timing.total());
+}
+
+std::string GlobalPlan::FullReport() const {
+  std::string out = BriefReport() + "\n";
+  out += fmt::format("  visibility graph: {} nodes, {} edges\n", graph_nodes, graph_edges);
+  out += fmt::format("  timing: path {:.3f} ms, regions {:.3f} ms, reference {:.3f} ms\n", 1e3 * timing.path,
+                     1e3 * timing.regions, 1e3 * timing.reference);
+  for (std::size_t i = 0; i < path.size(); ++i) out += fmt::format("  w{} = ({:.3f}, {:.3f})\n", i, path[i].x(), path[i].y());
+  for (const ConvexRegion& r : regions)
+    out += fmt::format("  region {}: {} faces, area {:.3f} m^2, {} cuts, ellipse a {:.3f} b {:.3f}\n", r.segment,
+                       r.polygon.num_faces(), r.polygon.Area(), r.cuts, r.base_ellipse.a, r.base_ellipse.b);
+  return out;
+}
+
+}  // namespace coopmmr::global

@@ -1,0 +1,247 @@
+#include "coopmmr/robot/formation.hpp"
+
+#include <Eigen/Dense>
+#include <Eigen/Geometry>
+#include <unsupported/Eigen/AutoDiff>
+#include <algorithm>
+#include <fmt/format.h>
+#include <random>
+
+#include "coopmmr/geometry/polygon.hpp"
+#include "coopmmr/robot/kinematics.hpp"
+
+namespace coopmmr::robot {
+
+namespace bg = boost::geometry;
+using geometry::Vec2;
+
+GraspTarget GraspInWorld(const RobotSpec& robot, const Pose4& object) {
+  const Eigen::Matrix3d rot = Eigen::AngleAxisd(object.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  return {Eigen::Vector3d(object.x, object.y, object.z) + rot * robot.grasp_position, object.yaw + robot.grasp_yaw};
+}
+
+namespace {
+
+using Vector = Eigen::VectorXd;
+using Jet = Eigen::AutoDiffScalar<Vector>;
+
+struct BasePin {
+  Vec2 axis;     // unit
+  double along;  // axis . base position to keep
+};
+
+// z = [x, y, phi, q...]
+template <typename T>
+Eigen::Matrix<T, 6, 1> Residual(const RobotType& type, const Eigen::Matrix<T, Eigen::Dynamic, 1>& z,
+                                const GraspTarget& g) {
+  const auto q = z.tail(z.size() - 3);
+  const ArmPose<T> arm = ForwardKinematics<T>(type, z[0], z[1], z[2], q);
+  Eigen::Matrix<T, 6, 1> r;
+  r.template head<3>() = arm.end_effector - g.position.template cast<T>();
+  r.template tail<3>() = arm.approach - Vec3T<T>(T(std::cos(g.yaw)), T(std::sin(g.yaw)), T(0));
+  return r;
+}
+
+// The grasp residual, and with a pin a 7th row holding the base's distance
+// along pin->axis at pin->along (keeps the base where the caller put it).
+void ResidualAndJacobian(const RobotType& type, const Vector& z, const GraspTarget& g, const BasePin* pin,
+                         Vector& r, Eigen::MatrixXd& jac) {
+  const Eigen::Index n = z.size();
+  Eigen::Matrix<Jet, Eigen::Dynamic, 1> zj(n);
+  for (Eigen::Index i = 0; i < n; ++i) zj[i] = Jet(z[i], n, i);
+  const auto rj = Residual<Jet>(type, zj, g);
+  const int rows = pin ? 7 : 6;
+  r.resize(rows);
+  jac.resize(rows, n);
+  for (int i = 0; i < 6; ++i) {
+    r[i] = rj[i].value();
+    jac.row(i) = rj[i].derivatives().transpose();
+  }
+  if (pin) {
+    r[6] = pin->axis.x() * z[0] + pin->axis.y() * z[1] - pin->along;
+    jac.row(6).setZero();
+    jac(6, 0) = pin->axis.x();
+    jac(6, 1) = pin->axis.y();
+  }
+}
+
+Vector Pack(const RobotConfiguration& c) {
+  Vector z(3 + c.q.size());
+  z << c.x, c.y, c.phi, c.q;
+  return z;
+}
+
+RobotConfiguration Unpack(const Vector& z) { return {z[0], z[1], z[2], z.tail(z.size() - 3)}; }
+
+void ClampJoints(const RobotType& type, Vector& z) {
+  for (std::size_t j = 0; j < type.joint_limits.size(); ++j) {
+    auto& qj = z[static_cast<Eigen::Index>(3 + j)];
+    qj = std::clamp(qj, type.joint_limits[j].lo, type.joint_limits[j].hi);
+  }
+}
+
+}  // namespace
+
+Eigen::Matrix<double, 6, 1> GraspResidual(const RobotType& type, const RobotConfiguration& c, const GraspTarget& g) {
+  return Residual<double>(type, Pack(c), g);
+}
+
+namespace {
+
+std::optional<RobotConfiguration> SolveIk(const RobotType& type, const GraspTarget& target,
+                                          const RobotConfiguration& seed, const BasePin* pin,
+                                          const IkOptions& options) {
+  Vector z = Pack(seed);
+  const Vector z_seed = z;
+  const Eigen::Index n = z.size();
+  Vector r;
+  Eigen::MatrixXd jac;
+  double mu = 1e-2;       // Levenberg-Marquardt damping
+  double pull = 1e-2;     // regularisation towards the seed, faded out
+  for (int it = 0; it < options.max_iterations; ++it) {
+    ResidualAndJacobian(type, z, target, pin, r, jac);
+    if (r.norm() < options.tolerance && pull < 1e-12) return Unpack(z);
+    // min ||r + J dz||^2 + pull ||z + dz - z_seed||^2 + mu ||dz||^2
+    const Eigen::MatrixXd h = jac.transpose() * jac + (mu + pull) * Eigen::MatrixXd::Identity(n, n);
+    const Vector grad = jac.transpose() * r + pull * (z - z_seed);
+    Vector candidate = z - h.ldlt().solve(grad);
+    ClampJoints(type, candidate);
+    Vector rc;
+    Eigen::MatrixXd jc;
+    ResidualAndJacobian(type, candidate, target, pin, rc, jc);
+    const double before = r.squaredNorm() + pull * (z - z_seed).squaredNorm();
+    const double after = rc.squaredNorm() + pull * (candidate - z_seed).squaredNorm();
+    if (after < before) {
+      z = candidate;
+      mu = std::max(mu * 0.3, 1e-12);
+      pull *= 0.5;
+      if (pull < 1e-12) pull = 0.0;
+    } else {
+      mu = std::min(mu * 10.0, 1e6);
+    }
+  }
+  ResidualAndJacobian(type, z, target, pin, r, jac);
+  if (r.norm() < options.tolerance) return Unpack(z);
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::optional<RobotConfiguration> SolveGraspIk(const RobotType& type, const GraspTarget& target,
+                                               const RobotConfiguration& seed, const IkOptions& options) {
+  return SolveIk(type, target, seed, nullptr, options);
+}
+
+namespace {
+
+geometry::Polygon Footprint(const Scenario& s, const Pose4& object) {
+  const Eigen::Rotation2D<double> rot(object.yaw);
+  geometry::VertexList v;
+  for (const Vec2& p : s.object.footprint) v.push_back(object.xy() + rot * p);
+  return geometry::ToPolygon(v);
+}
+
+geometry::Polygon BasePolygon(const RobotType& type, const RobotConfiguration& c) {
+  return geometry::ToPolygon(BaseCorners(type, c.x, c.y, c.phi));
+}
+
+bool WithinMargins(const RobotType& type, const Eigen::VectorXd& q, double margin) {
+  for (std::size_t j = 0; j < type.joint_limits.size(); ++j) {
+    const auto& lim = type.joint_limits[j];
+    const double keep = margin * lim.Width();
+    const double qj = q[static_cast<Eigen::Index>(j)];
+    if (qj < lim.lo + keep || qj > lim.hi - keep) return false;
+  }
+  return true;
+}
+
+double Reach(const RobotType& type) {
+  double reach = type.tool.norm() + Vec2(type.arm_mount.x(), type.arm_mount.y()).norm();
+  for (const auto& row : type.dh) reach += std::abs(row.a) + std::abs(row.d);
+  return reach;
+}
+
+std::vector<Eigen::VectorXd> JointSeeds(const RobotType& type) {
+  const Eigen::Index m = type.num_joints();
+  std::vector<Eigen::VectorXd> seeds;
+  Eigen::VectorXd mid(m);
+  for (Eigen::Index j = 0; j < m; ++j) mid[j] = type.joint_limits[static_cast<std::size_t>(j)].Mid();
+  seeds.push_back(mid);
+  std::mt19937 rng(12345);  // fixed: the formation must be the same on every run
+  std::uniform_real_distribution<double> unit(-0.6, 0.6);
+  for (int k = 0; k < 12; ++k) {
+    Eigen::VectorXd q = mid;
+    for (Eigen::Index j = 0; j < m; ++j) q[j] += unit(rng) * 0.5 * type.joint_limits[static_cast<std::size_t>(j)].Width();
+    seeds.push_back(q);
+  }
+  return seeds;
+}
+
+}  // namespace
+
+FormationResult NominalFormation(const Scenario& s, const Pose4& object, const FormationOptions& options) {
+  FormationResult result;
+  const geometry::Polygon footprint = Footprint(s, object);
+  std::vector<geometry::Polygon> placed;
+  for (std::size_t i = 0; i < s.robots.size(); ++i) {
+    const RobotSpec& spec = s.robots[i];
+    const RobotType& type = spec.type;
+    const GraspTarget target = GraspInWorld(spec, object);
+    const Vec2 dir(std::cos(target.yaw), std::sin(target.yaw));
+    const Vec2 grasp_xy = target.position.head<2>();
+    const std::vector<Eigen::VectorXd> seeds = JointSeeds(type);
+    std::optional<RobotConfiguration> best;
+    bool reached_any = false;
+    const double reach = Reach(type);
+    for (double d = 0.0; d <= reach + type.base_length && !best; d += 0.01) {
+      for (const Eigen::VectorXd& q0 : seeds) {
+        const Vec2 base = grasp_xy - d * dir;
+        const BasePin pin{dir, dir.dot(base)};
+        auto sol = SolveIk(type, target, {base.x(), base.y(), target.yaw, q0}, &pin, {});
+        if (!sol) continue;
+        reached_any = true;
+        if (!WithinMargins(type, sol->q, options.joint_margin)) continue;
+        const geometry::Polygon body = BasePolygon(type, *sol);
+        if (bg::distance(body, footprint) < options.base_clearance) continue;
+        bool clear = true;
+        for (const auto& other : placed) clear = clear && bg::distance(body, other) >= options.base_clearance;
+        if (!clear) continue;
+        best = sol;
+        break;
+      }
+    }
+    if (!best) {
+      result.status = reached_any ? FormationStatus::kBlocked : FormationStatus::kUnreachable;
+      result.robot = static_cast<int>(i);
+      result.message =
+          reached_any
+              ? fmt::format("robots[{}]: the arm reaches the grasp only with joints within {:.0f} % of their limits "
+                            "or with its base within {} m of the object or another base",
+                            i, 100 * options.joint_margin, options.base_clearance)
+              : fmt::format("robots[{}]: the arm cannot reach the grasp at height {:.3f} m with a horizontal "
+                            "approach axis from any base position",
+                            i, target.position.z());
+      return result;
+    }
+    placed.push_back(BasePolygon(type, *best));
+    result.robots.push_back(*best);
+  }
+  result.radius = FormationRadius(s, object, result.robots);
+  return result;
+}
+
+double FormationRadius(const Scenario& s, const Pose4& object, const std::vector<RobotConfiguration>& robots) {
+  const Vec2 c = object.xy();
+  double r = 0.0;
+  for (const Vec2& v : s.object.footprint) r = std::max(r, v.norm());
+  for (std::size_t i = 0; i < robots.size() && i < s.robots.size(); ++i) {
+    const RobotType& type = s.robots[i].type;
+    const RobotConfiguration& cfg = robots[i];
+    for (const Vec2& p : BaseCorners(type, cfg.x, cfg.y, cfg.phi)) r = std::max(r, (p - c).norm());
+    const ArmPose<double> arm = ForwardKinematics<double>(type, cfg.x, cfg.y, cfg.phi, cfg.q);
+    for (const auto& p : arm.points) r = std::max(r, (p.head<2>() - c).norm());
+  }
+  return r;
+}
+
+}  // namespace coopmmr::robot

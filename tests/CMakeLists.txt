@@ -1,0 +1,21 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_library(coopmmr_test_support STATIC support/plan_checks.cpp)
+target_include_directories(coopmmr_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(coopmmr_test_support PUBLIC coopmmr GTest::gtest)
+target_compile_definitions(coopmmr_test_support PUBLIC
+  COOPMMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  COOPMMR_CLI="$<TARGET_FILE:coopmmr_cli>")
+
+file(GLOB_RECURSE COOPMMR_TEST_SOURCES CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/geometry/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/scenario/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/robot/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/global/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+add_executable(coopmmr_tests ${COOPMMR_TEST_SOURCES})
+target_link_libraries(coopmmr_tests PRIVATE coopmmr_test_support nlohmann_json::nlohmann_json GTest::gtest_main)
+add_dependencies(coopmmr_tests coopmmr_cli)
+coopmmr_warnings(coopmmr_tests)
+gtest_discover_tests(coopmmr_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

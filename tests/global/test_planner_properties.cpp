@@ -1,0 +1,198 @@
+// The offline stage's guarantees on thousands of generated maps, concave
+// obstacles included, with formation radii from 0 (every segment then grazes
+// obstacle vertices or runs along edges) upwards.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <regex>
+
+#include "coopmmr/geometry/dilation.hpp"
+#include "coopmmr/geometry/polygon.hpp"
+#include "coopmmr/geometry/visibility_graph.hpp"
+#include "coopmmr/global/planner.hpp"
+#include "coopmmr/scenario/random_map.hpp"
+#include "support/plan_checks.hpp"
+
+namespace coopmmr::global {
+namespace {
+
+GlobalPlannerOptions Quick() {
+  GlobalPlannerOptions o;
+  o.diagnose_failure = false;
+  return o;
+}
+
+int MapCount(int fallback) {
+  const char* env = std::getenv("COOPMMR_TEST_MAPS");
+  return env ? std::atoi(env) : fallback;
+}
+
+GlobalProblem ProblemFor(std::uint64_t seed, double r_f, int obstacles) {
+  const auto map = scenario::GenerateRandomMap(
+      seed, {.num_obstacles = obstacles, .concave_fraction = 0.5, .start_clearance = r_f});
+  GlobalProblem p;
+  p.workspace = map.workspace;
+  p.obstacles = map.obstacles;
+  p.start = map.start;
+  p.goal = map.goal;
+  p.formation_radius = r_f;
+  return p;
+}
+
+// Shortest path for a fine *inscribed* dilation (256 arc points on the
+// circle of radius r_f, Boost's buffer used directly, not the planner's
+// dilation): that region lies inside the exact round Minkowski sum, so this
+// length is a lower bound of the exact one. Our path is never shorter than
+// the exact one (its dilation contains the sum), so
+//   ours / bound <= 1.005  implies  ours <= 1.005 x exact.
+double LowerBoundPathLength(const GlobalProblem& p, bool* found) {
+  namespace bg = boost::geometry;
+  namespace sb = bg::strategy::buffer;
+  geometry::MultiPolygon input, dil;
+  for (const auto& o : p.obstacles) input.push_back(geometry::ToPolygon(o));
+  bg::buffer(input, dil, sb::distance_symmetric<double>(p.formation_radius), sb::side_straight(), sb::join_round(256),
+             sb::end_round(256), sb::point_circle(256));
+  const auto free = geometry::FreeSpace(p.workspace, dil, p.formation_radius);
+  const auto r = geometry::ShortestPath(free, p.start, p.goal);
+  *found = r.status == geometry::PathStatus::kFound;
+  return r.length;
+}
+
+TEST(GlobalPlannerProperties, EveryGuaranteeOnThousandsOfMaps) {
+  const double radii[] = {0.0, 0.05, 0.15, 0.3, 0.45, 0.6};
+  const int maps = MapCount(2400);
+  int solved = 0, no_path = 0, blocked = 0;
+  for (int i = 0; i < maps; ++i) {
+    const double r_f = radii[i % 6];
+    const GlobalProblem p = ProblemFor(1000 + static_cast<std::uint64_t>(i), r_f, 4 + i % 12);
+    GlobalPlan plan;
+    ASSERT_NO_THROW(plan = PlanGlobal(p, Quick())) << "map " << i << " (seed " << 1000 + i << ", r_f " << r_f << ")";
+    if (plan.status == GlobalPlanStatus::kNoPath) {
+      ++no_path;
+      continue;
+    }
+    if (plan.status == GlobalPlanStatus::kStartBlocked || plan.status == GlobalPlanStatus::kGoalBlocked) {
+      ++blocked;
+      continue;
+    }
+    ASSERT_EQ(plan.status, GlobalPlanStatus::kSolved) << "map " << i << ": " << plan.reason;
+    ++solved;
+    const testing::PlanCheck check = testing::CheckPlan(p, plan);
+    ASSERT_TRUE(check.ok()) << "map " << i << " (seed " << 1000 + i << ", r_f " << r_f << "):\n" << check.Summary();
+  }
+  RecordProperty("solved", solved);
+  EXPECT_GT(solved, maps / 2) << "generator makes too few solvable maps to mean much";
+  std::cout << "maps " << maps << ": solved " << solved << ", no path " << no_path << ", start/goal blocked "
+            << blocked << "\n";
+}
+
+TEST(GlobalPlannerProperties, PathLengthWithinHalfAPercentOfTheRoundDilation) {
+  const int maps = MapCount(2400) / 8;
+  int compared = 0, disagree = 0;
+  double worst = 1.0;
+  for (int i = 0; i < maps; ++i) {
+    const double r_f = 0.1 + 0.1 * (i % 6);
+    const GlobalProblem p = ProblemFor(5000 + static_cast<std::uint64_t>(i), r_f, 6 + i % 10);
+    const GlobalPlan plan = PlanGlobal(p, Quick());
+    bool oracle_found = false;
+    const double oracle = LowerBoundPathLength(p, &oracle_found);
+    if (plan.ok() != oracle_found) {
+      ++disagree;  // a gap within 0.5 % of 2 r_f: open for one dilation, closed for the other
+      continue;
+    }
+    if (!plan.ok()) continue;
+    ++compared;
+    const double ratio = plan.path_length / oracle;
+    worst = std::max(worst, ratio);
+    EXPECT_LE(ratio, 1.005) << "map " << i;
+    EXPECT_GE(ratio, 1.0 - 1e-9) << "map " << i << ": shorter than the exact round dilation allows";
+  }
+  std::cout << "compared " << compared << " paths, worst ratio " << worst << ", connectivity disagreements "
+            << disagree << "\n";
+  EXPECT_GT(compared, maps / 3);
+  EXPECT_LE(disagree, std::max(1, maps / 100));
+}
+
+TEST(GlobalPlanner, WalledOffGoalHasNoPathAndSaysSo) {
+  GlobalProblem p;
+  p.workspace = geometry::Box(geometry::Vec2(0, 0), geometry::Vec2(10, 10));
+  // A closed ring of walls around the goal.
+  p.obstacles = {{{6, 6}, {9, 6}, {9, 6.3}, {6, 6.3}},
+                 {{6, 8.7}, {9, 8.7}, {9, 9}, {6, 9}},
+                 {{6, 6}, {6.3, 6}, {6.3, 9}, {6, 9}},
+                 {{8.7, 6}, {9, 6}, {9, 9}, {8.7, 9}}};
+  p.start = {1, 1};
+  p.goal = {7.5, 7.5};
+  p.formation_radius = 0.3;
+  const GlobalPlan plan = PlanGlobal(p);
+  EXPECT_EQ(plan.status, GlobalPlanStatus::kNoPath);
+  EXPECT_NE(plan.reason.find("walled off"), std::string::npos) << plan.reason;
+  EXPECT_TRUE(plan.path.empty());
+  EXPECT_TRUE(plan.regions.empty());
+}
+
+TEST(GlobalPlanner, NarrowGapIsNamedWithItsWidthAndPlace) {
+  GlobalProblem p;
+  p.workspace = geometry::Box(geometry::Vec2(0, 0), geometry::Vec2(10, 6));
+  // A wall across the room with a 1.0 m door at y in [2.5, 3.5].
+  p.obstacles = {{{4.8, 0}, {5.2, 0}, {5.2, 2.5}, {4.8, 2.5}}, {{4.8, 3.5}, {5.2, 3.5}, {5.2, 6}, {4.8, 6}}};
+  p.start = {2, 3};
+  p.goal = {8, 3};
+  p.formation_radius = 0.6;
+  const GlobalPlan plan = PlanGlobal(p);
+  ASSERT_EQ(plan.status, GlobalPlanStatus::kNoPath);
+  EXPECT_NE(plan.reason.find("gap of about 1.00"), std::string::npos) << plan.reason;
+  const std::smatch at = [&] {
+    std::smatch m;
+    std::regex_search(plan.reason, m, std::regex(R"(near \(([0-9.]+), ([0-9.]+)\))"));
+    return m;
+  }();
+  ASSERT_EQ(at.size(), 3u) << plan.reason;
+  EXPECT_NEAR(std::stod(at[1]), 5.0, 0.25) << plan.reason;  // in the door, which is 0.4 m deep
+  EXPECT_NEAR(std::stod(at[2]), 3.0, 0.05) << plan.reason;
+  p.formation_radius = 0.45;
+  EXPECT_TRUE(PlanGlobal(p).ok());
+}
+
+TEST(GlobalPlanner, FormationThatDoesNotFitAtTheStartIsReported) {
+  GlobalProblem p;
+  p.workspace = geometry::Box(geometry::Vec2(0, 0), geometry::Vec2(10, 6));
+  p.start = {0.5, 3};
+  p.goal = {8, 3};
+  p.formation_radius = 0.7;
+  const GlobalPlan plan = PlanGlobal(p);
+  EXPECT_EQ(plan.status, GlobalPlanStatus::kStartBlocked);
+  EXPECT_NE(plan.reason.find("clearance there is only 0.500 m"), std::string::npos) << plan.reason;
+}
+
+TEST(GlobalPlanner, StraightShotIsOneSegmentAndOneRegion) {
+  GlobalProblem p;
+  p.workspace = geometry::Box(geometry::Vec2(0, 0), geometry::Vec2(10, 6));
+  p.start = {1, 3};
+  p.goal = {9, 3};
+  p.formation_radius = 0.5;
+  const GlobalPlan plan = PlanGlobal(p);
+  ASSERT_TRUE(plan.ok());
+  EXPECT_EQ(plan.path.size(), 2u);
+  ASSERT_EQ(plan.regions.size(), 1u);
+  EXPECT_NEAR(plan.regions[0].polygon.Area(), 60.0, 1e-9);
+  EXPECT_TRUE(testing::CheckPlan(p, plan).ok());
+  EXPECT_NEAR(plan.reference.length, 8.0, 1e-12);
+  EXPECT_EQ(plan.reference.samples.size(), static_cast<std::size_t>(std::ceil(8.0 / (0.15 * 0.25))) + 1);
+}
+
+TEST(GlobalPlanner, InvalidOptionsAreRefused) {
+  GlobalPlannerOptions o;
+  o.dilation.points_per_circle = 4;
+  std::string why;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("points_per_circle"), std::string::npos);
+  GlobalProblem p;
+  p.workspace = geometry::Box(geometry::Vec2(0, 0), geometry::Vec2(1, 1));
+  EXPECT_EQ(PlanGlobal(p, o).status, GlobalPlanStatus::kInvalidProblem);
+}
+
+}  // namespace
+}  // namespace coopmmr::global
