@@ -179,6 +179,69 @@ std::vector<Eigen::VectorXd> JointSeeds(const RobotType& type) {
 
 }  // namespace
 
+namespace {
+
+struct Placement {
+  const RobotType& type;
+  GraspTarget target;
+  Vec2 dir;       // approach direction (unit, horizontal)
+  Vec2 grasp_xy;
+  const geometry::Polygon& footprint;
+  const std::vector<geometry::Polygon>& placed;
+  const FormationOptions& options;
+
+  // Distance of the base behind the grasp along the approach line.
+  double Behind(const RobotConfiguration& c) const { return dir.dot(grasp_xy - Vec2(c.x, c.y)); }
+
+  bool Clear(const RobotConfiguration& c) const {
+    const geometry::Polygon body = BasePolygon(type, c);
+    if (bg::distance(body, footprint) < options.base_clearance) return false;
+    for (const auto& other : placed)
+      if (bg::distance(body, other) < options.base_clearance) return false;
+    return true;
+  }
+
+  bool Acceptable(const RobotConfiguration& c) const {
+    return WithinMargins(type, c.q, options.joint_margin) && Clear(c);
+  }
+
+  // The grasp solved with the base pinned `behind` metres back along the
+  // approach line, warm-started from `from`.
+  std::optional<RobotConfiguration> PinnedAt(double behind, const RobotConfiguration& from) const {
+    const Vec2 base = grasp_xy - behind * dir;
+    const BasePin pin{dir, dir.dot(base)};
+    RobotConfiguration seed = from;
+    seed.x += base.x() - (grasp_xy - Behind(from) * dir).x();
+    seed.y += base.y() - (grasp_xy - Behind(from) * dir).y();
+    return SolveIk(type, target, seed, &pin, {.max_iterations = 60, .tolerance = 1e-10});
+  }
+};
+
+// From an acceptable configuration, moves the base towards the object in
+// 1 cm steps, each warm-started from the last, while it stays acceptable.
+RobotConfiguration WalkCloser(const Placement& p, RobotConfiguration c) {
+  for (int step = 0; step < 200; ++step) {
+    const auto next = p.PinnedAt(p.Behind(c) - 0.01, c);
+    if (!next || !p.Acceptable(*next)) break;
+    c = *next;
+  }
+  return c;
+}
+
+// From a configuration too close to something, moves the base away until
+// it is acceptable.
+std::optional<RobotConfiguration> WalkAway(const Placement& p, RobotConfiguration c) {
+  for (int step = 0; step < 200; ++step) {
+    const auto next = p.PinnedAt(p.Behind(c) + 0.01, c);
+    if (!next) return std::nullopt;
+    c = *next;
+    if (p.Acceptable(c)) return c;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
 FormationResult NominalFormation(const Scenario& s, const Pose4& object, const FormationOptions& options) {
   FormationResult result;
   const geometry::Polygon footprint = Footprint(s, object);
@@ -188,28 +251,21 @@ FormationResult NominalFormation(const Scenario& s, const Pose4& object, const F
     const RobotType& type = spec.type;
     const GraspTarget target = GraspInWorld(spec, object);
     const Vec2 dir(std::cos(target.yaw), std::sin(target.yaw));
-    const Vec2 grasp_xy = target.position.head<2>();
-    const std::vector<Eigen::VectorXd> seeds = JointSeeds(type);
-    std::optional<RobotConfiguration> best;
+    const Placement place{type, target, dir, target.position.head<2>(), footprint, placed, options};
+    // Any posture holding the grasp, base free, from several joint seeds;
+    // the most compact one within the joint margins starts the walk.
+    std::optional<RobotConfiguration> start;
     bool reached_any = false;
-    const double reach = Reach(type);
-    for (double d = 0.0; d <= reach + type.base_length && !best; d += 0.01) {
-      for (const Eigen::VectorXd& q0 : seeds) {
-        const Vec2 base = grasp_xy - d * dir;
-        const BasePin pin{dir, dir.dot(base)};
-        auto sol = SolveIk(type, target, {base.x(), base.y(), target.yaw, q0}, &pin, {});
-        if (!sol) continue;
-        reached_any = true;
-        if (!WithinMargins(type, sol->q, options.joint_margin)) continue;
-        const geometry::Polygon body = BasePolygon(type, *sol);
-        if (bg::distance(body, footprint) < options.base_clearance) continue;
-        bool clear = true;
-        for (const auto& other : placed) clear = clear && bg::distance(body, other) >= options.base_clearance;
-        if (!clear) continue;
-        best = sol;
-        break;
-      }
+    for (const Eigen::VectorXd& q0 : JointSeeds(type)) {
+      const Vec2 base = place.grasp_xy - 0.6 * Reach(type) * dir;
+      const auto sol = SolveIk(type, target, {base.x(), base.y(), target.yaw, q0}, nullptr, {.max_iterations = 100});
+      if (!sol) continue;
+      reached_any = true;
+      if (!WithinMargins(type, sol->q, options.joint_margin)) continue;
+      if (!start || place.Behind(*sol) < place.Behind(*start)) start = sol;
     }
+    std::optional<RobotConfiguration> best;
+    if (start) best = place.Clear(*start) ? WalkCloser(place, *start) : WalkAway(place, *start);
     if (!best) {
       result.status = reached_any ? FormationStatus::kBlocked : FormationStatus::kUnreachable;
       result.robot = static_cast<int>(i);

@@ -222,9 +222,13 @@ void ApplyRobotType(const Reader& r, const YAML::Node& n, const std::string& pat
   block("collision", ApplyCollision);
 }
 
+// `at` is the node whose block holds the robot fields (the shared type or a
+// robot entry); the complaint names the joint_limits line when it is there.
 void CheckRobotType(const Reader& r, const YAML::Node& at, const std::string& path, const RobotType& t) {
+  const YAML::Node arm = at["arm"];
+  const YAML::Node limits = arm.IsDefined() && arm.IsMap() ? arm["joint_limits"] : YAML::Node();
   if (t.joint_limits.size() != t.dh.size())
-    r.Fail(path + ".arm.joint_limits", at,
+    r.Fail(path + ".arm.joint_limits", limits.IsDefined() ? limits : at,
            fmt::format("has {} rows but arm.dh has {} joints", t.joint_limits.size(), t.dh.size()));
 }
 
