@@ -12,11 +12,35 @@ double CircumscribedBufferDistance(double radius, int points_per_circle) {
 }
 
 MultiPolygon UniteObstacles(const std::vector<Polygon>& obstacles) {
+  // Most obstacles touch no other: only those that do go through an overlay.
   MultiPolygon united;
+  std::vector<Box> boxes;
   for (const Polygon& o : obstacles) {
-    MultiPolygon next;
-    bg::union_(united, o, next);
-    united = std::move(next);
+    Box box;
+    bg::envelope(o, box);
+    std::vector<std::size_t> touching;
+    for (std::size_t k = 0; k < united.size(); ++k)
+      if (!bg::disjoint(box, boxes[k]) && bg::intersects(o, united[k])) touching.push_back(k);
+    if (touching.empty()) {
+      united.push_back(o);
+      boxes.push_back(box);
+      continue;
+    }
+    MultiPolygon merged{o};
+    for (std::size_t k : touching) {
+      MultiPolygon next;
+      bg::union_(merged, united[k], next);
+      merged = std::move(next);
+    }
+    for (auto it = touching.rbegin(); it != touching.rend(); ++it) {
+      united.erase(united.begin() + static_cast<std::ptrdiff_t>(*it));
+      boxes.erase(boxes.begin() + static_cast<std::ptrdiff_t>(*it));
+    }
+    for (const Polygon& m : merged) {
+      united.push_back(m);
+      bg::envelope(m, box);
+      boxes.push_back(box);
+    }
   }
   return united;
 }

@@ -23,20 +23,34 @@ namespace {
 
 constexpr double kTouch = 1e-10;  // m: closer than this to a line counts as on it
 
-struct Edge {
-  Vec2 p, q;
-};
+// The region's rings with their bounding boxes, so a segment test skips
+// every ring its own box misses.
+struct IndexedRegion {
+  const MultiPolygon* region = nullptr;
+  std::vector<const Ring*> rings;
+  std::vector<Box> boxes;
 
-template <typename F>
-void ForEachEdge(const MultiPolygon& region, F&& f) {
-  auto ring_edges = [&](const Ring& ring) {
-    for (std::size_t i = 0; i + 1 < ring.size(); ++i) f(ring[i], ring[i + 1]);
-  };
-  for (const Polygon& poly : region) {
-    ring_edges(poly.outer());
-    for (const Ring& hole : poly.inners()) ring_edges(hole);
+  explicit IndexedRegion(const MultiPolygon& r) : region(&r) {
+    for (const Polygon& poly : r) {
+      Add(poly.outer());
+      for (const Ring& hole : poly.inners()) Add(hole);
+    }
   }
-}
+  void Add(const Ring& ring) {
+    rings.push_back(&ring);
+    Box b;
+    bg::envelope(ring, b);
+    boxes.push_back(b);
+  }
+  template <typename F>
+  void ForEachEdgeNear(const Box& query, F&& f) const {
+    for (std::size_t k = 0; k < rings.size(); ++k) {
+      if (bg::disjoint(boxes[k], query)) continue;
+      const Ring& ring = *rings[k];
+      for (std::size_t i = 0; i + 1 < ring.size(); ++i) f(ring[i], ring[i + 1]);
+    }
+  }
+};
 
 // Sign of the orientation of c relative to a->b, zero within kTouch metres.
 int Side(const Vec2& a, const Vec2& b, const Vec2& c) {
@@ -48,22 +62,35 @@ int Side(const Vec2& a, const Vec2& b, const Vec2& c) {
 
 }  // namespace
 
-bool SegmentInRegion(const MultiPolygon& region, const Vec2& a, const Vec2& b) {
+namespace {
+
+bool SegmentInIndexedRegion(const IndexedRegion& index, const Vec2& a, const Vec2& b,
+                            std::vector<double>& cuts) {
+  const MultiPolygon& region = *index.region;
   const Vec2 ab = b - a;
   const double len2 = ab.squaredNorm();
-  std::vector<double> cuts{0.0, 1.0};
+  const double touch_ab = kTouch * std::sqrt(len2);  // |Orient(a, b, c)| below this: c on the line
+  const Vec2 lo = a.cwiseMin(b) - Vec2(kTouch, kTouch);
+  const Vec2 hi = a.cwiseMax(b) + Vec2(kTouch, kTouch);
+  auto side_ab = [&](const Vec2& c) {
+    const double o = Orient(a, b, c);
+    return std::abs(o) <= touch_ab ? 0 : (o > 0 ? 1 : -1);
+  };
+  cuts.assign({0.0, 1.0});
   bool blocked = false;
-  ForEachEdge(region, [&](const Vec2& p, const Vec2& q) {
+  index.ForEachEdgeNear(Box(lo, hi), [&](const Vec2& p, const Vec2& q) {
     if (blocked) return;
-    const int sp = Side(a, b, p), sq = Side(a, b, q);
-    const int sa = Side(p, q, a), sb = Side(p, q, b);
-    if (sp * sq < 0 && sa * sb < 0) {
+    if (std::max(p.x(), q.x()) < lo.x() || std::min(p.x(), q.x()) > hi.x() || std::max(p.y(), q.y()) < lo.y() ||
+        std::min(p.y(), q.y()) > hi.y())
+      return;
+    const int sp = side_ab(p), sq = side_ab(q);
+    if (sp * sq < 0 && Side(p, q, a) * Side(p, q, b) < 0) {
       blocked = true;  // proper crossing
       return;
     }
     // Boundary vertices on the segment split it into stretches to test.
-    for (const Vec2* v : {&p, &q}) {
-      if (len2 > 0.0 && Side(a, b, *v) == 0) {
+    for (const auto& [v, sv] : {std::pair{&p, sp}, std::pair{&q, sq}}) {
+      if (sv == 0 && len2 > 0.0) {
         const double t = (*v - a).dot(ab) / len2;
         if (t > 0.0 && t < 1.0) cuts.push_back(t);
       }
@@ -79,6 +106,13 @@ bool SegmentInRegion(const MultiPolygon& region, const Vec2& a, const Vec2& b) {
     if (!bg::covered_by(mid, region) && bg::distance(mid, region) > kTouch) return false;
   }
   return true;
+}
+
+}  // namespace
+
+bool SegmentInRegion(const MultiPolygon& region, const Vec2& a, const Vec2& b) {
+  std::vector<double> scratch;
+  return SegmentInIndexedRegion(IndexedRegion(region), a, b, scratch);
 }
 
 namespace {
@@ -129,7 +163,9 @@ ShortestPathResult ShortestPath(const MultiPolygon& free_space, const Vec2& star
     result.status = PathStatus::kGoalOutside;
     return result;
   }
-  if (SegmentInRegion(free_space, start, goal)) {
+  const IndexedRegion index(free_space);
+  std::vector<double> scratch;
+  if (SegmentInIndexedRegion(index, start, goal, scratch)) {
     result.status = PathStatus::kFound;
     result.path = {start, goal};
     result.length = (goal - start).norm();
@@ -150,7 +186,7 @@ ShortestPathResult ShortestPath(const MultiPolygon& free_space, const Vec2& star
   for (std::size_t i = 0; i < nodes.size(); ++i) {
     for (std::size_t j = i + 1; j < nodes.size(); ++j) {
       if (!TangentAt(nodes[i], nodes[j].p) || !TangentAt(nodes[j], nodes[i].p)) continue;
-      if (!SegmentInRegion(free_space, nodes[i].p, nodes[j].p)) continue;
+      if (!SegmentInIndexedRegion(index, nodes[i].p, nodes[j].p, scratch)) continue;
       boost::add_edge(i, j, (nodes[i].p - nodes[j].p).norm(), graph);
       ++edges;
     }

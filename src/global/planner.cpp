@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <map>
+#include <optional>
 #include <stdexcept>
 
 #include "coopmmr/geometry/polygon.hpp"
@@ -139,11 +140,24 @@ std::vector<ConvexRegion> BuildRegions(const GlobalProblem& p, const std::vector
   // Visibility among the undilated obstacles and the border.
   MultiPolygon free0;
   bg::difference(geometry::ToPolygon(p.workspace), geometry::UniteObstacles(obstacles), free0);
-  std::vector<Polygon> views;
-  for (const Vec2& w : path) views.push_back(geometry::VisibilityPolygon(free0, w));
+  std::vector<std::optional<Polygon>> views(path.size());  // built when a region needs them
+  auto view = [&](std::size_t k) -> const Polygon& {
+    if (!views[k]) views[k] = geometry::VisibilityPolygon(free0, path[k]);
+    return *views[k];
+  };
   std::vector<ConvexRegion> regions;
   for (std::size_t i = 0; i + 1 < path.size(); ++i) {
-    const Polygon around = UnionAroundSegment(views[i], views[i + 1], path[i], path[i + 1]);
+    // Around a dilated corner the path is many short segments; the region
+    // built for one usually holds the next whole, and then serves it too.
+    if (!regions.empty() && regions.back().polygon.Contains(path[i], 0.0) &&
+        regions.back().polygon.Contains(path[i + 1], 0.0)) {
+      ConvexRegion reused = regions.back();
+      reused.segment = static_cast<int>(i);
+      reused.reused = true;
+      regions.push_back(reused);
+      continue;
+    }
+    const Polygon around = UnionAroundSegment(view(i), view(i + 1), path[i], path[i + 1]);
     const geometry::ConvexifyResult c =
         geometry::ConvexifyAroundSegment(around, path[i], path[i + 1], p.formation_radius, o.convexify);
     regions.push_back({static_cast<int>(i), c.region, c.base_ellipse, static_cast<int>(c.cuts.size())});

@@ -55,6 +55,9 @@ struct ConvexRegion {
   geometry::HPolygon polygon;
   geometry::Ellipse base_ellipse;
   int cuts = 0;     ///< tangent cuts made
+  /// The previous segment's region, which already holds this whole segment
+  /// (short segments around a dilated corner): not built again.
+  bool reused = false;
 };
 
 struct GlobalPlanTiming {
