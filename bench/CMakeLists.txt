@@ -5,3 +5,13 @@ target_link_libraries(bench_offline PRIVATE coopmmr benchmark::benchmark)
 target_compile_definitions(bench_offline PRIVATE COOPMMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(bench_offline PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 coopmmr_warnings(bench_offline)
+
+# The paper's Table 2 against OMPL (1.5 ships no CMake target; its config
+# sets OMPL_INCLUDE_DIRS and OMPL_LIBRARIES).
+find_package(ompl REQUIRED)
+add_executable(table2_path_planners table2_path_planners.cpp)
+target_include_directories(table2_path_planners SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+target_link_libraries(table2_path_planners PRIVATE coopmmr ${OMPL_LIBRARIES})
+target_compile_definitions(table2_path_planners PRIVATE COOPMMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(table2_path_planners PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+coopmmr_warnings(table2_path_planners)

@@ -13,7 +13,8 @@ packages=(
   libcli11-dev             # command line
   libfmt-dev libspdlog-dev # messages
   libgtest-dev libgmock-dev libbenchmark-dev  # tests and benchmarks
-  libompl-dev              # sampling-based baseline (bench only)
+  libompl-dev              # sampling-based baseline (bench only); its CMake config
+  libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libode-dev  # names these
 )
 
 if [ "$(id -u)" -ne 0 ]; then

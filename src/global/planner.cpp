@@ -73,8 +73,18 @@ double Clearance(const Vec2& x, const MultiPolygon& obstacles, const geometry::B
   return c;
 }
 
-// Widest formation that still connects start and goal, and where its route
-// is tightest: the gap that is too narrow.
+// Width of the gap at x: the distances to the two nearest distinct obstacles
+// (overlapping ones count as one; each wall counts alone) added up.
+double GapWidth(const Vec2& x, const MultiPolygon& obstacles, const geometry::Box& ws) {
+  std::vector<double> d{x.x() - ws.min_corner().x(), ws.max_corner().x() - x.x(), x.y() - ws.min_corner().y(),
+                        ws.max_corner().y() - x.y()};
+  for (const Polygon& o : obstacles) d.push_back(bg::distance(x, o));
+  std::partial_sort(d.begin(), d.begin() + 2, d.end());
+  return d[0] + d[1];
+}
+
+// Widest formation that still connects start and goal, and the gap on its
+// route that stops a wider one: where two obstacles pinch it most.
 std::string DiagnoseNoPath(const GlobalProblem& p, const std::vector<Polygon>& obstacles,
                            const GlobalPlannerOptions& o) {
   if (SearchPath(p, obstacles, 0.0, o).result.status != geometry::PathStatus::kFound)
@@ -88,14 +98,14 @@ std::string DiagnoseNoPath(const GlobalProblem& p, const std::vector<Polygon>& o
   const PathSearch widest = SearchPath(p, obstacles, lo, o);
   const MultiPolygon united = geometry::UniteObstacles(obstacles);
   Vec2 where = p.start;
-  double tightest = std::numeric_limits<double>::infinity();
+  double narrowest = std::numeric_limits<double>::infinity();
   const auto& path = widest.result.path;
   for (std::size_t i = 0; i + 1 < path.size(); ++i) {
     for (int k = 0; k <= 400; ++k) {
       const Vec2 x = path[i] + (k / 400.0) * (path[i + 1] - path[i]);
-      const double c = Clearance(x, united, p.workspace);
-      if (c < tightest) {
-        tightest = c;
+      const double w = GapWidth(x, united, p.workspace);
+      if (w < narrowest) {
+        narrowest = w;
         where = x;
       }
     }
@@ -103,7 +113,7 @@ std::string DiagnoseNoPath(const GlobalProblem& p, const std::vector<Polygon>& o
   return fmt::format(
       "no path for formation radius r_f = {:.3f} m: the widest route from start to goal squeezes through a gap of "
       "about {:.3f} m near ({:.2f}, {:.2f}); the formation needs 2 r_f = {:.3f} m (it would pass with r_f <= {:.3f} m)",
-      p.formation_radius, 2 * tightest, where.x(), where.y(), 2 * p.formation_radius, lo);
+      p.formation_radius, narrowest, where.x(), where.y(), 2 * p.formation_radius, lo);
 }
 
 std::string BlockedReason(const char* which, const Vec2& x, const GlobalProblem& p,

@@ -131,11 +131,21 @@ std::string PlanToSvg(const scenario::Scenario& s, const global::GlobalPlan& pla
   const auto& ws = s.workspace;
   const geometry::VertexList border{ws.min_corner(), {ws.max_corner().x(), ws.min_corner().y()}, ws.max_corner(),
                                     {ws.min_corner().x(), ws.max_corner().y()}};
+  out += fmt::format("<defs><clipPath id=\"room\"><path d=\"{}\"/></clipPath></defs>\n", c.PathData(border, true));
   out += c.Shape(border, "fill=\"#fafafa\" stroke=\"#222\" stroke-width=\"3\"");
+  out += "<g clip-path=\"url(#room)\">\n";
+  // The border dilated by r_f: the band a formation centre cannot enter.
+  const double band = plan.dilation_radius;
+  out += fmt::format("<path d=\"{}{}\" fill-rule=\"evenodd\" fill=\"#ef6c00\" fill-opacity=\"0.18\"/>\n",
+                     c.PathData(border, true),
+                     c.PathData({ws.min_corner() + Vec2(band, band), {ws.max_corner().x() - band, ws.min_corner().y() + band},
+                                 ws.max_corner() - Vec2(band, band), {ws.min_corner().x() + band, ws.max_corner().y() - band}},
+                                true));
   for (const auto& r : plan.regions)
     out += c.Shape(r.polygon.vertices(), "fill=\"#66bb6a\" fill-opacity=\"0.18\" stroke=\"#2e7d32\" stroke-width=\"1\"");
   out += MultiPolygonPath(c, plan.dilated_obstacles, "fill=\"#ef6c00\" fill-opacity=\"0.18\" stroke=\"#ef6c00\" "
                                                      "stroke-opacity=\"0.5\" stroke-width=\"0.8\"");
+  out += "</g>\n";
   for (const auto& o : s.static_obstacles) out += c.Shape(o, "fill=\"#555\" stroke=\"#222\" stroke-width=\"1\"");
   for (const auto& d : s.dynamic_obstacles) {
     out += c.Dot(d.PositionAt(0.0), c.S(d.radius), "fill=\"#e53935\" fill-opacity=\"0.5\" stroke=\"#b71c1c\"");
