@@ -34,27 +34,6 @@ std::string WktOf(const Polygon& p) {
   return out.str();
 }
 
-struct Corner {
-  Vec2 p, prev, next;
-};
-
-std::vector<Corner> ConcaveCorners(const Polygon& poly, double tol) {
-  std::vector<Corner> out;
-  auto ring = [&](const Ring& r) {
-    const VertexList v = OpenVertices(r);
-    const std::size_t n = v.size();
-    for (std::size_t i = 0; i < n; ++i) {
-      const Vec2& prev = v[(i + n - 1) % n];
-      const Vec2& next = v[(i + 1) % n];
-      const Vec2 e1 = v[i] - prev, e2 = next - v[i];
-      if (Cross(e1, e2) < -tol * e1.norm() * e2.norm()) out.push_back({v[i], prev, next});
-    }
-  };
-  ring(poly.outer());
-  for (const Ring& h : poly.inners()) ring(h);
-  return out;
-}
-
 // The convex polygon { x in box : n.x <= c } (Sutherland-Hodgman on a box).
 Polygon HalfPlaneInBox(const Vec2& n, double c, const Box& box) {
   const Vec2& lo = box.min_corner();
@@ -183,7 +162,7 @@ ConvexifyResult ConvexifyAroundSegment(const Polygon& polygon, const Vec2& p0, c
   std::string failure;
   const std::size_t cap = 4 * (bg::num_points(polygon) + 4);
   for (std::size_t iter = 0; iter < cap; ++iter) {
-    std::vector<Corner> corners = ConcaveCorners(current, options.straight_tolerance);
+    std::vector<Corner> corners = ReflexCorners(current, options.straight_tolerance);
     std::erase_if(corners, [&](const Corner& c) {
       return std::any_of(used.begin(), used.end(), [&](const Vec2& u) { return (u - c.p).norm() < kSameVertex; });
     });

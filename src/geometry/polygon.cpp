@@ -72,25 +72,34 @@ bool IsSimplePolygon(const VertexList& v, std::string* why) {
 
 namespace {
 
-void AppendReflex(const Ring& ring, double tolerance, std::vector<Vec2>& out) {
+void AppendReflex(const Ring& ring, double tolerance, std::vector<Corner>& out) {
   const VertexList v = OpenVertices(ring);
   const std::size_t n = v.size();
   if (n < 3) return;
   for (std::size_t i = 0; i < n; ++i) {
-    const Vec2 e1 = v[i] - v[(i + n - 1) % n];
-    const Vec2 e2 = v[(i + 1) % n] - v[i];
+    const Vec2& prev = v[(i + n - 1) % n];
+    const Vec2& next = v[(i + 1) % n];
+    const Vec2 e1 = v[i] - prev, e2 = next - v[i];
     const double scale = e1.norm() * e2.norm();
-    if (scale <= 0.0) continue;
-    if (Cross(e1, e2) < -tolerance * scale) out.push_back(v[i]);
+    if (scale > 0.0 && Cross(e1, e2) < -tolerance * scale) out.push_back({v[i], prev, next});
   }
 }
 
 }  // namespace
 
-std::vector<Vec2> ReflexVertices(const Polygon& polygon, double tolerance) {
-  std::vector<Vec2> out;
+std::vector<Corner> ReflexCorners(const Polygon& polygon, double tolerance) {
+  std::vector<Corner> out;
   AppendReflex(polygon.outer(), tolerance, out);
   for (const Ring& hole : polygon.inners()) AppendReflex(hole, tolerance, out);
+  return out;
+}
+
+std::vector<Corner> ReflexCorners(const MultiPolygon& region, double tolerance) {
+  std::vector<Corner> out;
+  for (const Polygon& poly : region) {
+    std::vector<Corner> part = ReflexCorners(poly, tolerance);
+    out.insert(out.end(), part.begin(), part.end());
+  }
   return out;
 }
 

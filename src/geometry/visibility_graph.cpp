@@ -134,20 +134,7 @@ bool TangentAt(const Node& n, const Vec2& other) {
 
 std::vector<Node> CollectNodes(const MultiPolygon& region) {
   std::vector<Node> nodes;
-  auto ring_nodes = [&](const Ring& ring) {
-    const VertexList v = OpenVertices(ring);
-    const std::size_t n = v.size();
-    for (std::size_t i = 0; i < n; ++i) {
-      const Vec2& prev = v[(i + n - 1) % n];
-      const Vec2& next = v[(i + 1) % n];
-      const Vec2 e1 = v[i] - prev, e2 = next - v[i];
-      if (Cross(e1, e2) < -1e-12 * e1.norm() * e2.norm()) nodes.push_back({v[i], prev, next, true});
-    }
-  };
-  for (const Polygon& poly : region) {
-    ring_nodes(poly.outer());
-    for (const Ring& hole : poly.inners()) ring_nodes(hole);
-  }
+  for (const Corner& c : ReflexCorners(region)) nodes.push_back({c.p, c.prev, c.next, true});
   return nodes;
 }
 

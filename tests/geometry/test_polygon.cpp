@@ -27,16 +27,16 @@ TEST(IsSimplePolygon, RejectsPinchedBoundary) {
   EXPECT_FALSE(IsSimplePolygon({{0, 0}, {4, 0}, {4, 4}, {2, 0}, {0, 4}}));
 }
 
-TEST(ReflexVertices, FindsTheInnerCornerOfAnLAndEveryCornerOfAHole) {
+TEST(ReflexCorners, FindsTheInnerCornerOfAnLAndEveryCornerOfAHole) {
   Polygon l = ToPolygon(VertexList{{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}});
-  const auto reflex = ReflexVertices(l);
+  const auto reflex = ReflexCorners(l);
   ASSERT_EQ(reflex.size(), 1u);
-  EXPECT_TRUE(reflex[0].isApprox(Vec2(1, 1)));
+  EXPECT_TRUE(reflex[0].p.isApprox(Vec2(1, 1)));
 
   MultiPolygon with_hole;
   bg::difference(ToPolygon(Box(Vec2(0, 0), Vec2(10, 10))), ToPolygon(Box(Vec2(4, 4), Vec2(5, 5))), with_hole);
   ASSERT_EQ(with_hole.size(), 1u);
-  EXPECT_EQ(ReflexVertices(with_hole[0]).size(), 4u);
+  EXPECT_EQ(ReflexCorners(with_hole[0]).size(), 4u);
 }
 
 TEST(RemoveCollinear, DropsStraightAndDuplicatePoints) {

@@ -115,6 +115,15 @@ TEST(GlobalPlannerProperties, PathLengthWithinHalfAPercentOfTheRoundDilation) {
   EXPECT_LE(disagree, std::max(1, maps / 100));
 }
 
+GlobalProblem Room(double width, double height, geometry::Vec2 start, geometry::Vec2 goal, double r_f) {
+  GlobalProblem p;
+  p.workspace = geometry::Box(geometry::Vec2(0, 0), geometry::Vec2(width, height));
+  p.start = start;
+  p.goal = goal;
+  p.formation_radius = r_f;
+  return p;
+}
+
 TEST(GlobalPlanner, WalledOffGoalHasNoPathAndSaysSo) {
   GlobalProblem p;
   p.workspace = geometry::Box(geometry::Vec2(0, 0), geometry::Vec2(10, 10));
@@ -134,13 +143,9 @@ TEST(GlobalPlanner, WalledOffGoalHasNoPathAndSaysSo) {
 }
 
 TEST(GlobalPlanner, NarrowGapIsNamedWithItsWidthAndPlace) {
-  GlobalProblem p;
-  p.workspace = geometry::Box(geometry::Vec2(0, 0), geometry::Vec2(10, 6));
+  GlobalProblem p = Room(10, 6, {2, 3}, {8, 3}, 0.6);
   // A wall across the room with a 1.0 m door at y in [2.5, 3.5].
   p.obstacles = {{{4.8, 0}, {5.2, 0}, {5.2, 2.5}, {4.8, 2.5}}, {{4.8, 3.5}, {5.2, 3.5}, {5.2, 6}, {4.8, 6}}};
-  p.start = {2, 3};
-  p.goal = {8, 3};
-  p.formation_radius = 0.6;
   const GlobalPlan plan = PlanGlobal(p);
   ASSERT_EQ(plan.status, GlobalPlanStatus::kNoPath);
   EXPECT_NE(plan.reason.find("gap of about 1.00"), std::string::npos) << plan.reason;
@@ -157,22 +162,14 @@ TEST(GlobalPlanner, NarrowGapIsNamedWithItsWidthAndPlace) {
 }
 
 TEST(GlobalPlanner, FormationThatDoesNotFitAtTheStartIsReported) {
-  GlobalProblem p;
-  p.workspace = geometry::Box(geometry::Vec2(0, 0), geometry::Vec2(10, 6));
-  p.start = {0.5, 3};
-  p.goal = {8, 3};
-  p.formation_radius = 0.7;
+  const GlobalProblem p = Room(10, 6, {0.5, 3}, {8, 3}, 0.7);
   const GlobalPlan plan = PlanGlobal(p);
   EXPECT_EQ(plan.status, GlobalPlanStatus::kStartBlocked);
   EXPECT_NE(plan.reason.find("clearance there is only 0.500 m"), std::string::npos) << plan.reason;
 }
 
 TEST(GlobalPlanner, StraightShotIsOneSegmentAndOneRegion) {
-  GlobalProblem p;
-  p.workspace = geometry::Box(geometry::Vec2(0, 0), geometry::Vec2(10, 6));
-  p.start = {1, 3};
-  p.goal = {9, 3};
-  p.formation_radius = 0.5;
+  const GlobalProblem p = Room(10, 6, {1, 3}, {9, 3}, 0.5);
   const GlobalPlan plan = PlanGlobal(p);
   ASSERT_TRUE(plan.ok());
   EXPECT_EQ(plan.path.size(), 2u);

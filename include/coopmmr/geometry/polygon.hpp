@@ -28,11 +28,17 @@ VertexList OpenVertices(const Ring& ring);
 /// and `why` is given, `why` says what is wrong.
 bool IsSimplePolygon(const VertexList& vertices, std::string* why = nullptr);
 
-/// Vertices of the region where its boundary turns clockwise (interior angle
-/// above 180 degrees), on every ring, holes included. Turns within
-/// `tolerance` (a sine of the turn angle) of straight do not count.
-/// @pre polygon is correctly oriented (bg::correct).
-std::vector<Vec2> ReflexVertices(const Polygon& polygon, double tolerance = 1e-12);
+/// A ring vertex with its two neighbours along the ring.
+struct Corner {
+  Vec2 p, prev, next;
+};
+
+/// Vertices where the region's boundary turns clockwise (interior angle above
+/// 180 degrees), on every ring, holes included. Turns within `tolerance` (a
+/// sine of the turn angle) of straight do not count.
+/// @pre the polygons are correctly oriented (bg::correct).
+std::vector<Corner> ReflexCorners(const Polygon& polygon, double tolerance = 1e-12);
+std::vector<Corner> ReflexCorners(const MultiPolygon& region, double tolerance = 1e-12);
 
 /// Drops consecutive duplicate points and vertices on the line through their
 /// neighbours (going straight on, or doubling back as a spike), within
