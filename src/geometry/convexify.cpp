@@ -137,6 +137,24 @@ Polygon KeepPieceWithSegment(const MultiPolygon& pieces, const Vec2& p0, const V
   return best ? *best : Polygon{};
 }
 
+bool HoldsSegment(const Polygon& poly, const Vec2& p0, const Vec2& p1) {
+  if (poly.outer().size() < 4) return false;
+  for (const Vec2& x : {p0, p1, Vec2(0.5 * (p0 + p1))})
+    if (!bg::covered_by(x, poly) && bg::distance(x, poly) > kSliver) return false;
+  return true;
+}
+
+// The chosen cut first, then the same line turned both ways about x*, then
+// the lines through x* along and across the segment.
+std::vector<Vec2> CutCandidates(const Corner& c, const Vec2& chosen, const Vec2& p0, const Vec2& p1) {
+  std::vector<Vec2> out{chosen};
+  for (double turn : {1e-6, -1e-6}) out.push_back(Eigen::Rotation2D<double>(turn) * chosen);
+  const Vec2 along = (p1 - p0).norm() > 1e-12 ? Vec2((p1 - p0).normalized()) : Vec2::UnitX();
+  for (const Vec2& n : {Perp(along), Vec2(-Perp(along)), along, Vec2(-along)})
+    if (n.dot(chosen) > -1e-12 || (c.p - p0).norm() < 1e-12 || (c.p - p1).norm() < 1e-12) out.push_back(n);
+  return out;
+}
+
 HPolygon ToHPolygon(Polygon poly) {
   RemoveCollinear(poly.outer(), 1e-10);
   VertexList v = OpenVertices(poly.outer());
@@ -206,18 +224,29 @@ ConvexifyResult ConvexifyAroundSegment(const Polygon& polygon, const Vec2& p0, c
       }
     }
     // Cut a hair inside x* when the segment allows, so that rounding cannot
-    // leave x* (or a sliver beside it) on the kept side.
-    double offset = normal.dot(chosen->p);
-    const double segment_reach = std::max(normal.dot(p0), normal.dot(p1));
-    if (offset - segment_reach > 2 * kCutInset) offset -= kCutInset;
+    // leave x* (or a sliver beside it) on the kept side. Should Boost's
+    // overlay lose the piece holding the segment (near-degenerate input),
+    // other lines through x* that keep the segment are tried.
     used.push_back(chosen->p);
-    result.cuts.push_back({normal, offset, chosen->p});
-    MultiPolygon pieces;
-    bg::intersection(current, HalfPlaneInBox(normal, offset, box), pieces);
-    current = KeepPieceWithSegment(pieces, p0, p1);
-    CleanRings(current);
+    Polygon next;
+    for (const Vec2& n : CutCandidates(*chosen, normal, p0, p1)) {
+      double offset = n.dot(chosen->p);
+      const double segment_reach = std::max(n.dot(p0), n.dot(p1));
+      if (offset - segment_reach > 2 * kCutInset) offset -= kCutInset;
+      if (segment_reach > offset + 1e-12) continue;  // would cut the segment
+      MultiPolygon pieces;
+      bg::intersection(current, HalfPlaneInBox(n, offset, box), pieces);
+      next = KeepPieceWithSegment(pieces, p0, p1);
+      CleanRings(next);
+      if (HoldsSegment(next, p0, p1)) {
+        result.cuts.push_back({n, offset, chosen->p});
+        break;
+      }
+      next.clear();
+    }
+    current = next;
     if (current.outer().empty()) {
-      failure = fmt::format("the cut at ({}, {}) left no piece holding the segment", chosen->p.x(), chosen->p.y());
+      failure = fmt::format("every cut at ({}, {}) lost the piece holding the segment", chosen->p.x(), chosen->p.y());
       break;
     }
   }

@@ -24,6 +24,7 @@ const char* ToString(GlobalPlanStatus status) {
     case GlobalPlanStatus::kStartBlocked: return "start_blocked";
     case GlobalPlanStatus::kGoalBlocked: return "goal_blocked";
     case GlobalPlanStatus::kNoPath: return "no_path";
+    case GlobalPlanStatus::kRegionFailure: return "region_failure";
   }
   return "unknown";
 }
@@ -145,6 +146,29 @@ Polygon UnionAroundSegment(const Polygon& a, const Polygon& b, const Vec2& p0, c
   return *around;
 }
 
+// The convexified union of the two views; should that fail on a degenerate
+// overlay, each view alone, and for r_f > 0 the rectangle of half-width
+// 0.99 r_f about the segment (inside the free capsule of radius r_f). Each
+// candidate is free, convex after convexification and holds the segment.
+std::optional<geometry::ConvexifyResult> ConvexRegionAround(const Polygon& a, const Polygon& b, const Vec2& p0,
+                                                            const Vec2& p1, double r_f,
+                                                            const geometry::ConvexifyOptions& options) {
+  std::vector<Polygon> candidates{UnionAroundSegment(a, b, p0, p1), a, b};
+  const Vec2 along = (p1 - p0).norm() > 1e-12 ? Vec2((p1 - p0).normalized()) : Vec2::UnitX();
+  const Vec2 side = 0.99 * r_f * geometry::Perp(along), ahead = 0.99 * r_f * along;
+  if (r_f > 1e-9)
+    candidates.push_back(geometry::ToPolygon(
+        geometry::VertexList{p0 - ahead - side, p1 + ahead - side, p1 + ahead + side, p0 - ahead + side}));
+  for (const Polygon& candidate : candidates) {
+    try {
+      return geometry::ConvexifyAroundSegment(candidate, p0, p1, r_f, options);
+    } catch (const std::exception&) {
+      continue;  // next, smaller candidate
+    }
+  }
+  return std::nullopt;
+}
+
 std::vector<ConvexRegion> BuildRegions(const GlobalProblem& p, const std::vector<Polygon>& obstacles,
                                        const std::vector<Vec2>& path, const GlobalPlannerOptions& o) {
   // Visibility among the undilated obstacles and the border.
@@ -167,10 +191,10 @@ std::vector<ConvexRegion> BuildRegions(const GlobalProblem& p, const std::vector
       regions.push_back(reused);
       continue;
     }
-    const Polygon around = UnionAroundSegment(view(i), view(i + 1), path[i], path[i + 1]);
-    const geometry::ConvexifyResult c =
-        geometry::ConvexifyAroundSegment(around, path[i], path[i + 1], p.formation_radius, o.convexify);
-    regions.push_back({static_cast<int>(i), c.region, c.base_ellipse, static_cast<int>(c.cuts.size())});
+    std::optional<geometry::ConvexifyResult> c =
+        ConvexRegionAround(view(i), view(i + 1), path[i], path[i + 1], p.formation_radius, o.convexify);
+    if (!c) throw std::runtime_error(fmt::format("no convex region could be built around path segment {}", i));
+    regions.push_back({static_cast<int>(i), c->region, c->base_ellipse, static_cast<int>(c->cuts.size())});
   }
   return regions;
 }
@@ -217,7 +241,15 @@ GlobalPlan PlanGlobal(const GlobalProblem& p, const GlobalPlannerOptions& o) {
   plan.path = search.result.path;
   plan.path_length = search.result.length;
 
-  plan.regions = BuildRegions(p, obstacles, plan.path, o);
+  try {
+    plan.regions = BuildRegions(p, obstacles, plan.path, o);
+  } catch (const std::exception& e) {
+    plan.status = GlobalPlanStatus::kRegionFailure;
+    plan.reason = e.what();
+    plan.regions.clear();
+    plan.timing.regions = Seconds(t1, Clock::now());
+    return plan;
+  }
   const auto t2 = Clock::now();
   plan.timing.regions = Seconds(t1, t2);
 

@@ -88,6 +88,31 @@ TEST(GlobalPlannerProperties, EveryGuaranteeOnThousandsOfMaps) {
             << blocked << "\n";
 }
 
+TEST(GlobalPlannerProperties, DenseConcaveClutter) {
+  // Bigger, mostly concave obstacles, packed: many overlaps, holes in the
+  // visibility unions, narrow passages.
+  const int maps = MapCount(2400) / 6;
+  int solved = 0;
+  for (int i = 0; i < maps; ++i) {
+    const double r_f = 0.1 * (i % 5);
+    const auto map = scenario::GenerateRandomMap(
+        9000 + static_cast<std::uint64_t>(i),
+        {.num_obstacles = 14 + i % 20, .concave_fraction = 0.8, .obstacle_size = 1.8, .workspace_size = 12.0,
+         .start_clearance = r_f});
+    const GlobalProblem p{map.workspace, map.obstacles, map.start, map.goal, r_f, 0.15, 0.25};
+    GlobalPlan plan;
+    ASSERT_NO_THROW(plan = PlanGlobal(p, Quick())) << "map " << i << " (r_f " << r_f << ")";
+    ASSERT_NE(plan.status, GlobalPlanStatus::kRegionFailure) << "dense map " << i << ": " << plan.reason;
+    if (!plan.ok()) continue;
+    ++solved;
+    const testing::PlanCheck check = testing::CheckPlan(p, plan);
+    ASSERT_TRUE(check.ok()) << "dense map " << i << " (seed " << 9000 + i << ", r_f " << r_f << "):\n"
+                            << check.Summary();
+  }
+  std::cout << "dense maps " << maps << ": solved " << solved << "\n";
+  EXPECT_GT(solved, maps / 4);
+}
+
 TEST(GlobalPlannerProperties, PathLengthWithinHalfAPercentOfTheRoundDilation) {
   const int maps = MapCount(2400) / 8;
   int compared = 0, disagree = 0;

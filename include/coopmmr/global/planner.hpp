@@ -46,6 +46,7 @@ enum class GlobalPlanStatus {
   kStartBlocked,    ///< the formation disc does not fit at the start
   kGoalBlocked,     ///< ... at the goal
   kNoPath,          ///< start and goal are not connected for this radius
+  kRegionFailure,   ///< a path exists but no convex region could be built around a segment
 };
 
 const char* ToString(GlobalPlanStatus status);
