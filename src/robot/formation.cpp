@@ -23,7 +23,10 @@ GraspTarget GraspInWorld(const RobotSpec& robot, const Pose4& object) {
 namespace {
 
 using Vector = Eigen::VectorXd;
-using Jet = Eigen::AutoDiffScalar<Vector>;
+// Derivatives in a fixed-capacity vector: no heap allocation per operation.
+constexpr int kMaxVariables = 16;  // base x, y, phi and up to 13 joints
+using Gradient = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxVariables, 1>;
+using Jet = Eigen::AutoDiffScalar<Gradient>;
 
 struct BasePin {
   Vec2 axis;     // unit

@@ -25,6 +25,8 @@ namespace {
 
 using geometry::Vec2;
 
+constexpr int kMaxJoints = 13;  // the kinematics' derivatives have a fixed capacity
+
 int LineOf(const YAML::Node& node) { return node.IsDefined() ? node.Mark().line + 1 : 0; }
 
 // Walks the YAML tree keeping the field path and the line of each node, so
@@ -180,6 +182,8 @@ void ApplyArm(const Reader& r, const YAML::Node& n, const std::string& path, boo
     t.arm_mount = r.Vector3(x, path + ".mount");
   if (const auto x = required ? r.Require(n, path, "dh") : n["dh"]; x.IsDefined()) {
     if (!x.IsSequence() || x.size() == 0) r.Fail(path + ".dh", x, "must be a non-empty list of [d, a, alpha, theta_offset]");
+    if (x.size() > static_cast<std::size_t>(kMaxJoints))
+      r.Fail(path + ".dh", x, fmt::format("has {} joints; at most {} are supported", x.size(), kMaxJoints));
     t.dh.clear();
     for (std::size_t i = 0; i < x.size(); ++i) {
       const auto v = r.Numbers(x[i], Reader::Index(path + ".dh", i), 4);
