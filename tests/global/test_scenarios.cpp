@@ -35,6 +35,16 @@ TEST_P(ShippedScenario, PlansWithEveryGuarantee) {
   EXPECT_NEAR(plan.reference.samples.back().x(), s.object.goal.x, 1e-12);
 }
 
+TEST_P(ShippedScenario, PlansWithEveryGuaranteeAtFormationRadiusZero) {
+  // Every path segment then grazes obstacle vertices or runs along edges.
+  const auto s = scenario::LoadScenario(std::string(COOPMMR_SOURCE_DIR) + "/scenarios/" + GetParam() + ".yaml");
+  const GlobalProblem p = MakeGlobalProblem(s, 0.0);
+  const GlobalPlan plan = PlanGlobal(p);
+  ASSERT_TRUE(plan.ok()) << plan.reason;
+  const auto check = testing::CheckPlan(p, plan);
+  EXPECT_TRUE(check.ok()) << check.Summary();
+}
+
 INSTANTIATE_TEST_SUITE_P(All, ShippedScenario, ::testing::ValuesIn(ScenarioFiles()),
                          [](const ::testing::TestParamInfo<std::string>& param) { return param.param; });
 
