@@ -17,11 +17,6 @@ packages=(
   libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libode-dev  # names these
 )
 
-if [ "$(id -u)" -ne 0 ]; then
-  echo "setup.sh: run as root (it calls apt-get install)" >&2
-  exit 1
-fi
-
 missing=()
 for p in "${packages[@]}"; do
   dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p")
@@ -29,6 +24,10 @@ done
 if [ ${#missing[@]} -eq 0 ]; then
   echo "setup.sh: all ${#packages[@]} packages already installed"
   exit 0
+fi
+if [ "$(id -u)" -ne 0 ]; then
+  echo "setup.sh: missing ${missing[*]}; run as root to apt-get install them" >&2
+  exit 1
 fi
 echo "setup.sh: installing ${missing[*]}"
 export DEBIAN_FRONTEND=noninteractive
