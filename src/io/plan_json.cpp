@@ -32,7 +32,8 @@ json Region(const global::ConvexRegion& r) {
           {"b", b},
           {"vertices", Points(r.polygon.vertices())},
           {"ellipse", {{"center", Point(e.center)}, {"major_axis", Point(e.major_axis)}, {"a", e.a}, {"b", e.b}}},
-          {"cuts", r.cuts}};
+          {"cuts", r.cuts},
+          {"reused", r.reused}};
 }
 
 json Dilated(const geometry::MultiPolygon& mp) {
