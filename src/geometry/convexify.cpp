@@ -162,6 +162,62 @@ HPolygon ToHPolygon(Polygon poly) {
   return HPolygon::FromConvexVertices(v);
 }
 
+// The next cut: a concave vertex on the segment first (its separating line),
+// else the vertex nearest in the base ellipse's metric (its tangent). Fixes
+// the base ellipse on first use. nullopt when no ellipse fits.
+struct Cut {
+  const Corner* corner;
+  Vec2 normal;
+};
+
+std::optional<Cut> ChooseCut(const std::vector<Corner>& corners, const Vec2& p0, const Vec2& p1, double r_f,
+                             const ConvexifyOptions& options, std::optional<Ellipse>& base) {
+  for (const Corner& c : corners)
+    if (DistanceToSegment(c.p, p0, p1) <= options.on_segment_tolerance) return Cut{&c, NormalOnSegment(c, p0, p1)};
+  if (!base) {
+    std::vector<Vec2> pts;
+    for (const Corner& c : corners) pts.push_back(c.p);
+    base = BaseEllipse(pts, p0, p1, r_f, options.epsilon);
+    if (!base) return std::nullopt;
+  }
+  const Corner* nearest = nullptr;
+  double best = std::numeric_limits<double>::infinity();
+  for (const Corner& c : corners) {
+    const double m = base->Metric(c.p);
+    if (m < best) {
+      best = m;
+      nearest = &c;
+    }
+  }
+  if (nearest == nullptr) return Cut{&corners.front(), NormalOnSegment(corners.front(), p0, p1)};  // NaN metrics
+  return Cut{nearest, base->OutwardNormal(nearest->p)};
+}
+
+// The piece of `current` holding the segment on the kept side of a line
+// through the cut's vertex. The line sits a hair inside the vertex when the
+// segment allows, so rounding cannot leave the vertex (or a sliver beside
+// it) on the kept side; should Boost's overlay lose the piece on a
+// near-degenerate input, other lines through the vertex are tried. Empty
+// when every line fails.
+Polygon MakeCut(const Polygon& current, const Cut& cut, const Vec2& p0, const Vec2& p1, const Box& box,
+                std::vector<HalfPlane>& made) {
+  for (const Vec2& n : CutCandidates(*cut.corner, cut.normal, p0, p1)) {
+    double offset = n.dot(cut.corner->p);
+    const double segment_reach = std::max(n.dot(p0), n.dot(p1));
+    if (offset - segment_reach > 2 * kCutInset) offset -= kCutInset;
+    if (segment_reach > offset + 1e-12) continue;  // would cut the segment
+    MultiPolygon pieces;
+    bg::intersection(current, HalfPlaneInBox(n, offset, box), pieces);
+    Polygon kept = KeepPieceWithSegment(pieces, p0, p1);
+    CleanRings(kept);
+    if (HoldsSegment(kept, p0, p1)) {
+      made.push_back({n, offset, cut.corner->p});
+      return kept;
+    }
+  }
+  return {};
+}
+
 }  // namespace
 
 ConvexifyResult ConvexifyAroundSegment(const Polygon& polygon, const Vec2& p0, const Vec2& p1, double r_f,
@@ -188,68 +244,20 @@ ConvexifyResult ConvexifyAroundSegment(const Polygon& polygon, const Vec2& p0, c
       result.converged = true;
       break;
     }
-    const Corner* chosen = nullptr;
-    Vec2 normal;
-    for (const Corner& c : corners) {
-      if (DistanceToSegment(c.p, p0, p1) <= options.on_segment_tolerance) {
-        chosen = &c;
-        normal = NormalOnSegment(c, p0, p1);
-        break;
-      }
+    const std::optional<Cut> cut = ChooseCut(corners, p0, p1, r_f, options, base);
+    if (!cut) {
+      failure = "no ellipse fits the concave vertices";
+      break;
     }
-    if (chosen == nullptr) {
-      if (!base) {
-        std::vector<Vec2> pts;
-        for (const Corner& c : corners) pts.push_back(c.p);
-        base = BaseEllipse(pts, p0, p1, r_f, options.epsilon);
-        if (!base) {
-          failure = "no ellipse fits the concave vertices";
-          break;
-        }
-        result.base_ellipse = *base;
-      }
-      double best = std::numeric_limits<double>::infinity();
-      for (const Corner& c : corners) {
-        const double m = base->Metric(c.p);
-        if (m < best) {
-          best = m;
-          chosen = &c;
-        }
-      }
-      if (chosen == nullptr) {  // every metric NaN: degenerate ellipse
-        chosen = &corners.front();
-        normal = NormalOnSegment(*chosen, p0, p1);
-      } else {
-        normal = base->OutwardNormal(chosen->p);
-      }
-    }
-    // Cut a hair inside x* when the segment allows, so that rounding cannot
-    // leave x* (or a sliver beside it) on the kept side. Should Boost's
-    // overlay lose the piece holding the segment (near-degenerate input),
-    // other lines through x* that keep the segment are tried.
-    used.push_back(chosen->p);
-    Polygon next;
-    for (const Vec2& n : CutCandidates(*chosen, normal, p0, p1)) {
-      double offset = n.dot(chosen->p);
-      const double segment_reach = std::max(n.dot(p0), n.dot(p1));
-      if (offset - segment_reach > 2 * kCutInset) offset -= kCutInset;
-      if (segment_reach > offset + 1e-12) continue;  // would cut the segment
-      MultiPolygon pieces;
-      bg::intersection(current, HalfPlaneInBox(n, offset, box), pieces);
-      next = KeepPieceWithSegment(pieces, p0, p1);
-      CleanRings(next);
-      if (HoldsSegment(next, p0, p1)) {
-        result.cuts.push_back({n, offset, chosen->p});
-        break;
-      }
-      next.clear();
-    }
-    current = next;
+    used.push_back(cut->corner->p);
+    current = MakeCut(current, *cut, p0, p1, box, result.cuts);
     if (current.outer().empty()) {
-      failure = fmt::format("every cut at ({}, {}) lost the piece holding the segment", chosen->p.x(), chosen->p.y());
+      failure = fmt::format("every cut at ({}, {}) lost the piece holding the segment", cut->corner->p.x(),
+                            cut->corner->p.y());
       break;
     }
   }
+  if (base) result.base_ellipse = *base;
   if (!result.converged) {
     if (failure.empty()) failure = fmt::format("{} cuts left concave vertices", result.cuts.size());
     throw std::runtime_error(fmt::format("ConvexifyAroundSegment from ({}, {}) to ({}, {}): {}", p0.x(), p0.y(),

@@ -44,6 +44,7 @@ bool GlobalPlannerOptions::IsValid(std::string* error) const {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+constexpr double kOverlapTolerance = 1e-9;  // m^2: touching along an edge is 0
 double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
 
 std::vector<Polygon> ToPolygons(const std::vector<geometry::VertexList>& obstacles) {
@@ -150,8 +151,19 @@ Polygon UnionAroundSegment(const Polygon& a, const Polygon& b, const Vec2& p0, c
 // overlay, each view alone, and for r_f > 0 the rectangle of half-width
 // 0.99 r_f about the segment (inside the free capsule of radius r_f). Each
 // candidate is free, convex after convexification and holds the segment.
+// A convex region is used only once it is seen to be free: zero-area overlap
+// with every obstacle, computed exactly by clipping each against it. This
+// catches an overlay that silently lost a hole (an obstacle touching the
+// segment at a vertex becomes a hole pinned to the boundary of the union).
+bool IsFree(const geometry::HPolygon& region, const std::vector<geometry::VertexList>& obstacles) {
+  for (const auto& o : obstacles)
+    if (region.OverlapArea(o) > kOverlapTolerance) return false;
+  return true;
+}
+
 std::optional<geometry::ConvexifyResult> ConvexRegionAround(const Polygon& a, const Polygon& b, const Vec2& p0,
                                                             const Vec2& p1, double r_f,
+                                                            const std::vector<geometry::VertexList>& obstacles,
                                                             const geometry::ConvexifyOptions& options) {
   std::vector<Polygon> candidates{UnionAroundSegment(a, b, p0, p1), a, b};
   const Vec2 along = (p1 - p0).norm() > 1e-12 ? Vec2((p1 - p0).normalized()) : Vec2::UnitX();
@@ -161,10 +173,11 @@ std::optional<geometry::ConvexifyResult> ConvexRegionAround(const Polygon& a, co
         geometry::VertexList{p0 - ahead - side, p1 + ahead - side, p1 + ahead + side, p0 - ahead + side}));
   for (const Polygon& candidate : candidates) {
     try {
-      return geometry::ConvexifyAroundSegment(candidate, p0, p1, r_f, options);
+      geometry::ConvexifyResult c = geometry::ConvexifyAroundSegment(candidate, p0, p1, r_f, options);
+      if (IsFree(c.region, obstacles)) return c;
     } catch (const std::exception&) {
-      continue;  // next, smaller candidate
     }
+    // else the next, smaller candidate
   }
   return std::nullopt;
 }
@@ -192,7 +205,7 @@ std::vector<ConvexRegion> BuildRegions(const GlobalProblem& p, const std::vector
       continue;
     }
     std::optional<geometry::ConvexifyResult> c =
-        ConvexRegionAround(view(i), view(i + 1), path[i], path[i + 1], p.formation_radius, o.convexify);
+        ConvexRegionAround(view(i), view(i + 1), path[i], path[i + 1], p.formation_radius, p.obstacles, o.convexify);
     if (!c) throw std::runtime_error(fmt::format("no convex region could be built around path segment {}", i));
     regions.push_back({static_cast<int>(i), c->region, c->base_ellipse, static_cast<int>(c->cuts.size())});
   }

@@ -35,6 +35,10 @@ class HPolygon {
 
   double Area() const;
 
+  /// Area of (polygon ∩ P) for any simple polygon, by clipping it against
+  /// each face of P (Sutherland-Hodgman: exact for a convex clipper).
+  double OverlapArea(const VertexList& polygon) const;
+
  private:
   Eigen::Matrix<double, Eigen::Dynamic, 2> A_;
   Eigen::VectorXd b_;
