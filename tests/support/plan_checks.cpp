@@ -31,25 +31,22 @@ bool Convex(const geometry::VertexList& v, double tol) {
   return n >= 3 && geometry::SignedArea(v) > 0;
 }
 
-// Area of (polygon ∩ convex region) by clipping the polygon against each of
-// the region's half-planes (Sutherland-Hodgman): exact for a convex clipper
-// whatever the polygon, and independent of the planner's Boost overlays.
-double OverlapArea(const geometry::VertexList& polygon, const geometry::HPolygon& region) {
-  geometry::VertexList v = polygon;
-  for (Eigen::Index r = 0; r < region.A().rows() && !v.empty(); ++r) {
-    const Vec2 n = region.A().row(r).transpose();
-    const double b = region.b()[r];
-    geometry::VertexList out;
-    for (std::size_t i = 0; i < v.size(); ++i) {
-      const Vec2& a = v[i];
-      const Vec2& c = v[(i + 1) % v.size()];
-      const double fa = n.dot(a) - b, fc = n.dot(c) - b;
-      if (fa <= 0) out.push_back(a);
-      if ((fa < 0 && fc > 0) || (fa > 0 && fc < 0)) out.push_back(a + fa / (fa - fc) * (c - a));
+// Points well inside an obstacle (an 8 x 8 grid over its box, kept when
+// Boost puts them inside and more than 1e-6 m from its boundary): none may
+// be strictly inside a free region. Independent of the exact overlap area,
+// which the planner itself also computes.
+std::vector<Vec2> InteriorSamples(const geometry::VertexList& obstacle) {
+  const Polygon poly = geometry::ToPolygon(obstacle);
+  geometry::Box box;
+  bg::envelope(poly, box);
+  const bg::model::linestring<Vec2> boundary(poly.outer().begin(), poly.outer().end());
+  std::vector<Vec2> out;
+  for (int i = 0; i < 8; ++i)
+    for (int j = 0; j < 8; ++j) {
+      const Vec2 x = box.min_corner() + Vec2((i + 0.5) / 8, (j + 0.5) / 8).cwiseProduct(box.max_corner() - box.min_corner());
+      if (bg::within(x, poly) && bg::distance(x, boundary) > 1e-6) out.push_back(x);
     }
-    v = std::move(out);
-  }
-  return v.size() < 3 ? 0.0 : std::abs(geometry::SignedArea(v));
+  return out;
 }
 
 }  // namespace
@@ -81,6 +78,8 @@ PlanCheck CheckPlan(const global::GlobalProblem& p, const global::GlobalPlan& pl
     return c;
   }
   const Polygon ws = geometry::ToPolygon(p.workspace);
+  std::vector<std::vector<Vec2>> inside;
+  for (const auto& o : p.obstacles) inside.push_back(InteriorSamples(o));
   for (std::size_t i = 0; i < plan.regions.size(); ++i) {
     const auto& hp = plan.regions[i].polygon;
     const auto& v = hp.vertices();
@@ -95,14 +94,17 @@ PlanCheck CheckPlan(const global::GlobalProblem& p, const global::GlobalPlan& pl
     for (const Vec2& x : v)
       if (WallDistance(x, p.workspace) < -tol) fail(fmt::format("region {} leaves the workspace", i));
     for (std::size_t k = 0; k < obstacles.size(); ++k) {
-      const double area = OverlapArea(p.obstacles[k], hp);
+      const double area = hp.OverlapArea(p.obstacles[k]);
       if (area > tol) fail(fmt::format("region {} overlaps obstacle {} by {:.3g} m^2", i, k, area));
+      for (const Vec2& x : inside[k])
+        if (hp.MaxViolation(x) < -1e-9)
+          fail(fmt::format("region {} holds ({}, {}), inside obstacle {}", i, x.x(), x.y(), k));
     }
     if (i + 1 < plan.regions.size()) {
       const auto& next = plan.regions[i + 1].polygon;
       const bool share = hp.MaxViolation(path[i + 1]) <= tol && next.MaxViolation(path[i + 1]) <= tol;
       if (!share) fail(fmt::format("regions {} and {} do not share path vertex {}", i, i + 1, i + 1));
-      if (p.formation_radius > 1e-6 && OverlapArea(next.vertices(), hp) <= 0)
+      if (p.formation_radius > 1e-6 && hp.OverlapArea(next.vertices()) <= 0)
         fail(fmt::format("regions {} and {} overlap with zero area", i, i + 1));
     }
   }
