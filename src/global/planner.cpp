@@ -3,7 +3,6 @@
 #include <chrono>
 #include <cmath>
 #include <fmt/format.h>
-#include <map>
 #include <optional>
 #include <stdexcept>
 

@@ -236,8 +236,7 @@ void CheckRobotType(const Reader& r, const YAML::Node& at, const std::string& pa
            fmt::format("has {} rows but arm.dh has {} joints", t.joint_limits.size(), t.dh.size()));
 }
 
-PlannerSpec ParsePlanner(const Reader& r, const YAML::Node& n, const std::vector<RobotSpec>& robots,
-                         const YAML::Node& robots_node) {
+PlannerSpec ParsePlanner(const Reader& r, const YAML::Node& n, const std::vector<RobotSpec>& robots) {
   const std::string p = "planner";
   r.AllowOnly(n, p, {"v_op", "horizon", "execute", "dt", "d_safe", "d_safe_dyn", "goal_tolerance", "max_time",
                      "weights", "formation_radius", "solver"});
@@ -273,7 +272,6 @@ PlannerSpec ParsePlanner(const Reader& r, const YAML::Node& n, const std::vector
              fmt::format("has {} weights but robots[{}] has {} inputs ({} base + {} joints)", s.weights.control.size(),
                          i, inputs, robots[i].type.num_base_inputs(), robots[i].type.num_joints()));
   }
-  (void)robots_node;
   const YAML::Node tracking = r.Require(w, "planner.weights", "tracking");
   const auto tr = r.Numbers(tracking, "planner.weights.tracking", 2);
   for (std::size_t i = 0; i < 2; ++i)
@@ -355,7 +353,7 @@ Scenario Parse(const Reader& r, const YAML::Node& root, const std::string& file)
     spec.grasp_yaw = r.Number(r.Require(grasp, path + ".grasp", "yaw"), path + ".grasp.yaw");
     s.robots.push_back(spec);
   }
-  s.planner = ParsePlanner(r, r.Require(root, "", "planner"), s.robots, robots);
+  s.planner = ParsePlanner(r, r.Require(root, "", "planner"), s.robots);
 
   CheckPose(r, obj["start"], "object.start", s, s.object.start);
   CheckPose(r, obj["goal"], "object.goal", s, s.object.goal);

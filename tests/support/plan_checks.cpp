@@ -77,7 +77,6 @@ PlanCheck CheckPlan(const global::GlobalProblem& p, const global::GlobalPlan& pl
     fail(fmt::format("{} regions for {} segments", plan.regions.size(), path.size() - 1));
     return c;
   }
-  const Polygon ws = geometry::ToPolygon(p.workspace);
   std::vector<std::vector<Vec2>> inside;
   for (const auto& o : p.obstacles) inside.push_back(InteriorSamples(o));
   for (std::size_t i = 0; i < plan.regions.size(); ++i) {
@@ -108,7 +107,6 @@ PlanCheck CheckPlan(const global::GlobalProblem& p, const global::GlobalPlan& pl
         fail(fmt::format("regions {} and {} overlap with zero area", i, i + 1));
     }
   }
-  (void)ws;
   // The reference: each piece's control triangle (which holds the piece)
   // inside one region, and every sample inside some region.
   for (std::size_t k = 0; k < plan.reference.pieces.size(); ++k) {
