@@ -6,7 +6,8 @@ cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j "$(nproc)"
-if ./build/coopmmr run --help >/dev/null 2>&1; then
+# `run` (the closed loop) once it exists; the offline stage until then.
+if ./build/coopmmr --help 2>/dev/null | grep -qE '^ +run +'; then
   ./build/coopmmr run --out out/default
 else
   ./build/coopmmr plan paper_sim --out out/default
