@@ -38,20 +38,7 @@ std::string WktOf(const Polygon& p) {
 Polygon HalfPlaneInBox(const Vec2& n, double c, const Box& box) {
   const Vec2& lo = box.min_corner();
   const Vec2& hi = box.max_corner();
-  const VertexList corners{lo, {hi.x(), lo.y()}, hi, {lo.x(), hi.y()}};
-  VertexList out;
-  for (std::size_t i = 0; i < 4; ++i) {
-    const Vec2& a = corners[i];
-    const Vec2& b = corners[(i + 1) % 4];
-    const double fa = n.dot(a) - c, fb = n.dot(b) - c;
-    if (fa <= 0) out.push_back(a);
-    if ((fa < 0 && fb > 0) || (fa > 0 && fb < 0)) out.push_back(a + fa / (fa - fb) * (b - a));
-  }
-  Polygon p;
-  for (const Vec2& v : out) p.outer().push_back(v);
-  if (!out.empty()) p.outer().push_back(out.front());
-  bg::correct(p);
-  return p;
+  return ToPolygon(ClipToHalfPlane({lo, {hi.x(), lo.y()}, hi, {lo.x(), hi.y()}}, n, c));
 }
 
 // The line through a concave corner on the segment: its normal points into

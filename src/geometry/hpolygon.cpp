@@ -36,18 +36,7 @@ double HPolygon::Area() const { return SignedArea(vertices_); }
 
 double HPolygon::OverlapArea(const VertexList& polygon) const {
   VertexList v = polygon;
-  for (Eigen::Index r = 0; r < A_.rows() && !v.empty(); ++r) {
-    const Vec2 n = A_.row(r).transpose();
-    VertexList out;
-    for (std::size_t i = 0; i < v.size(); ++i) {
-      const Vec2& a = v[i];
-      const Vec2& c = v[(i + 1) % v.size()];
-      const double fa = n.dot(a) - b_[r], fc = n.dot(c) - b_[r];
-      if (fa <= 0) out.push_back(a);
-      if ((fa < 0 && fc > 0) || (fa > 0 && fc < 0)) out.push_back(a + fa / (fa - fc) * (c - a));
-    }
-    v = std::move(out);
-  }
+  for (Eigen::Index r = 0; r < A_.rows() && !v.empty(); ++r) v = ClipToHalfPlane(v, A_.row(r).transpose(), b_[r]);
   return v.size() < 3 ? 0.0 : std::abs(SignedArea(v));
 }
 

@@ -128,6 +128,18 @@ void RemoveCollinear(Ring& ring, double tolerance) {
   if (!v.empty()) ring.push_back(v.front());
 }
 
+VertexList ClipToHalfPlane(const VertexList& polygon, const Vec2& n, double c) {
+  VertexList out;
+  for (std::size_t i = 0; i < polygon.size(); ++i) {
+    const Vec2& a = polygon[i];
+    const Vec2& b = polygon[(i + 1) % polygon.size()];
+    const double fa = n.dot(a) - c, fb = n.dot(b) - c;
+    if (fa <= 0) out.push_back(a);
+    if ((fa < 0 && fb > 0) || (fa > 0 && fb < 0)) out.push_back(a + fa / (fa - fb) * (b - a));
+  }
+  return out;
+}
+
 double DistanceToSegment(const Vec2& p, const Vec2& a, const Vec2& b) {
   const Vec2 ab = b - a;
   const double len2 = ab.squaredNorm();

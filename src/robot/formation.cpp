@@ -213,9 +213,10 @@ struct Placement {
   std::optional<RobotConfiguration> PinnedAt(double behind, const RobotConfiguration& from) const {
     const Vec2 base = grasp_xy - behind * dir;
     const BasePin pin{dir, dir.dot(base)};
-    RobotConfiguration seed = from;
-    seed.x += base.x() - (grasp_xy - Behind(from) * dir).x();
-    seed.y += base.y() - (grasp_xy - Behind(from) * dir).y();
+    RobotConfiguration seed = from;  // the whole configuration moved along the line
+    const Vec2 shift = (Behind(from) - behind) * dir;
+    seed.x += shift.x();
+    seed.y += shift.y();
     return SolveIk(type, target, seed, &pin, {.max_iterations = 60, .tolerance = 1e-10});
   }
 };

@@ -45,6 +45,12 @@ std::vector<Corner> ReflexCorners(const MultiPolygon& region, double tolerance =
 /// `tolerance` metres, keeping the ring closed.
 void RemoveCollinear(Ring& ring, double tolerance = 1e-12);
 
+/// The part of `polygon` (open vertex list) in the half-plane { x : n.x <= c },
+/// by one Sutherland-Hodgman pass: exact for a convex polygon; for a concave
+/// one the result may hold zero-width bridges along the line, which change
+/// neither its area nor its intersection with a convex set.
+VertexList ClipToHalfPlane(const VertexList& polygon, const Vec2& n, double c);
+
 /// Distance from p to the segment [a, b].
 double DistanceToSegment(const Vec2& p, const Vec2& a, const Vec2& b);
 
