@@ -17,13 +17,22 @@ add_library(coopmmr
   io/atomic_file.cpp
   io/plan_json.cpp
   io/plan_svg.cpp
+  nmpc/collision_model.cpp
+  nmpc/formation_model.cpp
+  nmpc/horizon_nlp.cpp
+  nmpc/ipopt_solver.cpp
+  nmpc/controller.cpp
+  sim/from_scenario.cpp
+  sim/closed_loop.cpp
+  verify/verify.cpp
+  io/run_outputs.cpp
 )
 add_library(coopmmr::coopmmr ALIAS coopmmr)
 target_include_directories(coopmmr PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(coopmmr PUBLIC Eigen3::Eigen Boost::boost fmt::fmt
-                      PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
+                      PRIVATE yaml-cpp nlohmann_json::nlohmann_json PkgConfig::IPOPT)
 # Boost.Geometry default-constructs points; Eigen would leave them
 # uninitialised. Zeroing costs nothing measurable here and removes that UB.
 target_compile_definitions(coopmmr PUBLIC BOOST_ALLOW_DEPRECATED_HEADERS EIGEN_INITIALIZE_MATRICES_BY_ZERO

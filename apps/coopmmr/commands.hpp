@@ -16,6 +16,13 @@ struct Verbosity {
 /// `coopmmr plan SCENARIO --out DIR`.
 int PlanCommand(const std::string& scenario, const std::string& out_dir, const Verbosity& v);
 
+/// `coopmmr run [SCENARIO] --out DIR`: offline stage, then the closed loop;
+/// writes plan.json, plan.svg, trajectory.csv and summary.json.
+int RunCommand(const std::string& scenario, const std::string& out_dir, const Verbosity& v);
+
+/// `coopmmr verify SCENARIO DIR`: exit 0 when every check holds.
+int VerifyCommand(const std::string& scenario, const std::string& dir, const Verbosity& v);
+
 /// `coopmmr scenarios`: the built-in scenario names.
 int ListScenariosCommand();
 

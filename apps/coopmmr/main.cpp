@@ -28,6 +28,30 @@ int main(int argc, char** argv) {
   plan->add_flag("-q,--quiet", verbosity.quiet, "Print nothing but errors");
   plan->add_flag("-v,--verbose", verbosity.verbose, "Print every stage's details");
 
+  std::string run_scenario, run_dir;
+  auto* run = app.add_subcommand(
+      "run",
+      "Offline stage, then the closed-loop receding-horizon NMPC run to the goal.\n"
+      "Writes DIR/plan.json, plan.svg, trajectory.csv (one row per dt) and summary.json\n"
+      "(margins measured exactly on the executed motion, solve time per horizon).\n"
+      "Progress goes to stderr. Without SCENARIO it runs the built-in paper_sim.\n"
+      "Example: coopmmr run scenarios/compare.yaml --out out/compare");
+  run->add_option("scenario", run_scenario, "Scenario YAML file or built-in name (default: paper_sim)");
+  run->add_option("--out", run_dir, "Directory for the result files (created if missing)")->required();
+  run->add_flag("-q,--quiet", verbosity.quiet, "Print nothing but errors");
+  run->add_flag("-v,--verbose", verbosity.verbose, "Print the verification table too");
+
+  std::string verify_scenario, verify_dir;
+  auto* verify = app.add_subcommand(
+      "verify",
+      "Check a run directory against its scenario, independently of the planner: exact polygons of\n"
+      "bases, object and arm links against obstacles, border and the true dynamic obstacles (rows and\n"
+      "sub-steps), RK4 consistency, limits, grasp. Prints a table; exit 0 only when all hold.\n"
+      "Example: coopmmr verify scenarios/compare.yaml out/compare");
+  verify->add_option("scenario", verify_scenario, "Scenario YAML file or built-in name")->required();
+  verify->add_option("dir", verify_dir, "Run directory holding trajectory.csv")->required();
+  verify->add_flag("-q,--quiet", verbosity.quiet, "Print the table only when a check fails");
+
   auto* list = app.add_subcommand("scenarios", "List the built-in scenarios.\nExample: coopmmr scenarios");
 
   try {
@@ -38,6 +62,8 @@ int main(int argc, char** argv) {
   }
   try {
     if (*plan) return PlanCommand(scenario, out_dir, verbosity);
+    if (*run) return RunCommand(run_scenario, run_dir, verbosity);
+    if (*verify) return VerifyCommand(verify_scenario, verify_dir, verbosity);
     if (*list) return ListScenariosCommand();
   } catch (const std::exception& e) {
     std::cerr << "coopmmr: internal error: " << e.what() << "\n";

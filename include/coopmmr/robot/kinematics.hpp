@@ -42,6 +42,16 @@ Mat3T<T> RotX(const T& t) {
   r << T(1), T(0), T(0), T(0), cos(t), -sin(t), T(0), sin(t), cos(t);
   return r;
 }
+/// rot * Rz(t) without multiplying by Rz's constant zeros and ones (for a
+/// differentiating scalar these are most of the work).
+template <typename T>
+void TurnAboutZ(Mat3T<T>& rot, const T& t) {
+  using std::cos, std::sin;
+  const T c = cos(t), s = sin(t);
+  const Vec3T<T> x = rot.col(0), y = rot.col(1);
+  rot.col(0) = x * c + y * s;
+  rot.col(1) = y * c - x * s;
+}
 }  // namespace detail
 
 /// World pose of the arm of a robot whose base frame is at (x, y, 0) with
@@ -52,18 +62,19 @@ ArmPose<T> ForwardKinematics(const RobotType& type, const T& x, const T& y, cons
   ArmPose<T> pose;
   Mat3T<T> rot = detail::RotZ<T>(phi);
   Vec3T<T> pos(x, y, T(0));
-  pos += rot * type.arm_mount.template cast<T>();
+  pos += rot * type.arm_mount;
   pose.points.reserve(type.dh.size() + 2);
   pose.points.push_back(pos);
   for (std::size_t i = 0; i < type.dh.size(); ++i) {
     const auto& row = type.dh[i];
     const T theta = q[static_cast<Eigen::Index>(i)] + T(row.theta_offset);
-    rot = rot * detail::RotZ<T>(theta);
-    pos += rot * Vec3T<T>(T(row.a), T(0), T(row.d));
-    rot = rot * detail::RotX<T>(T(row.alpha));
+    detail::TurnAboutZ<T>(rot, theta);
+    // Constant factors stay doubles: differentiating scalars then skip them.
+    pos += rot * Eigen::Vector3d(row.a, 0.0, row.d);
+    rot = rot * detail::RotX<double>(row.alpha);
     pose.points.push_back(pos);
   }
-  pos += rot * type.tool.template cast<T>();
+  pos += rot * type.tool;
   pose.points.push_back(pos);
   pose.end_effector = pos;
   pose.approach = rot.col(2);

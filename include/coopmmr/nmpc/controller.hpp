@@ -1,0 +1,128 @@
+#pragma once
+// The receding-horizon planner: from the measured state and the obstacles
+// seen now, set up one horizon (reference window, region per step,
+// predictions), start it from the last plan shifted by T_e (or from the
+// reference), solve, and say whether the plan may be executed.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "coopmmr/geometry/hpolygon.hpp"
+#include "coopmmr/nmpc/formation_model.hpp"
+#include "coopmmr/nmpc/horizon_nlp.hpp"
+#include "coopmmr/nmpc/nlp_solver.hpp"
+
+namespace coopmmr::nmpc {
+
+struct ControllerOptions {
+  int horizon_steps = 36;  ///< N_h = T_h / dt. Default 36.
+  int execute_steps = 12;  ///< T_e / dt, executed of each plan. Default 12.
+  SolverOptions solver;
+  /// Time cap for a plan made from rest (the first one, and the one after a
+  /// failure): the robots stand still meanwhile, so it may exceed T_e.
+  /// Default 30 s.
+  double cold_start_max_cpu_time = 30.0;
+  /// Faces of a step's region farther than this from every body of the
+  /// starting guess are left out of a warm-started NLP; the solution is
+  /// then checked against the whole region and solved again with every face
+  /// if it leaves it. Default 0.5 m.
+  double face_prune_distance = 0.5;
+  /// A plan is executed only when its largest constraint or bound
+  /// violation is at most this. Default 1e-6.
+  double feasibility_tolerance = 1e-6;
+  /// How far ahead of the last reference index the nearest one is looked
+  /// for (keeps the index monotone on routes that pass near themselves).
+  /// Default 80 samples.
+  int reference_search_window = 80;
+  bool IsValid(std::string* error) const;
+};
+
+/// The route from the offline stage: reference samples every dt and the
+/// convex regions, with the region each sample is assigned to.
+struct Route {
+  std::vector<Vec2> samples;
+  std::vector<geometry::HPolygon> regions;  ///< in path order
+  std::vector<int> sample_region;           ///< one per sample
+
+  /// Sample j's region: the deepest containing one among the current region
+  /// and the next, never going back (see docs/algorithms.md, "Regions per
+  /// step").
+  static Route Build(std::vector<Vec2> samples, std::vector<geometry::HPolygon> regions);
+};
+
+struct HorizonPlan {
+  SolveResult solve;
+  bool executable = false;             ///< feasible to the tolerance: may be executed
+  std::vector<FormationState> states;  ///< k = 0..N
+  std::vector<std::vector<Eigen::VectorXd>> inputs;  ///< [k][robot], k < N
+  int reference_index = 0;             ///< lambda
+  int num_variables = 0, num_constraints = 0;
+  double setup_seconds = 0.0;          ///< building the NLP and its patterns
+  double full_region_violation = 0.0;  ///< of the plan against its steps' whole regions
+  bool resolved_with_all_faces = false;  ///< the pruned NLP's plan left a region
+};
+
+class NmpcController {
+ public:
+  /// `model` must outlive the controller.
+  /// @throws std::invalid_argument for invalid options or an empty route.
+  NmpcController(const FormationModel& model, Route route, ControllerOptions options,
+                 std::unique_ptr<NlpSolver> solver);
+
+  /// Plans from `x0`, with obstacles as measured at this instant.
+  HorizonPlan Plan(const FormationState& x0, const std::vector<PredictedObstacle>& obstacles);
+
+  /// Forget the last plan (after a failure the next one starts from rest).
+  void ResetWarmStart() { last_.reset(); }
+
+  const ControllerOptions& options() const { return options_; }
+  const Route& route() const { return route_; }
+  /// Distance along the reference still to go from index lambda, m.
+  double RemainingReference(int lambda) const;
+
+ private:
+  int NearestReferenceIndex(const Vec2& p);
+  HorizonPlan Solve(const FormationState& x0, const std::vector<PredictedObstacle>& obstacles,
+                    const std::vector<FormationState>& states, const std::vector<std::vector<Eigen::VectorXd>>& inputs,
+                    const std::vector<int>& region_of_step, double prune_distance);
+  std::vector<int> RegionsPerStep(int lambda, const std::vector<FormationState>& guess) const;
+  /// The cold-start guess: the formation held still at x0 for the whole
+  /// horizon. It satisfies every dynamics, grasp, limit and static row, so
+  /// the solver starts feasible; measured on compare.yaml it converges in
+  /// 3.3 s where the reference translated rigidly (sideways for
+  /// differential-drive bases) took 11 s.
+  std::vector<FormationState> GuessFromRest(const FormationState& x0) const;
+
+  const FormationModel& model_;
+  Route route_;
+  ControllerOptions options_;
+  std::unique_ptr<NlpSolver> solver_;
+  int lambda_ = 0;
+  struct LastPlan {
+    std::vector<FormationState> states;
+    std::vector<std::vector<Eigen::VectorXd>> inputs;
+    std::vector<int> regions;  ///< per step
+  };
+  std::unique_ptr<LastPlan> last_;
+};
+
+std::vector<Face> FacesOf(const geometry::HPolygon& p);
+
+/// A ground disc that must stay in the static region: base discs, arm
+/// point discs, and the object's vertices (radius 0).
+struct StaticDisc {
+  Vec2 centre = Vec2::Zero();
+  double radius = 0.0;
+};
+std::vector<StaticDisc> StaticDiscs(const FormationModel& model, const FormationState& s);
+
+/// max over the StaticDiscs of the violation of region `p` shrunk by d_safe
+/// (<= 0: all inside).
+double StaticViolation(const FormationModel& model, const FormationState& s, const geometry::HPolygon& p);
+
+/// The faces of `p` that some StaticDisc of `s` comes within `distance` of.
+std::vector<Face> NearFaces(const FormationModel& model, const FormationState& s, const geometry::HPolygon& p,
+                            double distance);
+
+}  // namespace coopmmr::nmpc

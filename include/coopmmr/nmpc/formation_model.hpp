@@ -1,0 +1,63 @@
+#pragma once
+// The cooperating team as the NMPC sees it: robots (kinematics, grasp,
+// collision discs, self-collision wedge, input weights), the object's
+// footprint, and the constants of the optimal control problem.
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "coopmmr/nmpc/collision_model.hpp"
+#include "coopmmr/scenario/scenario.hpp"
+
+namespace coopmmr::nmpc {
+
+using scenario::Pose4;
+
+/// One side of a robot's self-collision wedge (paper Eq. 16-17): a vertical
+/// plane through the object's centre; in the object frame the robot keeps
+/// normal . p >= margin for every disc (margin = the disc's radius, or less
+/// where the nominal formation itself leaves less room).
+struct WedgeSide {
+  Vec2 normal = Vec2::Zero();  ///< unit, object frame, pointing into the wedge
+};
+
+struct RobotModel {
+  RobotType type;
+  Eigen::Vector3d grasp_position = Eigen::Vector3d::Zero();  ///< object frame
+  double grasp_yaw = 0.0;                                    ///< object frame
+  RobotCollisionModel collision;
+  std::vector<WedgeSide> wedge;
+  /// Margin kept from each wedge side by the base disc (index 0) and by each
+  /// arm point's disc (1 + j for collision.arm_points[j]).
+  std::vector<double> wedge_margins;
+  std::vector<double> control_weights;  ///< one per input
+
+  int num_joints() const { return type.num_joints(); }
+  int num_states() const { return 3 + num_joints(); }
+  int num_inputs() const { return type.num_inputs(); }
+};
+
+struct FormationModel {
+  std::vector<RobotModel> robots;
+  std::vector<Vec2> object_footprint;      ///< object frame
+  std::vector<ObjectDisc> object_discs;    ///< cover the footprint, object frame
+  Vec2 tracking_weights = Vec2::Zero();    ///< W_e diagonal
+  double terminal_weight = 0.0;            ///< W_N (times the identity)
+  double d_safe = 0.0;                     ///< static margin, m
+  double d_safe_dyn = 0.0;                 ///< dynamic margin, m
+  double dt = 0.25;                        ///< T_c, s
+};
+
+/// Object pose and every robot's state [x, y, phi, q_1 .. q_m].
+struct FormationState {
+  Pose4 object;
+  std::vector<Eigen::VectorXd> robots;
+};
+
+/// Wedge sides for robots grasping at these object-frame points: the
+/// boundaries bisect the angular gaps between neighbouring grasps about the
+/// object's centre (the paper divides the periphery equally; this also works
+/// for unequal spacing). Two robots share one plane; one robot has none.
+std::vector<std::vector<WedgeSide>> SelfCollisionWedges(const std::vector<Vec2>& grasp_points);
+
+}  // namespace coopmmr::nmpc

@@ -1,0 +1,111 @@
+#pragma once
+// The NMPC of one receding horizon (paper Eq. 5a-5j) transcribed by multiple
+// shooting over N steps of dt:
+//
+// variables, stage by stage (k = 0..N; inputs only for k < N):
+//   [o^k (x, y, z, yaw) | s_1^k .. s_n^k | u_1^k .. u_n^k]
+// constraints:
+//   dynamics  s_i^{k+1} - RK4(s_i^k, u_i^k) = 0                 k = 0..N-1
+//   grasp     g_i(o^k, s_i^k) = 0 (5 rows)                      k = 1..N
+//   clearance static discs in region P_k, wedges, dynamic discs k = 1..N
+//   bounds    joint and input limits; o^0, s^0 fixed to the measured state
+// cost:
+//   sum_{k<N} u^T W_u u + e^T W_e e + W_N |e^N|^2,  e^k = o^k_xy - p_r^k.
+//
+// The grasp rows at k = 0 are left out: with the state fixed they would be
+// constant rows of a rank-deficient Jacobian.
+
+#include <memory>
+#include <vector>
+
+#include "coopmmr/nmpc/formation_model.hpp"
+#include "coopmmr/nmpc/nlp.hpp"
+#include "coopmmr/nmpc/stage_block.hpp"
+#include "coopmmr/nmpc/stage_functions.hpp"
+
+namespace coopmmr::nmpc {
+
+/// A dynamic obstacle as measured at the horizon's start, predicted at
+/// constant velocity: p(t0 + t) = position + velocity t.
+struct PredictedObstacle {
+  Vec2 position = Vec2::Zero();
+  Vec2 velocity = Vec2::Zero();
+  double radius = 0.0;
+  Vec2 At(double t) const { return position + velocity * t; }
+};
+
+/// Everything one horizon needs beyond the model.
+struct HorizonData {
+  int steps = 0;                                 ///< N >= 1
+  FormationState initial;                        ///< the state at k = 0
+  std::vector<Vec2> reference;                   ///< p_r for k = 0..N
+  /// Faces a . p <= b of the convex region each step must keep to, k = 0..N
+  /// ([0] unused); a subset of the region's faces when the controller has
+  /// pruned ones far from the formation (it checks the full region after).
+  std::vector<std::vector<Face>> faces;
+  std::vector<PredictedObstacle> obstacles;
+};
+
+class HorizonNlp final : public Nlp {
+ public:
+  /// @pre data.reference.size() == data.faces.size() == data.steps + 1;
+  ///      initial matches the model's robots. `model` must outlive this.
+  /// @throws std::invalid_argument otherwise.
+  HorizonNlp(const FormationModel& model, HorizonData data);
+
+  // Layout.
+  int steps() const { return data_.steps; }
+  int ObjectIndex(int k) const { return stage_offset_[static_cast<std::size_t>(k)]; }
+  int StateIndex(int robot, int k) const { return ObjectIndex(k) + 4 + state_offset_[static_cast<std::size_t>(robot)]; }
+  /// @pre k < steps()
+  int InputIndex(int robot, int k) const {
+    return ObjectIndex(k) + 4 + total_states_ + input_offset_[static_cast<std::size_t>(robot)];
+  }
+  FormationState StateAt(const std::vector<double>& x, int k) const;
+  Eigen::VectorXd InputAt(const std::vector<double>& x, int robot, int k) const;
+  /// A point of the program from states (k = 0..N) and inputs (k < N).
+  std::vector<double> Pack(const std::vector<FormationState>& states,
+                           const std::vector<std::vector<Eigen::VectorXd>>& inputs) const;
+  void SetInitialPoint(std::vector<double> x) { initial_point_ = std::move(x); }
+  const HorizonData& data() const { return data_; }
+  const std::vector<std::unique_ptr<StageBlock>>& blocks() const { return blocks_; }
+
+  // Nlp.
+  int num_variables() const override { return num_variables_; }
+  int num_constraints() const override { return num_rows_; }
+  void Bounds(double* x_lo, double* x_hi, double* g_lo, double* g_hi) const override;
+  void InitialPoint(double* x) const override;
+  double Cost(const double* x) const override;
+  void CostGradient(const double* x, double* gradient) const override;
+  void Constraints(const double* x, double* g) const override;
+  const SparsityPattern& JacobianPattern() const override { return jacobian_; }
+  void JacobianValues(const double* x, double* values) const override;
+  const SparsityPattern& HessianPattern() const override { return hessian_; }
+  void HessianValues(const double* x, double sigma, const double* lambda, double* values) const override;
+
+ private:
+  void AddBlock(std::unique_ptr<StageBlock> block, bool equality);
+  void BuildBlocks();
+  void BuildPatterns();
+
+  const FormationModel& model_;
+  HorizonData data_;
+  std::vector<int> stage_offset_, state_offset_, input_offset_;
+  int total_states_ = 0, total_inputs_ = 0;
+  int num_variables_ = 0, num_rows_ = 0;
+  std::vector<std::unique_ptr<StageBlock>> blocks_;
+  std::vector<char> row_is_equality_;
+  std::vector<double> initial_point_;
+  // Per block: which local entries are structurally nonzero and where they go.
+  struct Scatter {
+    std::vector<int> jac_local;  ///< r * n + c
+    int jac_offset = 0;          ///< first index in the Jacobian values
+    std::vector<int> hess_local; ///< c * n + r (column-major), r,c local
+    std::vector<int> hess_global;///< index into the Hessian values
+  };
+  std::vector<Scatter> scatter_;
+  std::vector<int> cost_hessian_;  ///< value index of each variable's diagonal, or -1
+  SparsityPattern jacobian_, hessian_;
+};
+
+}  // namespace coopmmr::nmpc

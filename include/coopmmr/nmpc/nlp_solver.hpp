@@ -1,0 +1,61 @@
+#pragma once
+// What any NLP backend takes and returns, so the NMPC does not depend on
+// Ipopt (issue 4 puts its own interior-point solver behind this).
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "coopmmr/nmpc/nlp.hpp"
+
+namespace coopmmr::nmpc {
+
+enum class SolveStatus {
+  kSolved,          ///< converged to the tolerances
+  kAcceptable,      ///< converged to the looser "acceptable" tolerances
+  kIterationLimit,  ///< stopped at max_iterations
+  kTimeLimit,       ///< stopped at max_cpu_time
+  kInfeasible,      ///< the solver judged the constraints locally infeasible
+  kFailed,          ///< anything else (numerical trouble, evaluation error)
+};
+const char* ToString(SolveStatus status);
+
+struct SolverOptions {
+  int max_iterations = 150;            ///< Default 150.
+  double tolerance = 1e-6;             ///< optimality (scaled KKT error). Default 1e-6.
+  double constraint_tolerance = 1e-8;  ///< absolute constraint violation at convergence. Default 1e-8.
+  double max_cpu_time = 2.5;           ///< s per solve; keep below T_e. Default 2.5.
+  int print_level = 0;                 ///< backend's own output, 0 = silent. Default 0.
+  /// Starting barrier parameter mu of an interior-point backend; small for a
+  /// guess already near the solution (a warm start). Default 0.1.
+  double initial_barrier = 0.1;
+  bool IsValid(std::string* error) const;
+};
+
+struct SolveTiming {
+  double total = 0.0;          ///< s, wall time of the solve
+  double evaluation = 0.0;     ///< s, in f, g and their derivatives
+  double linear_solver = 0.0;  ///< s, factorisations and back solves
+};
+
+struct SolveResult {
+  SolveStatus status = SolveStatus::kFailed;
+  std::vector<double> x;     ///< last iterate
+  double cost = 0.0;
+  double max_violation = 0.0;  ///< of x, as measured by MaxViolation
+  int iterations = 0;
+  SolveTiming timing;
+  bool converged() const { return status == SolveStatus::kSolved || status == SolveStatus::kAcceptable; }
+};
+
+class NlpSolver {
+ public:
+  virtual ~NlpSolver() = default;
+  virtual SolveResult Solve(const Nlp& nlp, const SolverOptions& options) = 0;
+  virtual std::string name() const = 0;
+};
+
+/// Ipopt with MUMPS, exact Hessian, options for warm-started MPC.
+std::unique_ptr<NlpSolver> MakeIpoptSolver();
+
+}  // namespace coopmmr::nmpc

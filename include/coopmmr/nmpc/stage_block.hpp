@@ -1,0 +1,113 @@
+#pragma once
+// One piece of a transcription: rows [row0, row0 + num_rows) of g that depend
+// only on the variables `vars` (a handful: one robot at one step). A block
+// is written once as a function templated on the scalar,
+//   template <class T> void operator()(const T* z, T* out) const;
+// and evaluated with doubles (values), Jet<N, 1> (Jacobian) or Jet<N, 2>
+// (Hessian), N the smallest supported size >= vars.size().
+
+#include <array>
+#include <memory>
+#include <stdexcept>
+#include <vector>
+
+#include "coopmmr/nmpc/jet.hpp"
+
+namespace coopmmr::nmpc {
+
+inline constexpr int kMaxBlockVariables = 24;
+
+class StageBlock {
+ public:
+  StageBlock(std::vector<int> vars, int row0, int num_rows)
+      : vars_(std::move(vars)), row0_(row0), num_rows_(num_rows) {}
+  virtual ~StageBlock() = default;
+
+  const std::vector<int>& vars() const { return vars_; }
+  int row0() const { return row0_; }
+  int num_rows() const { return num_rows_; }
+  int num_vars() const { return static_cast<int>(vars_.size()); }
+
+  /// out[r] for r < num_rows at local variables z.
+  virtual void Values(const double* z, double* out) const = 0;
+  /// Row-major num_rows x num_vars Jacobian.
+  virtual void Jacobian(const double* z, double* jac) const = 0;
+  /// Column-major num_vars x num_vars Hessian of sum_r w[r] out[r].
+  virtual void WeightedHessian(const double* z, const double* w, double* hess) const = 0;
+
+ private:
+  std::vector<int> vars_;
+  int row0_, num_rows_;
+};
+
+namespace detail {
+
+template <int N, int O, class F>
+void EvaluateJets(const F& f, int n, int rows, const double* z, std::vector<Jet<N, O>>& out) {
+  std::array<Jet<N, O>, N> zj;
+  for (int i = 0; i < n; ++i) zj[static_cast<std::size_t>(i)] = Jet<N, O>::Variable(z[i], i);
+  out.assign(static_cast<std::size_t>(rows), Jet<N, O>());
+  f(zj.data(), out.data());
+}
+
+template <int N, class F>
+void JacobianN(const F& f, int n, int rows, const double* z, double* jac) {
+  thread_local std::vector<Jet<N, 1>> out;
+  EvaluateJets<N, 1>(f, n, rows, z, out);
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < n; ++c) jac[r * n + c] = out[static_cast<std::size_t>(r)].g[c];
+}
+
+template <int N, class F>
+void HessianN(const F& f, int n, int rows, const double* z, const double* w, double* hess) {
+  thread_local std::vector<Jet<N, 2>> out;
+  EvaluateJets<N, 2>(f, n, rows, z, out);
+  Eigen::Matrix<double, N, N> h = Eigen::Matrix<double, N, N>::Zero();
+  for (int r = 0; r < rows; ++r)
+    if (w[r] != 0.0) h += w[r] * out[static_cast<std::size_t>(r)].h;
+  for (int c = 0; c < n; ++c)
+    for (int r = 0; r < n; ++r) hess[c * n + r] = h(r, c);
+}
+
+}  // namespace detail
+
+/// A StageBlock from a functor F with `int num_rows() const` and the
+/// templated call operator.
+template <class F>
+class FunctorBlock final : public StageBlock {
+ public:
+  FunctorBlock(std::vector<int> vars, int row0, F f) : StageBlock(std::move(vars), row0, f.num_rows()), f_(std::move(f)) {
+    if (num_vars() > kMaxBlockVariables) throw std::invalid_argument("stage block has too many variables");
+  }
+  const F& functor() const { return f_; }
+
+  void Values(const double* z, double* out) const override { f_(z, out); }
+
+  void Jacobian(const double* z, double* jac) const override {
+    const int n = num_vars(), m = num_rows();
+    if (n <= 4) return detail::JacobianN<4>(f_, n, m, z, jac);
+    if (n <= 8) return detail::JacobianN<8>(f_, n, m, z, jac);
+    if (n <= 12) return detail::JacobianN<12>(f_, n, m, z, jac);
+    if (n <= 16) return detail::JacobianN<16>(f_, n, m, z, jac);
+    return detail::JacobianN<kMaxBlockVariables>(f_, n, m, z, jac);
+  }
+
+  void WeightedHessian(const double* z, const double* w, double* hess) const override {
+    const int n = num_vars(), m = num_rows();
+    if (n <= 4) return detail::HessianN<4>(f_, n, m, z, w, hess);
+    if (n <= 8) return detail::HessianN<8>(f_, n, m, z, w, hess);
+    if (n <= 12) return detail::HessianN<12>(f_, n, m, z, w, hess);
+    if (n <= 16) return detail::HessianN<16>(f_, n, m, z, w, hess);
+    return detail::HessianN<kMaxBlockVariables>(f_, n, m, z, w, hess);
+  }
+
+ private:
+  F f_;
+};
+
+template <class F>
+std::unique_ptr<StageBlock> MakeBlock(std::vector<int> vars, int row0, F f) {
+  return std::make_unique<FunctorBlock<F>>(std::move(vars), row0, std::move(f));
+}
+
+}  // namespace coopmmr::nmpc

@@ -1,0 +1,194 @@
+#pragma once
+// The constraint rows of one robot (or the object) at one step of the
+// horizon, written once for any scalar (see stage_block.hpp). Every row is
+// an equality (= 0) or an inequality (<= 0) as its builder says.
+
+#include <Eigen/Core>
+#include <cmath>
+#include <vector>
+
+#include "coopmmr/nmpc/formation_model.hpp"
+#include "coopmmr/robot/dynamics.hpp"
+#include "coopmmr/robot/kinematics.hpp"
+
+namespace coopmmr::nmpc {
+
+/// A half-plane a . p <= b of a convex region.
+struct Face {
+  Vec2 a = Vec2::Zero();
+  double b = 0.0;
+};
+
+/// A dynamic obstacle's predicted disc at the block's step.
+struct ObstacleDisc {
+  Vec2 centre = Vec2::Zero();
+  double radius = 0.0;  ///< r_dyn + d_safe_dyn: body discs add their own
+};
+
+template <typename T>
+using VecXT = Eigen::Matrix<T, Eigen::Dynamic, 1>;
+
+/// Base pose rows of q^{k+1} = f(q^k, u^k) (RK4):
+/// z = [x, y, phi, base inputs (2 or 3), x+, y+, phi+]; 3 equalities
+/// next - RK4(current, u).
+struct BaseDynamics {
+  scenario::BaseModel model;
+  int num_base_inputs;
+  double dt;
+  int num_rows() const { return 3; }
+  template <typename T>
+  void operator()(const T* z, T* out) const {
+    VecXT<T> s(3), u(num_base_inputs);
+    for (int i = 0; i < 3; ++i) s[i] = z[i];
+    for (int i = 0; i < num_base_inputs; ++i) u[i] = z[3 + i];
+    const VecXT<T> next = robot::Rk4Step<T>(model, s, u, dt);
+    for (int i = 0; i < 3; ++i) out[i] = z[3 + num_base_inputs + i] - next[i];
+  }
+};
+
+/// One joint's row of the dynamics, exact under RK4 because it is linear:
+/// z = [q, dq, q+]; q+ - q - dt dq = 0.
+struct JointDynamics {
+  double dt;
+  int num_rows() const { return 1; }
+  template <typename T>
+  void operator()(const T* z, T* out) const {
+    out[0] = z[2] - z[0] - z[1] * dt;
+  }
+};
+
+/// Rigid grasp g_i = 0 (paper Eq. 21), 5 equalities:
+/// z = [x, y, phi, q_1..q_m, ox, oy, oz, oyaw];
+/// end effector - (o + R(oyaw) r_i) (3 rows); approach axis a against the
+/// grasp direction d = (cos, sin)(oyaw + yaw_i): a . d_perp and a_z (2 rows,
+/// which with |a| = 1 fix a = d near the solution without the rank loss of
+/// three rows for a unit vector).
+struct GraspRows {
+  const RobotModel* robot;
+  int num_rows() const { return 5; }
+  template <typename T>
+  void operator()(const T* z, T* out) const {
+    using std::cos, std::sin;
+    const int m = robot->num_joints();
+    Eigen::Map<const VecXT<T>> q(z + 3, m);
+    const robot::ArmPose<T> arm = robot::ForwardKinematics<T>(robot->type, z[0], z[1], z[2], q);
+    const T& ox = z[3 + m];
+    const T& oy = z[4 + m];
+    const T& oz = z[5 + m];
+    const T& yaw = z[6 + m];
+    const T c = cos(yaw), s = sin(yaw);
+    const Eigen::Vector3d& r = robot->grasp_position;
+    out[0] = arm.end_effector[0] - (ox + c * r.x() - s * r.y());
+    out[1] = arm.end_effector[1] - (oy + s * r.x() + c * r.y());
+    out[2] = arm.end_effector[2] - (oz + r.z());
+    const T dir = yaw + robot->grasp_yaw;
+    out[3] = -arm.approach[0] * sin(dir) + arm.approach[1] * cos(dir);
+    out[4] = arm.approach[2];
+  }
+};
+
+/// Every inequality (<= 0) that keeps one robot clear at one step:
+/// z = [x, y, phi, q_1..q_m, ox, oy, oyaw]. In order:
+///  static: for each disc (base, then arm points) and face,  a.c + r + d_safe - b;
+///  wedge:  for each disc and wedge side,                    margin - n_w . (c - o);
+///  dynamic: for each disc (base, then links) and obstacle,  (r + R)^2 - |c - p|^2.
+struct RobotClearanceRows {
+  const RobotModel* robot;
+  std::vector<Face> faces;
+  std::vector<ObstacleDisc> obstacles;
+  double d_safe = 0.0;
+
+  int num_static_discs() const { return 1 + static_cast<int>(robot->collision.arm_points.size()); }
+  int num_dynamic_discs() const { return 1 + static_cast<int>(robot->collision.link_discs.size()); }
+  int num_rows() const {
+    return num_static_discs() * static_cast<int>(faces.size() + robot->wedge.size()) +
+           num_dynamic_discs() * static_cast<int>(obstacles.size());
+  }
+
+  template <typename T>
+  void operator()(const T* z, T* out) const {
+    using std::cos, std::sin;
+    const int m = robot->num_joints();
+    const RobotCollisionModel& cm = robot->collision;
+    Eigen::Map<const VecXT<T>> q(z + 3, m);
+    const robot::ArmPose<T> arm = robot::ForwardKinematics<T>(robot->type, z[0], z[1], z[2], q);
+    const Vec2T<T> base(z[0], z[1]);
+    const Vec2T<T> centre(z[3 + m], z[4 + m]);
+    const T c = cos(z[5 + m]), s = sin(z[5 + m]);
+
+    int row = 0;
+    const int discs = num_static_discs();
+    auto static_disc = [&](int j, Vec2T<T>& p) -> double {
+      if (j == 0) {
+        p = base;
+        return cm.base_radius;
+      }
+      p = GroundPoint(arm, z[0], z[1], cm.arm_points[static_cast<std::size_t>(j - 1)]);
+      return cm.arm_radius;
+    };
+    Vec2T<T> p;
+    for (int j = 0; j < discs; ++j) {
+      const double r = static_disc(j, p);
+      for (const Face& f : faces) out[row++] = p[0] * f.a.x() + p[1] * f.a.y() + (r + d_safe - f.b);
+    }
+    for (int j = 0; j < discs; ++j) {
+      static_disc(j, p);
+      const double margin = robot->wedge_margins[static_cast<std::size_t>(j)];
+      const Vec2T<T> rel = p - centre;
+      for (const WedgeSide& w : robot->wedge) {
+        const T nx = c * w.normal.x() - s * w.normal.y();
+        const T ny = s * w.normal.x() + c * w.normal.y();
+        out[row++] = margin - (nx * rel[0] + ny * rel[1]);
+      }
+    }
+    for (int j = 0; j < num_dynamic_discs(); ++j) {
+      double r = cm.base_radius;
+      if (j == 0) {
+        p = base;
+      } else {
+        const LinkDisc& d = cm.link_discs[static_cast<std::size_t>(j - 1)];
+        p = DiscCentre(arm, z[0], z[1], d);
+        r = d.radius;
+      }
+      for (const ObstacleDisc& o : obstacles) {
+        const T dx = p[0] - o.centre.x(), dy = p[1] - o.centre.y();
+        const double reach = r + o.radius;
+        out[row++] = reach * reach - (dx * dx + dy * dy);
+      }
+    }
+  }
+};
+
+/// The object's inequalities (<= 0) at one step: z = [ox, oy, oyaw];
+///  static: each footprint vertex v and face, a.v + d_safe - b;
+///  dynamic: each covering disc and obstacle, (r + R)^2 - |c - p|^2.
+struct ObjectClearanceRows {
+  const FormationModel* model;
+  std::vector<Face> faces;
+  std::vector<ObstacleDisc> obstacles;
+  int num_rows() const {
+    return static_cast<int>(model->object_footprint.size() * faces.size() +
+                            model->object_discs.size() * obstacles.size());
+  }
+  template <typename T>
+  void operator()(const T* z, T* out) const {
+    using std::cos, std::sin;
+    const T c = cos(z[2]), s = sin(z[2]);
+    auto world = [&](const Vec2& v) { return Vec2T<T>(z[0] + c * v.x() - s * v.y(), z[1] + s * v.x() + c * v.y()); };
+    int row = 0;
+    for (const Vec2& v : model->object_footprint) {
+      const Vec2T<T> p = world(v);
+      for (const Face& f : faces) out[row++] = p[0] * f.a.x() + p[1] * f.a.y() + (model->d_safe - f.b);
+    }
+    for (const ObjectDisc& d : model->object_discs) {
+      const Vec2T<T> p = world(d.centre);
+      for (const ObstacleDisc& o : obstacles) {
+        const T dx = p[0] - o.centre.x(), dy = p[1] - o.centre.y();
+        const double reach = d.radius + o.radius;
+        out[row++] = reach * reach - (dx * dx + dy * dy);
+      }
+    }
+  }
+};
+
+}  // namespace coopmmr::nmpc

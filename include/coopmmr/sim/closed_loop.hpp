@@ -1,0 +1,66 @@
+#pragma once
+// The closed loop of the paper: plan a horizon, execute its first T_e,
+// re-plan from the reached state; on a failed plan the robots stop and the
+// planner starts again from rest. The simulator integrates the executed
+// inputs with the same RK4 as the planner's model, so the executed states
+// are exactly the image of the inputs, and moves the dynamic obstacles
+// along their true waypoints (the planner only sees their position and
+// velocity at each re-plan).
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "coopmmr/nmpc/controller.hpp"
+#include "coopmmr/scenario/scenario.hpp"
+
+namespace coopmmr::sim {
+
+/// One row of the executed motion: the state at t and the inputs held on
+/// [t, t + dt) (zero on the last row).
+struct TrajectoryRow {
+  double t = 0.0;
+  nmpc::FormationState state;
+  std::vector<Eigen::VectorXd> inputs;
+};
+
+struct HorizonRecord {
+  double t0 = 0.0;
+  double solve_time = 0.0;     ///< s, the solver's wall time
+  double setup_time = 0.0;     ///< s, building the NLP
+  double eval_time = 0.0;      ///< s, in function and derivative evaluation
+  double linear_solver_time = 0.0;  ///< s
+  int iterations = 0;
+  nmpc::SolveStatus solver_status = nmpc::SolveStatus::kFailed;
+  bool executed = false;       ///< false: the robots stopped instead
+  double max_violation = 0.0;
+  int num_variables = 0, num_constraints = 0;
+  std::string status() const;  ///< "solved", "feasible" (limit hit, plan safe) or "failed"
+};
+
+enum class RunStatus { kReached, kTimeLimit, kSolverFailures };
+const char* ToString(RunStatus s);
+
+struct RunOptions {
+  /// Give up after this many failed plans in a row. Default 20.
+  int max_consecutive_failures = 20;
+  /// Called after every horizon (progress on long runs).
+  std::function<void(const HorizonRecord&, double t, int horizon)> on_horizon;
+};
+
+struct RunResult {
+  RunStatus status = RunStatus::kTimeLimit;
+  std::string reason;  ///< empty when reached
+  double time_to_goal = 0.0;
+  std::vector<TrajectoryRow> rows;
+  std::vector<HorizonRecord> horizons;
+  int failures = 0;  ///< horizons whose plan was not executed
+  bool reached() const { return status == RunStatus::kReached; }
+  std::string BriefReport() const;
+};
+
+/// @pre the controller was built for `s` (same robots, dt).
+RunResult RunClosedLoop(const scenario::Scenario& s, nmpc::NmpcController& controller,
+                        const nmpc::FormationState& start, const RunOptions& options = {});
+
+}  // namespace coopmmr::sim

@@ -1,0 +1,111 @@
+#include "coopmmr/io/run_outputs.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+namespace coopmmr::io {
+
+namespace {
+
+std::string Join(const std::vector<std::string>& cells) {
+  std::string line;
+  for (std::size_t i = 0; i < cells.size(); ++i) line += (i ? "," : "") + cells[i];
+  return line + "\n";
+}
+
+// JSON has no infinity: a margin never measured (no dynamic obstacle) is null.
+nlohmann::json Finite(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+struct Stats {
+  double min = 0, mean = 0, sd = 0, max = 0, sum = 0;
+};
+
+Stats Of(const std::vector<double>& v) {
+  Stats s;
+  if (v.empty()) return s;
+  s.min = s.max = v.front();
+  for (double x : v) {
+    s.sum += x;
+    s.min = std::min(s.min, x);
+    s.max = std::max(s.max, x);
+  }
+  s.mean = s.sum / static_cast<double>(v.size());
+  double var = 0;
+  for (double x : v) var += (x - s.mean) * (x - s.mean);
+  s.sd = std::sqrt(var / static_cast<double>(v.size()));
+  return s;
+}
+
+}  // namespace
+
+std::string TrajectoryToCsv(const scenario::Scenario& s, const sim::RunResult& run) {
+  std::string out = Join(verify::ExpectedColumns(s));
+  auto num = [](double v) { return fmt::format("{:.17g}", v); };
+  for (const auto& r : run.rows) {
+    std::vector<std::string> cells = {num(r.t), num(r.state.object.x), num(r.state.object.y), num(r.state.object.z),
+                                      num(r.state.object.yaw)};
+    for (std::size_t i = 0; i < r.state.robots.size(); ++i) {
+      for (double v : r.state.robots[i]) cells.push_back(num(v));
+      for (double v : r.inputs[i]) cells.push_back(num(v));
+    }
+    out += Join(cells);
+  }
+  return out;
+}
+
+std::string SummaryToJson(const sim::RunResult& run, const verify::VerifyReport& measured, double planned_path_length) {
+  nlohmann::json j;
+  j["status"] = run.reached() ? "reached" : "failed";
+  if (!run.reached()) j["reason"] = run.reason;
+  j["time_to_goal"] = run.reached() ? nlohmann::json(run.time_to_goal) : nlohmann::json(nullptr);
+  double length = 0.0;
+  for (std::size_t k = 1; k < run.rows.size(); ++k)
+    length += (run.rows[k].state.object.xy() - run.rows[k - 1].state.object.xy()).norm();
+  j["path_length"] = length;
+  j["planned_path_length"] = planned_path_length;
+  j["min_static_margin"] = Finite(measured.min_static_margin);
+  j["min_dynamic_margin"] = Finite(measured.min_dynamic_margin);
+  j["min_base_separation"] = Finite(measured.min_base_separation);
+  j["max_grasp_error"] = measured.max_grasp_error;
+  j["max_approach_error"] = measured.max_approach_error;
+  j["verified"] = measured.ok();
+
+  std::vector<double> solve, iterations;
+  nlohmann::json horizons = nlohmann::json::array();
+  for (const auto& h : run.horizons) {
+    solve.push_back(h.solve_time);
+    iterations.push_back(h.iterations);
+    horizons.push_back({{"t0", h.t0},
+                        {"solve_time_s", h.solve_time},
+                        {"iterations", h.iterations},
+                        {"status", h.status()},
+                        {"solver_status", nmpc::ToString(h.solver_status)},
+                        {"setup_time_s", h.setup_time},
+                        {"evaluation_time_s", h.eval_time},
+                        {"linear_solver_time_s", h.linear_solver_time},
+                        {"max_violation", h.max_violation},
+                        {"variables", h.num_variables},
+                        {"constraints", h.num_constraints}});
+  }
+  const Stats st = Of(solve);
+  j["solve_time_s"] = {{"min", st.min}, {"mean", st.mean}, {"sd", st.sd}, {"max", st.max}};
+  j["iterations"] = {{"mean", Of(iterations).mean}, {"max", Of(iterations).max}};
+  j["failed_horizons"] = run.failures;
+
+  // Table 3's control effort: ||u^k||_2 of the whole team's input at each
+  // executed step; its sum, mean and standard deviation.
+  std::vector<double> norms;
+  for (std::size_t k = 0; k + 1 < run.rows.size(); ++k) {
+    double sq = 0.0;
+    for (const auto& u : run.rows[k].inputs) sq += u.squaredNorm();
+    norms.push_back(std::sqrt(sq));
+  }
+  const Stats e = Of(norms);
+  j["control_effort"] = {{"sum_norm", e.sum}, {"mean_norm", e.mean}, {"sd_norm", e.sd}};
+  j["horizons"] = horizons;
+  return j.dump(2) + "\n";
+}
+
+}  // namespace coopmmr::io

@@ -1,0 +1,239 @@
+#include "coopmmr/nmpc/controller.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <stdexcept>
+
+#include "coopmmr/robot/kinematics.hpp"
+
+namespace coopmmr::nmpc {
+
+namespace {
+
+std::size_t At(int i) { return static_cast<std::size_t>(i); }
+
+}  // namespace
+
+bool ControllerOptions::IsValid(std::string* error) const {
+  auto fail = [&](const char* m) {
+    if (error) *error = m;
+    return false;
+  };
+  if (horizon_steps < 1) return fail("horizon_steps must be >= 1");
+  if (execute_steps < 1 || execute_steps > horizon_steps) return fail("execute_steps must be in [1, horizon_steps]");
+  if (!(feasibility_tolerance > 0)) return fail("feasibility_tolerance must be > 0");
+  if (reference_search_window < 1) return fail("reference_search_window must be >= 1");
+  if (!(cold_start_max_cpu_time > 0)) return fail("cold_start_max_cpu_time must be > 0");
+  if (!(face_prune_distance > 0)) return fail("face_prune_distance must be > 0");
+  return solver.IsValid(error);
+}
+
+Route Route::Build(std::vector<Vec2> samples, std::vector<geometry::HPolygon> regions) {
+  Route route{std::move(samples), std::move(regions), {}};
+  const int count = static_cast<int>(route.regions.size());
+  int r = 0;
+  for (const Vec2& p : route.samples) {
+    // Leave the current region for the next one where the next holds the
+    // sample at least as deeply (the middle of their overlap along the
+    // reference), or where the current one no longer holds it at all.
+    while (r + 1 < count) {
+      const auto& here = route.regions[At(r)];
+      const auto& next = route.regions[At(r + 1)];
+      const bool here_holds = here.Contains(p, 1e-9), next_holds = next.Contains(p, 1e-9);
+      if (here_holds && !(next_holds && next.Clearance(p) >= here.Clearance(p))) break;
+      if (!here_holds && !next_holds) {
+        // Only where regions meet in a point: take the first later one holding p.
+        int later = r + 2;
+        while (later < count && !route.regions[At(later)].Contains(p, 1e-9)) ++later;
+        if (later < count) r = later;
+        break;
+      }
+      ++r;
+    }
+    route.sample_region.push_back(r);
+  }
+  return route;
+}
+
+std::vector<Face> FacesOf(const geometry::HPolygon& p) {
+  std::vector<Face> faces;
+  for (int f = 0; f < p.num_faces(); ++f) faces.push_back({p.A().row(f).transpose(), p.b()[f]});
+  return faces;
+}
+
+std::vector<StaticDisc> StaticDiscs(const FormationModel& model, const FormationState& s) {
+  std::vector<StaticDisc> discs;
+  for (std::size_t i = 0; i < model.robots.size(); ++i) {
+    const RobotModel& r = model.robots[i];
+    const Eigen::VectorXd& x = s.robots[i];
+    const auto arm = robot::ForwardKinematics<double>(r.type, x[0], x[1], x[2], x.tail(r.num_joints()));
+    discs.push_back({Vec2(x[0], x[1]), r.collision.base_radius});
+    for (int j : r.collision.arm_points) discs.push_back({GroundPoint(arm, x[0], x[1], j), r.collision.arm_radius});
+  }
+  const double c = std::cos(s.object.yaw), sn = std::sin(s.object.yaw);
+  for (const Vec2& v : model.object_footprint)
+    discs.push_back({Vec2(s.object.x + c * v.x() - sn * v.y(), s.object.y + sn * v.x() + c * v.y()), 0.0});
+  return discs;
+}
+
+double StaticViolation(const FormationModel& model, const FormationState& s, const geometry::HPolygon& p) {
+  double worst = -kInfinity;
+  for (const StaticDisc& d : StaticDiscs(model, s)) worst = std::max(worst, p.MaxViolation(d.centre) + d.radius + model.d_safe);
+  return worst;
+}
+
+std::vector<Face> NearFaces(const FormationModel& model, const FormationState& s, const geometry::HPolygon& p,
+                            double distance) {
+  const std::vector<StaticDisc> discs = StaticDiscs(model, s);
+  std::vector<Face> kept;
+  for (const Face& f : FacesOf(p)) {
+    double slack = kInfinity;
+    for (const StaticDisc& d : discs) slack = std::min(slack, f.b - f.a.dot(d.centre) - d.radius - model.d_safe);
+    if (slack < distance) kept.push_back(f);
+  }
+  return kept;
+}
+
+NmpcController::NmpcController(const FormationModel& model, Route route, ControllerOptions options,
+                               std::unique_ptr<NlpSolver> solver)
+    : model_(model), route_(std::move(route)), options_(std::move(options)), solver_(std::move(solver)) {
+  std::string error;
+  if (!options_.IsValid(&error)) throw std::invalid_argument("NmpcController: " + error);
+  if (route_.samples.empty() || route_.regions.empty() || route_.sample_region.size() != route_.samples.size())
+    throw std::invalid_argument("NmpcController: empty route");
+  if (!solver_) throw std::invalid_argument("NmpcController: no solver");
+}
+
+int NmpcController::NearestReferenceIndex(const Vec2& p) {
+  const int last = static_cast<int>(route_.samples.size()) - 1;
+  const int end = std::min(last, lambda_ + options_.reference_search_window);
+  int best = lambda_;
+  for (int j = lambda_; j <= end; ++j)
+    if ((route_.samples[At(j)] - p).squaredNorm() < (route_.samples[At(best)] - p).squaredNorm()) best = j;
+  lambda_ = best;
+  return best;
+}
+
+double NmpcController::RemainingReference(int lambda) const {
+  double d = 0.0;
+  for (std::size_t j = At(lambda) + 1; j < route_.samples.size(); ++j)
+    d += (route_.samples[j] - route_.samples[j - 1]).norm();
+  return d;
+}
+
+std::vector<FormationState> NmpcController::GuessFromRest(const FormationState& x0) const {
+  return std::vector<FormationState>(At(options_.horizon_steps + 1), x0);
+}
+
+std::vector<int> NmpcController::RegionsPerStep(int lambda, const std::vector<FormationState>& guess) const {
+  const int n = options_.horizon_steps, last = static_cast<int>(route_.samples.size()) - 1;
+  const int regions = static_cast<int>(route_.regions.size());
+  std::vector<int> chosen(At(n + 1), 0);
+  for (int k = 1; k <= n; ++k) {
+    const int preferred = route_.sample_region[At(std::min(lambda + k, last))];
+    // Prefer the reference's region; where the starting guess does not fit
+    // it, take one the guess fits (the last plan's region for that instant
+    // first): the guess then satisfies every static row, and the formation
+    // passes into the next region once it can, instead of being asked to jump.
+    std::vector<int> candidates = {preferred};
+    if (last_) candidates.push_back(last_->regions[At(std::min(k + options_.execute_steps, n))]);
+    candidates.push_back(preferred - 1);
+    candidates.push_back(preferred + 1);
+    chosen[At(k)] = preferred;
+    for (int c : candidates) {
+      if (c < 0 || c >= regions) continue;
+      if (StaticViolation(model_, guess[At(k)], route_.regions[At(c)]) <= 1e-9) {
+        chosen[At(k)] = c;
+        break;
+      }
+    }
+  }
+  chosen[0] = chosen[1];
+  return chosen;
+}
+
+HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<PredictedObstacle>& obstacles,
+                                  const std::vector<FormationState>& states,
+                                  const std::vector<std::vector<Eigen::VectorXd>>& inputs,
+                                  const std::vector<int>& region_of_step, double prune_distance) {
+  const auto start = std::chrono::steady_clock::now();
+  const int n = options_.horizon_steps, robots = static_cast<int>(model_.robots.size());
+  const int last = static_cast<int>(route_.samples.size()) - 1;
+  HorizonPlan plan;
+  plan.reference_index = lambda_;
+  HorizonData data;
+  data.steps = n;
+  data.initial = x0;
+  for (int k = 0; k <= n; ++k) {
+    data.reference.push_back(route_.samples[At(std::min(lambda_ + k, last))]);
+    data.faces.push_back(NearFaces(model_, states[At(k)], route_.regions[At(region_of_step[At(k)])], prune_distance));
+  }
+  data.obstacles = obstacles;
+  HorizonNlp nlp(model_, std::move(data));
+  nlp.SetInitialPoint(nlp.Pack(states, inputs));
+  plan.num_variables = nlp.num_variables();
+  plan.num_constraints = nlp.num_constraints();
+  plan.setup_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  SolverOptions solver_options = options_.solver;
+  if (!last_) solver_options.max_cpu_time = options_.cold_start_max_cpu_time;
+  plan.solve = solver_->Solve(nlp, solver_options);
+  if (plan.solve.x.size() != At(nlp.num_variables())) return plan;
+  for (int k = 0; k <= n; ++k) plan.states.push_back(nlp.StateAt(plan.solve.x, k));
+  plan.inputs.resize(At(n));
+  for (int k = 0; k < n; ++k)
+    for (int i = 0; i < robots; ++i) plan.inputs[At(k)].push_back(nlp.InputAt(plan.solve.x, i, k));
+  plan.executable = plan.solve.max_violation <= options_.feasibility_tolerance;
+  // Pruned faces were far from the guess; the plan must respect them too.
+  for (int k = 1; k <= n && plan.executable; ++k)
+    plan.full_region_violation =
+        std::max(plan.full_region_violation,
+                 StaticViolation(model_, plan.states[At(k)], route_.regions[At(region_of_step[At(k)])]));
+  if (plan.full_region_violation > options_.feasibility_tolerance) plan.executable = false;
+  return plan;
+}
+
+HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<PredictedObstacle>& obstacles) {
+  const int n = options_.horizon_steps, ne = options_.execute_steps;
+  const int robots = static_cast<int>(model_.robots.size());
+  NearestReferenceIndex(x0.object.xy());
+
+  // Starting guess: the last plan shifted by T_e, or standing still (see
+  // GuessFromRest); the reference enters through the cost.
+  std::vector<FormationState> states;
+  std::vector<std::vector<Eigen::VectorXd>> inputs(At(n));
+  if (last_) {
+    for (int k = 0; k <= n; ++k) states.push_back(last_->states[At(std::min(k + ne, n))]);
+    for (int k = 0; k < n; ++k) {
+      if (k + ne < n) {
+        inputs[At(k)] = last_->inputs[At(k + ne)];
+      } else {
+        for (int i = 0; i < robots; ++i) inputs[At(k)].push_back(Eigen::VectorXd::Zero(model_.robots[At(i)].num_inputs()));
+      }
+    }
+  } else {
+    states = GuessFromRest(x0);
+    for (int k = 0; k < n; ++k)
+      for (int i = 0; i < robots; ++i) inputs[At(k)].push_back(Eigen::VectorXd::Zero(model_.robots[At(i)].num_inputs()));
+  }
+  states[0] = x0;
+  const std::vector<int> region_of_step = RegionsPerStep(lambda_, states);
+  // A cold start moves far from its guess: keep every face then.
+  const double prune = last_ ? options_.face_prune_distance : kInfinity;
+  HorizonPlan plan = Solve(x0, obstacles, states, inputs, region_of_step, prune);
+  if (!plan.executable && plan.full_region_violation > options_.feasibility_tolerance && prune < kInfinity) {
+    const double first_time = plan.solve.timing.total + plan.setup_seconds;
+    plan = Solve(x0, obstacles, states, inputs, region_of_step, kInfinity);
+    plan.resolved_with_all_faces = true;
+    plan.solve.timing.total += first_time;
+  }
+  if (plan.executable)
+    last_ = std::make_unique<LastPlan>(LastPlan{plan.states, plan.inputs, region_of_step});
+  else
+    last_.reset();
+  return plan;
+}
+
+}  // namespace coopmmr::nmpc

@@ -1,0 +1,36 @@
+#include "coopmmr/nmpc/formation_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace coopmmr::nmpc {
+
+std::vector<std::vector<WedgeSide>> SelfCollisionWedges(const std::vector<Vec2>& grasp_points) {
+  const std::size_t n = grasp_points.size();
+  std::vector<std::vector<WedgeSide>> wedges(n);
+  if (n < 2) return wedges;
+  std::vector<double> angle(n);
+  for (std::size_t i = 0; i < n; ++i) angle[i] = std::atan2(grasp_points[i].y(), grasp_points[i].x());
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return angle[a] < angle[b]; });
+  // Boundary between consecutive grasps (counter-clockwise): the bisector of their gap.
+  auto boundary = [&](std::size_t pos) {
+    const double a = angle[order[pos]];
+    double b = angle[order[(pos + 1) % n]];
+    if (b <= a) b += 2.0 * M_PI;
+    return 0.5 * (a + b);
+  };
+  for (std::size_t pos = 0; pos < n; ++pos) {
+    const std::size_t robot = order[pos];
+    const double before = boundary((pos + n - 1) % n);  // clockwise side: wedge is to its left
+    const double after = boundary(pos);                 // counter-clockwise side: wedge is to its right
+    wedges[robot].push_back({Vec2(-std::sin(before), std::cos(before))});
+    const Vec2 right(std::sin(after), -std::cos(after));
+    if ((right - wedges[robot].front().normal).norm() > 1e-9) wedges[robot].push_back({right});
+  }
+  return wedges;
+}
+
+}  // namespace coopmmr::nmpc

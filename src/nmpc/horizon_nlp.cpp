@@ -1,0 +1,338 @@
+#include "coopmmr/nmpc/horizon_nlp.hpp"
+
+#include <algorithm>
+#include <map>
+#include <random>
+#include <stdexcept>
+
+namespace coopmmr::nmpc {
+
+namespace {
+
+std::vector<int> Range(int first, int count) {
+  std::vector<int> v(static_cast<std::size_t>(count));
+  for (int i = 0; i < count; ++i) v[static_cast<std::size_t>(i)] = first + i;
+  return v;
+}
+
+std::vector<int> Concat(std::vector<int> a, const std::vector<int>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+std::size_t At(int i) { return static_cast<std::size_t>(i); }
+
+}  // namespace
+
+HorizonNlp::HorizonNlp(const FormationModel& model, HorizonData data) : model_(model), data_(std::move(data)) {
+  const int n = static_cast<int>(model_.robots.size());
+  const std::size_t points = At(data_.steps + 1);
+  if (data_.steps < 1 || data_.reference.size() != points || data_.faces.size() != points)
+    throw std::invalid_argument("HorizonNlp: reference and faces need steps + 1 entries");
+  if (static_cast<int>(data_.initial.robots.size()) != n)
+    throw std::invalid_argument("HorizonNlp: initial state has the wrong number of robots");
+  for (int i = 0; i < n; ++i) {
+    if (data_.initial.robots[At(i)].size() != model_.robots[At(i)].num_states())
+      throw std::invalid_argument("HorizonNlp: initial robot state has the wrong size");
+    state_offset_.push_back(total_states_);
+    input_offset_.push_back(total_inputs_);
+    total_states_ += model_.robots[At(i)].num_states();
+    total_inputs_ += model_.robots[At(i)].num_inputs();
+  }
+  int offset = 0;
+  for (int k = 0; k <= data_.steps; ++k) {
+    stage_offset_.push_back(offset);
+    offset += 4 + total_states_ + (k < data_.steps ? total_inputs_ : 0);
+  }
+  num_variables_ = offset;
+  BuildBlocks();
+  BuildPatterns();
+}
+
+void HorizonNlp::AddBlock(std::unique_ptr<StageBlock> block, bool equality) {
+  row_is_equality_.insert(row_is_equality_.end(), At(block->num_rows()), equality ? 1 : 0);
+  num_rows_ += block->num_rows();
+  blocks_.push_back(std::move(block));
+}
+
+void HorizonNlp::BuildBlocks() {
+  const int n = static_cast<int>(model_.robots.size());
+  const double dt = model_.dt;
+  for (int k = 0; k < data_.steps; ++k) {
+    for (int i = 0; i < n; ++i) {
+      const RobotModel& r = model_.robots[At(i)];
+      const int nb = r.type.num_base_inputs();
+      const int s = StateIndex(i, k), u = InputIndex(i, k), s1 = StateIndex(i, k + 1);
+      AddBlock(MakeBlock(Concat(Concat(Range(s, 3), Range(u, nb)), Range(s1, 3)), num_rows_,
+                         BaseDynamics{r.type.base_model, nb, dt}),
+               true);
+      for (int j = 0; j < r.num_joints(); ++j)
+        AddBlock(MakeBlock({s + 3 + j, u + nb + j, s1 + 3 + j}, num_rows_, JointDynamics{dt}), true);
+    }
+  }
+  for (int k = 1; k <= data_.steps; ++k) {
+    const std::vector<Face>& faces = data_.faces[At(k)];
+    std::vector<ObstacleDisc> obstacles;
+    for (const PredictedObstacle& o : data_.obstacles)
+      obstacles.push_back({o.At(k * dt), o.radius + model_.d_safe_dyn});
+    const int o = ObjectIndex(k);
+    for (int i = 0; i < n; ++i) {
+      const RobotModel& r = model_.robots[At(i)];
+      const std::vector<int> state = Range(StateIndex(i, k), r.num_states());
+      AddBlock(MakeBlock(Concat(state, Range(o, 4)), num_rows_, GraspRows{&r}), true);
+      RobotClearanceRows clearance{&r, faces, obstacles, model_.d_safe};
+      if (clearance.num_rows() > 0)
+        AddBlock(MakeBlock(Concat(state, {o, o + 1, o + 3}), num_rows_, std::move(clearance)), false);
+    }
+    ObjectClearanceRows object{&model_, faces, obstacles};
+    if (object.num_rows() > 0) AddBlock(MakeBlock({o, o + 1, o + 3}, num_rows_, std::move(object)), false);
+  }
+}
+
+// Structural nonzeros by probing each block at two random points: an entry
+// that is not identically zero is nonzero at a random point with
+// probability one, and these functions are polynomials in sines, cosines
+// and the variables.
+void HorizonNlp::BuildPatterns() {
+  std::mt19937 rng(12345);
+  std::uniform_real_distribution<double> uniform(-2.0, 2.0);
+  std::map<std::pair<int, int>, int> hessian_index;
+  auto hessian_entry = [&](int r, int c) {
+    const auto key = std::make_pair(std::max(r, c), std::min(r, c));
+    const auto [it, inserted] = hessian_index.emplace(key, static_cast<int>(hessian_index.size()));
+    return it->second;
+  };
+  scatter_.resize(blocks_.size());
+  std::vector<double> z, jac, hess, w, jac_sum, hess_sum;
+  for (std::size_t b = 0; b < blocks_.size(); ++b) {
+    const StageBlock& block = *blocks_[b];
+    const int nv = block.num_vars(), nr = block.num_rows();
+    z.resize(At(nv));
+    w.resize(At(nr));
+    jac.resize(At(nv * nr));
+    hess.resize(At(nv * nv));
+    jac_sum.assign(At(nv * nr), 0.0);
+    hess_sum.assign(At(nv * nv), 0.0);
+    for (int probe = 0; probe < 2; ++probe) {
+      for (double& v : z) v = uniform(rng);
+      for (double& v : w) v = uniform(rng);
+      block.Jacobian(z.data(), jac.data());
+      block.WeightedHessian(z.data(), w.data(), hess.data());
+      for (std::size_t e = 0; e < jac.size(); ++e) jac_sum[e] += std::abs(jac[e]);
+      for (std::size_t e = 0; e < hess.size(); ++e) hess_sum[e] += std::abs(hess[e]);
+    }
+    Scatter& sc = scatter_[b];
+    sc.jac_offset = jacobian_.size();
+    for (int r = 0; r < nr; ++r)
+      for (int c = 0; c < nv; ++c)
+        if (jac_sum[At(r * nv + c)] != 0.0) {
+          sc.jac_local.push_back(r * nv + c);
+          jacobian_.rows.push_back(block.row0() + r);
+          jacobian_.cols.push_back(block.vars()[At(c)]);
+        }
+    for (int c = 0; c < nv; ++c)
+      for (int r = 0; r < nv; ++r) {
+        const int gr = block.vars()[At(r)], gc = block.vars()[At(c)];
+        if (gr < gc || hess_sum[At(c * nv + r)] == 0.0) continue;  // lower triangle only
+        sc.hess_local.push_back(c * nv + r);
+        sc.hess_global.push_back(hessian_entry(gr, gc));
+      }
+  }
+  // The cost is a sum of squares of single variables: diagonal entries.
+  cost_hessian_.assign(At(num_variables_), -1);
+  const int n = static_cast<int>(model_.robots.size());
+  for (int k = 0; k <= data_.steps; ++k) {
+    for (int c = 0; c < 2; ++c) cost_hessian_[At(ObjectIndex(k) + c)] = hessian_entry(ObjectIndex(k) + c, ObjectIndex(k) + c);
+    if (k == data_.steps) continue;
+    for (int i = 0; i < n; ++i)
+      for (int u = 0; u < model_.robots[At(i)].num_inputs(); ++u) {
+        const int v = InputIndex(i, k) + u;
+        cost_hessian_[At(v)] = hessian_entry(v, v);
+      }
+  }
+  hessian_.rows.assign(hessian_index.size(), 0);
+  hessian_.cols.assign(hessian_index.size(), 0);
+  for (const auto& [key, index] : hessian_index) {
+    hessian_.rows[At(index)] = key.first;
+    hessian_.cols[At(index)] = key.second;
+  }
+}
+
+void HorizonNlp::Bounds(double* x_lo, double* x_hi, double* g_lo, double* g_hi) const {
+  std::fill(x_lo, x_lo + num_variables_, -kInfinity);
+  std::fill(x_hi, x_hi + num_variables_, kInfinity);
+  const int n = static_cast<int>(model_.robots.size());
+  for (int k = 0; k <= data_.steps; ++k) {
+    for (int i = 0; i < n; ++i) {
+      const RobotType& t = model_.robots[At(i)].type;
+      for (int j = 0; j < t.num_joints(); ++j) {
+        x_lo[StateIndex(i, k) + 3 + j] = t.joint_limits[At(j)].lo;
+        x_hi[StateIndex(i, k) + 3 + j] = t.joint_limits[At(j)].hi;
+      }
+      if (k == data_.steps) continue;
+      const int u = InputIndex(i, k), nb = t.num_base_inputs();
+      for (int c = 0; c < nb; ++c) {
+        const scenario::Interval& lim = c == nb - 1 ? t.omega : t.v;
+        x_lo[u + c] = lim.lo;
+        x_hi[u + c] = lim.hi;
+      }
+      for (int j = 0; j < t.num_joints(); ++j) {
+        x_lo[u + nb + j] = t.joint_velocity.lo;
+        x_hi[u + nb + j] = t.joint_velocity.hi;
+      }
+    }
+  }
+  // The measured state at k = 0 is fixed.
+  const Pose4& o = data_.initial.object;
+  const double object[4] = {o.x, o.y, o.z, o.yaw};
+  for (int c = 0; c < 4; ++c) x_lo[ObjectIndex(0) + c] = x_hi[ObjectIndex(0) + c] = object[c];
+  for (int i = 0; i < n; ++i)
+    for (int c = 0; c < model_.robots[At(i)].num_states(); ++c)
+      x_lo[StateIndex(i, 0) + c] = x_hi[StateIndex(i, 0) + c] = data_.initial.robots[At(i)][c];
+  for (int r = 0; r < num_rows_; ++r) {
+    g_lo[r] = row_is_equality_[At(r)] ? 0.0 : -kInfinity;
+    g_hi[r] = 0.0;
+  }
+}
+
+void HorizonNlp::InitialPoint(double* x) const {
+  if (initial_point_.size() != At(num_variables_)) throw std::logic_error("HorizonNlp: no initial point set");
+  std::copy(initial_point_.begin(), initial_point_.end(), x);
+}
+
+double HorizonNlp::Cost(const double* x) const {
+  double f = 0.0;
+  const int n = static_cast<int>(model_.robots.size());
+  for (int k = 0; k <= data_.steps; ++k) {
+    const Vec2 e = Vec2(x[ObjectIndex(k)], x[ObjectIndex(k) + 1]) - data_.reference[At(k)];
+    if (k == data_.steps) {
+      f += model_.terminal_weight * e.squaredNorm();
+      continue;
+    }
+    f += model_.tracking_weights.dot(e.cwiseAbs2());
+    for (int i = 0; i < n; ++i) {
+      const auto& w = model_.robots[At(i)].control_weights;
+      for (std::size_t u = 0; u < w.size(); ++u) f += w[u] * x[InputIndex(i, k) + static_cast<int>(u)] * x[InputIndex(i, k) + static_cast<int>(u)];
+    }
+  }
+  return f;
+}
+
+void HorizonNlp::CostGradient(const double* x, double* gradient) const {
+  std::fill(gradient, gradient + num_variables_, 0.0);
+  const int n = static_cast<int>(model_.robots.size());
+  for (int k = 0; k <= data_.steps; ++k) {
+    const int o = ObjectIndex(k);
+    const Vec2 e = Vec2(x[o], x[o + 1]) - data_.reference[At(k)];
+    const Vec2 w = k == data_.steps ? Vec2::Constant(model_.terminal_weight) : model_.tracking_weights;
+    gradient[o] = 2.0 * w.x() * e.x();
+    gradient[o + 1] = 2.0 * w.y() * e.y();
+    if (k == data_.steps) continue;
+    for (int i = 0; i < n; ++i) {
+      const auto& wu = model_.robots[At(i)].control_weights;
+      for (std::size_t u = 0; u < wu.size(); ++u) {
+        const int v = InputIndex(i, k) + static_cast<int>(u);
+        gradient[v] = 2.0 * wu[u] * x[v];
+      }
+    }
+  }
+}
+
+void HorizonNlp::Constraints(const double* x, double* g) const {
+  std::vector<double> z;
+  for (const auto& block : blocks_) {
+    z.resize(At(block->num_vars()));
+    for (std::size_t c = 0; c < z.size(); ++c) z[c] = x[block->vars()[c]];
+    block->Values(z.data(), g + block->row0());
+  }
+}
+
+void HorizonNlp::JacobianValues(const double* x, double* values) const {
+  std::vector<double> z, jac;
+  for (std::size_t b = 0; b < blocks_.size(); ++b) {
+    const StageBlock& block = *blocks_[b];
+    z.resize(At(block.num_vars()));
+    for (std::size_t c = 0; c < z.size(); ++c) z[c] = x[block.vars()[c]];
+    jac.resize(At(block.num_vars() * block.num_rows()));
+    block.Jacobian(z.data(), jac.data());
+    const Scatter& sc = scatter_[b];
+    for (std::size_t e = 0; e < sc.jac_local.size(); ++e) values[At(sc.jac_offset) + e] = jac[At(sc.jac_local[e])];
+  }
+}
+
+void HorizonNlp::HessianValues(const double* x, double sigma, const double* lambda, double* values) const {
+  std::fill(values, values + hessian_.size(), 0.0);
+  std::vector<double> z, hess;
+  for (std::size_t b = 0; b < blocks_.size(); ++b) {
+    const StageBlock& block = *blocks_[b];
+    const Scatter& sc = scatter_[b];
+    if (sc.hess_local.empty()) continue;
+    z.resize(At(block.num_vars()));
+    for (std::size_t c = 0; c < z.size(); ++c) z[c] = x[block.vars()[c]];
+    hess.resize(At(block.num_vars() * block.num_vars()));
+    block.WeightedHessian(z.data(), lambda + block.row0(), hess.data());
+    for (std::size_t e = 0; e < sc.hess_local.size(); ++e) values[sc.hess_global[e]] += hess[At(sc.hess_local[e])];
+  }
+  const int n = static_cast<int>(model_.robots.size());
+  for (int k = 0; k <= data_.steps; ++k) {
+    const int o = ObjectIndex(k);
+    const Vec2 w = k == data_.steps ? Vec2::Constant(model_.terminal_weight) : model_.tracking_weights;
+    values[cost_hessian_[At(o)]] += sigma * 2.0 * w.x();
+    values[cost_hessian_[At(o + 1)]] += sigma * 2.0 * w.y();
+    if (k == data_.steps) continue;
+    for (int i = 0; i < n; ++i) {
+      const auto& wu = model_.robots[At(i)].control_weights;
+      for (std::size_t u = 0; u < wu.size(); ++u)
+        values[cost_hessian_[At(InputIndex(i, k) + static_cast<int>(u))]] += sigma * 2.0 * wu[u];
+    }
+  }
+}
+
+FormationState HorizonNlp::StateAt(const std::vector<double>& x, int k) const {
+  FormationState s;
+  const int o = ObjectIndex(k);
+  s.object = {x[At(o)], x[At(o + 1)], x[At(o + 2)], x[At(o + 3)]};
+  for (std::size_t i = 0; i < model_.robots.size(); ++i) {
+    const int first = StateIndex(static_cast<int>(i), k);
+    s.robots.push_back(Eigen::Map<const Eigen::VectorXd>(x.data() + first, model_.robots[i].num_states()));
+  }
+  return s;
+}
+
+Eigen::VectorXd HorizonNlp::InputAt(const std::vector<double>& x, int robot, int k) const {
+  return Eigen::Map<const Eigen::VectorXd>(x.data() + InputIndex(robot, k), model_.robots[At(robot)].num_inputs());
+}
+
+std::vector<double> HorizonNlp::Pack(const std::vector<FormationState>& states,
+                                     const std::vector<std::vector<Eigen::VectorXd>>& inputs) const {
+  std::vector<double> x(At(num_variables_), 0.0);
+  for (int k = 0; k <= data_.steps; ++k) {
+    const FormationState& s = states[At(k)];
+    const int o = ObjectIndex(k);
+    x[At(o)] = s.object.x;
+    x[At(o + 1)] = s.object.y;
+    x[At(o + 2)] = s.object.z;
+    x[At(o + 3)] = s.object.yaw;
+    for (std::size_t i = 0; i < model_.robots.size(); ++i) {
+      const Eigen::VectorXd& r = s.robots[i];
+      std::copy(r.data(), r.data() + r.size(), x.begin() + StateIndex(static_cast<int>(i), k));
+      if (k == data_.steps) continue;
+      const Eigen::VectorXd& u = inputs[At(k)][i];
+      std::copy(u.data(), u.data() + u.size(), x.begin() + InputIndex(static_cast<int>(i), k));
+    }
+  }
+  return x;
+}
+
+double MaxViolation(const Nlp& nlp, const std::vector<double>& x) {
+  const int n = nlp.num_variables(), m = nlp.num_constraints();
+  std::vector<double> xl(At(n)), xu(At(n)), gl(At(m)), gu(At(m)), g(At(m));
+  nlp.Bounds(xl.data(), xu.data(), gl.data(), gu.data());
+  nlp.Constraints(x.data(), g.data());
+  double worst = 0.0;
+  for (int i = 0; i < n; ++i) worst = std::max({worst, xl[At(i)] - x[At(i)], x[At(i)] - xu[At(i)]});
+  for (int r = 0; r < m; ++r) worst = std::max({worst, gl[At(r)] - g[At(r)], g[At(r)] - gu[At(r)]});
+  return worst;
+}
+
+}  // namespace coopmmr::nmpc

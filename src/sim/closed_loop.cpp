@@ -1,0 +1,130 @@
+#include "coopmmr/sim/closed_loop.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "coopmmr/robot/dynamics.hpp"
+
+namespace coopmmr::sim {
+
+namespace {
+
+std::vector<nmpc::PredictedObstacle> Measure(const scenario::Scenario& s, double t) {
+  std::vector<nmpc::PredictedObstacle> seen;
+  for (const auto& o : s.dynamic_obstacles) seen.push_back({o.PositionAt(t), o.VelocityAt(t), o.radius});
+  return seen;
+}
+
+std::vector<Eigen::VectorXd> ZeroInputs(const scenario::Scenario& s) {
+  std::vector<Eigen::VectorXd> u;
+  for (const auto& r : s.robots) u.push_back(Eigen::VectorXd::Zero(r.type.num_inputs()));
+  return u;
+}
+
+bool AtGoal(const scenario::Scenario& s, const nmpc::FormationState& x) {
+  return (x.object.xy() - s.object.goal.xy()).norm() <= s.planner.goal_tolerance;
+}
+
+}  // namespace
+
+const char* ToString(RunStatus s) {
+  switch (s) {
+    case RunStatus::kReached: return "reached";
+    case RunStatus::kTimeLimit: return "time_limit";
+    case RunStatus::kSolverFailures: return "solver_failures";
+  }
+  return "failed";
+}
+
+std::string HorizonRecord::status() const {
+  if (!executed) return "failed";
+  return solver_status == nmpc::SolveStatus::kSolved || solver_status == nmpc::SolveStatus::kAcceptable ? "solved"
+                                                                                                      : "feasible";
+}
+
+std::string RunResult::BriefReport() const {
+  double total = 0.0, worst = 0.0;
+  for (const auto& h : horizons) {
+    total += h.solve_time;
+    worst = std::max(worst, h.solve_time);
+  }
+  const double mean = horizons.empty() ? 0.0 : total / static_cast<double>(horizons.size());
+  return fmt::format("{}{}: {:.2f} s simulated, {} horizons ({} not executed), solve mean {:.3f} s, max {:.3f} s",
+                     ToString(status), reason.empty() ? "" : " (" + reason + ")",
+                     rows.empty() ? 0.0 : rows.back().t, horizons.size(), failures, mean, worst);
+}
+
+RunResult RunClosedLoop(const scenario::Scenario& s, nmpc::NmpcController& controller,
+                        const nmpc::FormationState& start, const RunOptions& options) {
+  RunResult run;
+  const double dt = s.planner.dt;
+  const int ne = controller.options().execute_steps;
+  nmpc::FormationState x = start;
+  int step = 0;  // rows executed so far; t = step * dt keeps times exact multiples of dt
+  int consecutive_failures = 0;
+  auto t_of = [&](int k) { return k * dt; };
+  auto add_row = [&](const nmpc::FormationState& state, std::vector<Eigen::VectorXd> u) {
+    run.rows.push_back({t_of(step), state, std::move(u)});
+  };
+
+  while (true) {
+    if (AtGoal(s, x)) {
+      run.status = RunStatus::kReached;
+      run.time_to_goal = t_of(step);
+      break;
+    }
+    if (t_of(step) >= s.planner.max_time - 1e-9) {
+      run.status = RunStatus::kTimeLimit;
+      run.reason = fmt::format("max_time {:.1f} s reached {:.2f} m from the goal", s.planner.max_time,
+                               (x.object.xy() - s.object.goal.xy()).norm());
+      break;
+    }
+    const nmpc::HorizonPlan plan = controller.Plan(x, Measure(s, t_of(step)));
+    HorizonRecord h;
+    h.t0 = t_of(step);
+    h.solve_time = plan.solve.timing.total;
+    h.setup_time = plan.setup_seconds;
+    h.eval_time = plan.solve.timing.evaluation;
+    h.linear_solver_time = plan.solve.timing.linear_solver;
+    h.iterations = plan.solve.iterations;
+    h.solver_status = plan.solve.status;
+    h.executed = plan.executable;
+    h.max_violation = plan.solve.max_violation;
+    h.num_variables = plan.num_variables;
+    h.num_constraints = plan.num_constraints;
+    run.horizons.push_back(h);
+    if (options.on_horizon) options.on_horizon(h, t_of(step), static_cast<int>(run.horizons.size()));
+
+    if (!plan.executable) {
+      // Stop where we are for one step, then plan again from rest.
+      ++run.failures;
+      controller.ResetWarmStart();
+      if (++consecutive_failures >= options.max_consecutive_failures) {
+        run.status = RunStatus::kSolverFailures;
+        run.reason = fmt::format("{} plans in a row failed (last solver status: {}) at t = {:.2f} s",
+                                 consecutive_failures, nmpc::ToString(plan.solve.status), t_of(step));
+        break;
+      }
+      add_row(x, ZeroInputs(s));
+      ++step;
+      continue;
+    }
+    consecutive_failures = 0;
+    for (int k = 0; k < ne && t_of(step) < s.planner.max_time - 1e-9; ++k) {
+      const std::vector<Eigen::VectorXd>& u = plan.inputs[static_cast<std::size_t>(k)];
+      add_row(x, u);
+      nmpc::FormationState next;
+      next.object = plan.states[static_cast<std::size_t>(k + 1)].object;  // held by the grasps
+      for (std::size_t i = 0; i < s.robots.size(); ++i)
+        next.robots.push_back(robot::Rk4Step<double>(s.robots[i].type.base_model, x.robots[i], u[i], dt));
+      x = std::move(next);
+      ++step;
+      if (AtGoal(s, x)) break;
+    }
+  }
+  add_row(x, ZeroInputs(s));
+  return run;
+}
+
+}  // namespace coopmmr::sim

@@ -1,0 +1,131 @@
+// Exact derivatives of the NMPC transcription against central finite
+// differences, block by block and for the assembled program.
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "coopmmr/global/from_scenario.hpp"
+#include "coopmmr/nmpc/horizon_nlp.hpp"
+#include "coopmmr/scenario/load.hpp"
+#include "coopmmr/sim/from_scenario.hpp"
+
+namespace coopmmr::nmpc {
+namespace {
+
+struct Fixture {
+  scenario::Scenario s;
+  robot::FormationResult formation;
+  FormationModel model;
+  global::GlobalPlan plan;
+};
+
+Fixture Make(const std::string& name) {
+  Fixture f;
+  f.s = scenario::LoadScenario(std::string(COOPMMR_SOURCE_DIR) + "/scenarios/" + name + ".yaml");
+  f.formation = robot::NominalFormation(f.s, f.s.object.start);
+  f.model = sim::MakeFormationModel(f.s, f.formation.robots);
+  f.plan = global::PlanGlobal(global::MakeGlobalProblem(f.s, f.formation.radius));
+  return f;
+}
+
+// A horizon of `steps` with obstacles near the formation and a random point
+// near the start state (so trigonometric terms are far from special angles).
+std::unique_ptr<HorizonNlp> MakeNlp(const Fixture& f, int steps, std::vector<double>& x, unsigned seed) {
+  HorizonData d;
+  d.steps = steps;
+  d.initial = sim::StartState(f.s, f.formation.robots);
+  for (int k = 0; k <= steps; ++k) {
+    d.reference.push_back(f.plan.reference.samples[static_cast<std::size_t>(k)]);
+    d.faces.push_back(FacesOf(f.plan.regions.front().polygon));
+  }
+  d.obstacles.push_back({d.initial.object.xy() + Vec2(1.0, 0.5), Vec2(-0.1, 0.05), 0.2});
+  d.obstacles.push_back({d.initial.object.xy() + Vec2(-0.8, -0.9), Vec2(0.0, 0.1), 0.3});
+  auto nlp = std::make_unique<HorizonNlp>(f.model, d);
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, 0.3);
+  x.assign(static_cast<std::size_t>(nlp->num_variables()), 0.0);
+  std::vector<FormationState> states(static_cast<std::size_t>(steps + 1), d.initial);
+  std::vector<std::vector<Eigen::VectorXd>> inputs(static_cast<std::size_t>(steps));
+  for (auto& u : inputs)
+    for (const auto& r : f.model.robots) u.push_back(Eigen::VectorXd::Zero(r.num_inputs()));
+  x = nlp->Pack(states, inputs);
+  for (double& v : x) v += noise(rng);
+  return nlp;
+}
+
+double Scale(double a, double b) { return std::max({1.0, std::abs(a), std::abs(b)}); }
+
+void CheckDerivatives(const std::string& scenario_name) {
+  const Fixture f = Make(scenario_name);
+  ASSERT_TRUE(f.plan.ok());
+  std::vector<double> x;
+  const auto nlp = MakeNlp(f, 4, x, 7);
+  const int n = nlp->num_variables(), m = nlp->num_constraints();
+  const SparsityPattern& jp = nlp->JacobianPattern();
+  std::vector<double> jac(static_cast<std::size_t>(jp.size()));
+  nlp->JacobianValues(x.data(), jac.data());
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(m, n);
+  for (int e = 0; e < jp.size(); ++e) J(jp.rows[e], jp.cols[e]) += jac[static_cast<std::size_t>(e)];
+
+  // Jacobian, every column, and the cost gradient.
+  const double h = 1e-6;
+  std::vector<double> gp(static_cast<std::size_t>(m)), gm(static_cast<std::size_t>(m)), grad(static_cast<std::size_t>(n));
+  nlp->CostGradient(x.data(), grad.data());
+  double worst_jac = 0.0, worst_grad = 0.0;
+  for (int c = 0; c < n; ++c) {
+    std::vector<double> xp = x, xm = x;
+    xp[c] += h;
+    xm[c] -= h;
+    nlp->Constraints(xp.data(), gp.data());
+    nlp->Constraints(xm.data(), gm.data());
+    for (int r = 0; r < m; ++r) {
+      const double fd = (gp[r] - gm[r]) / (2 * h);
+      worst_jac = std::max(worst_jac, std::abs(fd - J(r, c)) / Scale(fd, J(r, c)));
+    }
+    const double fd = (nlp->Cost(xp.data()) - nlp->Cost(xm.data())) / (2 * h);
+    worst_grad = std::max(worst_grad, std::abs(fd - grad[c]) / Scale(fd, grad[c]));
+  }
+  EXPECT_LT(worst_jac, 1e-6) << scenario_name;
+  EXPECT_LT(worst_grad, 1e-5) << scenario_name;  // W_N = 1e5 makes f large: FD round-off
+
+  // Hessian of the Lagrangian against differences of its exact gradient.
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  std::vector<double> lambda(static_cast<std::size_t>(m));
+  for (double& l : lambda) l = uniform(rng);
+  const double sigma = 0.7;
+  auto lagrangian_gradient = [&](const std::vector<double>& at) {
+    std::vector<double> jv(static_cast<std::size_t>(jp.size())), g(static_cast<std::size_t>(n));
+    nlp->JacobianValues(at.data(), jv.data());
+    nlp->CostGradient(at.data(), g.data());
+    Eigen::VectorXd out = sigma * Eigen::Map<Eigen::VectorXd>(g.data(), n);
+    for (int e = 0; e < jp.size(); ++e) out[jp.cols[e]] += lambda[static_cast<std::size_t>(jp.rows[e])] * jv[static_cast<std::size_t>(e)];
+    return out;
+  };
+  const SparsityPattern& hp = nlp->HessianPattern();
+  std::vector<double> hv(static_cast<std::size_t>(hp.size()));
+  nlp->HessianValues(x.data(), sigma, lambda.data(), hv.data());
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n, n);
+  for (int e = 0; e < hp.size(); ++e) {
+    ASSERT_GE(hp.rows[e], hp.cols[e]);
+    H(hp.rows[e], hp.cols[e]) += hv[static_cast<std::size_t>(e)];
+    if (hp.rows[e] != hp.cols[e]) H(hp.cols[e], hp.rows[e]) += hv[static_cast<std::size_t>(e)];
+  }
+  double worst_hess = 0.0;
+  for (int c = 0; c < n; ++c) {
+    std::vector<double> xp = x, xm = x;
+    xp[c] += h;
+    xm[c] -= h;
+    const Eigen::VectorXd col = (lagrangian_gradient(xp) - lagrangian_gradient(xm)) / (2 * h);
+    for (int r = 0; r < n; ++r) worst_hess = std::max(worst_hess, std::abs(col[r] - H(r, c)) / Scale(col[r], H(r, c)));
+  }
+  EXPECT_LT(worst_hess, 1e-5) << scenario_name;
+}
+
+TEST(HorizonNlp, DerivativesMatchFiniteDifferencesDifferentialDrive) { CheckDerivatives("compare"); }
+TEST(HorizonNlp, DerivativesMatchFiniteDifferencesFiveRobots) { CheckDerivatives("paper_sim"); }
+TEST(HorizonNlp, DerivativesMatchFiniteDifferencesHolonomic) { CheckDerivatives("concave_clutter"); }
+
+}  // namespace
+}  // namespace coopmmr::nmpc
