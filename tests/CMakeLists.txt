@@ -14,6 +14,7 @@ file(GLOB_RECURSE COOPMMR_TEST_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/robot/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/global/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/nmpc/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/sim/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(coopmmr_tests ${COOPMMR_TEST_SOURCES})
 target_link_libraries(coopmmr_tests PRIVATE coopmmr_test_support nlohmann_json::nlohmann_json GTest::gtest_main)

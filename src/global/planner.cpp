@@ -182,7 +182,8 @@ std::optional<geometry::ConvexifyResult> ConvexRegionAround(const Polygon& a, co
 }
 
 std::vector<ConvexRegion> BuildRegions(const GlobalProblem& p, const std::vector<Polygon>& obstacles,
-                                       const std::vector<Vec2>& path, const GlobalPlannerOptions& o) {
+                                       const std::vector<Vec2>& path, const GlobalPlannerOptions& o,
+                                       std::optional<ConvexRegion>* start_region, std::optional<ConvexRegion>* goal_region) {
   // Visibility among the undilated obstacles and the border.
   MultiPolygon free0;
   bg::difference(geometry::ToPolygon(p.workspace), geometry::UniteObstacles(obstacles), free0);
@@ -208,6 +209,17 @@ std::vector<ConvexRegion> BuildRegions(const GlobalProblem& p, const std::vector
     if (!c) throw std::runtime_error(fmt::format("no convex region could be built around path segment {}", i));
     regions.push_back({static_cast<int>(i), c->region, c->base_ellipse, static_cast<int>(c->cuts.size())});
   }
+  // Regions centred on the start and the goal themselves: a segment's region
+  // may be cut close to its end points by a tangent through a far corner,
+  // leaving no room there for the whole formation (measured on
+  // concave_clutter: 0.16 m about the goal with r_f = 0.75 m).
+  auto around_point = [&](std::size_t k) -> std::optional<ConvexRegion> {
+    const auto c = ConvexRegionAround(view(k), view(k), path[k], path[k], p.formation_radius, p.obstacles, o.convexify);
+    if (!c) return std::nullopt;
+    return ConvexRegion{-1, c->region, c->base_ellipse, static_cast<int>(c->cuts.size())};
+  };
+  *start_region = around_point(0);
+  *goal_region = around_point(path.size() - 1);
   return regions;
 }
 
@@ -254,7 +266,7 @@ GlobalPlan PlanGlobal(const GlobalProblem& p, const GlobalPlannerOptions& o) {
   plan.path_length = search.result.length;
 
   try {
-    plan.regions = BuildRegions(p, obstacles, plan.path, o);
+    plan.regions = BuildRegions(p, obstacles, plan.path, o, &plan.start_region, &plan.goal_region);
   } catch (const std::exception& e) {
     plan.status = GlobalPlanStatus::kRegionFailure;
     plan.reason = e.what();

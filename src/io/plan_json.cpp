@@ -59,6 +59,8 @@ std::string PlanToJson(const global::GlobalPlan& plan, const std::vector<robot::
   json regions = json::array();
   for (const auto& r : plan.regions) regions.push_back(Region(r));
   j["regions"] = regions;
+  if (plan.start_region) j["start_region"] = Region(*plan.start_region);
+  if (plan.goal_region) j["goal_region"] = Region(*plan.goal_region);
   const auto& ref = plan.reference;
   j["reference"] = {{"control_points", Points(ref.control_points)},
                     {"length", ref.length},

@@ -67,7 +67,9 @@ nmpc::FormationState StartState(const scenario::Scenario& s, const std::vector<r
 
 nmpc::Route MakeRoute(const global::GlobalPlan& plan) {
   std::vector<geometry::HPolygon> regions;
+  if (plan.start_region) regions.push_back(plan.start_region->polygon);
   for (const auto& r : plan.regions) regions.push_back(r.polygon);
+  if (plan.goal_region) regions.push_back(plan.goal_region->polygon);
   return nmpc::Route::Build(plan.reference.samples, std::move(regions));
 }
 

@@ -2,6 +2,7 @@
 // The offline stage (paper Section 3.1): dilate, shortest path, convex
 // regions, reference.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -75,6 +76,9 @@ struct GlobalPlan {
   std::vector<Vec2> path;
   double path_length = 0.0;
   std::vector<ConvexRegion> regions;
+  /// Convex regions centred on the start and on the goal (segment -1), for
+  /// the NMPC's first and last steps; empty when none could be built.
+  std::optional<ConvexRegion> start_region, goal_region;
   Reference reference;
   geometry::MultiPolygon dilated_obstacles;  ///< for pictures and checks
   int graph_nodes = 0, graph_edges = 0;

@@ -1,0 +1,193 @@
+// The closed loop end to end on a short scenario, and the verifier's
+// ability to see what it must see (each check fails on a tampered run).
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "coopmmr/global/from_scenario.hpp"
+#include "coopmmr/io/run_outputs.hpp"
+#include "coopmmr/robot/dynamics.hpp"
+#include "coopmmr/scenario/load.hpp"
+#include "coopmmr/sim/closed_loop.hpp"
+#include "coopmmr/sim/from_scenario.hpp"
+#include "coopmmr/verify/verify.hpp"
+
+namespace coopmmr {
+namespace {
+
+namespace fs = std::filesystem;
+
+scenario::Scenario ShortHop() {
+  return scenario::LoadScenario(std::string(COOPMMR_SOURCE_DIR) + "/tests/data/short_hop.yaml");
+}
+
+struct LoopRun {
+  sim::RunResult result;
+  verify::TrajectoryTable table;
+};
+
+LoopRun RunScenario(const scenario::Scenario& s) {
+  const auto formation = robot::NominalFormation(s, s.object.start);
+  EXPECT_EQ(formation.status, robot::FormationStatus::kOk);
+  const auto plan = global::PlanGlobal(global::MakeGlobalProblem(s, formation.radius));
+  EXPECT_TRUE(plan.ok()) << plan.reason;
+  const auto model = sim::MakeFormationModel(s, formation.robots);
+  nmpc::NmpcController controller(model, sim::MakeRoute(plan), sim::MakeControllerOptions(s), nmpc::MakeIpoptSolver());
+  LoopRun run;
+  run.result = sim::RunClosedLoop(s, controller, sim::StartState(s, formation.robots));
+  const fs::path csv = fs::temp_directory_path() / ("coopmmr_run_" + s.name + std::to_string(::getpid()) + ".csv");
+  std::ofstream(csv) << io::TrajectoryToCsv(s, run.result);
+  run.table = verify::ReadTrajectoryCsv(csv.string());
+  fs::remove(csv);
+  return run;
+}
+
+const LoopRun& ShortHopRun() {
+  static const LoopRun run = RunScenario(ShortHop());
+  return run;
+}
+
+int Column(const verify::TrajectoryTable& t, const std::string& name) {
+  for (std::size_t i = 0; i < t.header.size(); ++i)
+    if (t.header[i] == name) return static_cast<int>(i);
+  ADD_FAILURE() << "no column " << name;
+  return 0;
+}
+
+const verify::Check& Find(const verify::VerifyReport& r, const std::string& prefix) {
+  for (const auto& c : r.checks)
+    if (c.name.rfind(prefix, 0) == 0) return c;
+  static verify::Check none;
+  ADD_FAILURE() << "no check " << prefix;
+  return none;
+}
+
+TEST(ClosedLoop, ShortHopReachesTheGoalAndEveryCheckHolds) {
+  const LoopRun& run = ShortHopRun();
+  ASSERT_TRUE(run.result.reached()) << run.result.reason;
+  EXPECT_EQ(run.result.failures, 0);
+  const auto report = verify::VerifyRun(ShortHop(), run.table);
+  EXPECT_TRUE(report.ok()) << report.Table();
+  EXPECT_LT(report.max_grasp_error, 1e-6);
+  EXPECT_GT(report.min_static_margin, 0.0);
+  EXPECT_GT(report.min_dynamic_margin, 0.0);
+}
+
+TEST(ClosedLoop, ExecutedStatesAreTheRk4ImageOfTheInputs) {
+  const scenario::Scenario s = ShortHop();
+  const auto& rows = ShortHopRun().result.rows;
+  ASSERT_GT(rows.size(), 2u);
+  for (std::size_t k = 1; k < rows.size(); ++k)
+    for (std::size_t i = 0; i < s.robots.size(); ++i) {
+      const Eigen::VectorXd image = robot::Rk4Step<double>(s.robots[i].type.base_model, rows[k - 1].state.robots[i],
+                                                           rows[k - 1].inputs[i], s.planner.dt);
+      EXPECT_LT((image - rows[k].state.robots[i]).cwiseAbs().maxCoeff(), 1e-12) << "row " << k;
+    }
+}
+
+TEST(ClosedLoop, EveryHorizonIsRecordedWithItsSolverStatus) {
+  const auto& run = ShortHopRun().result;
+  ASSERT_FALSE(run.horizons.empty());
+  for (const auto& h : run.horizons) {
+    EXPECT_GT(h.iterations, 0);
+    EXPECT_GT(h.num_variables, 0);
+    EXPECT_TRUE(h.executed);
+    EXPECT_LE(h.max_violation, 1e-6);
+  }
+}
+
+TEST(ClosedLoop, RunThatCannotArriveInTimeReportsTheTimeLimit) {
+  scenario::Scenario s = ShortHop();
+  s.planner.max_time = 2.0;
+  const LoopRun run = RunScenario(s);
+  EXPECT_EQ(run.result.status, sim::RunStatus::kTimeLimit);
+  EXPECT_NE(run.result.reason.find("max_time"), std::string::npos);
+  EXPECT_NEAR(run.result.rows.back().t, 2.0, 1e-9);
+  const auto report = verify::VerifyRun(s, run.table);
+  EXPECT_FALSE(Find(report, "object at the goal").ok);
+}
+
+TEST(ClosedLoop, HolonomicBasesReachTheGoal) {
+  scenario::Scenario s = ShortHop();
+  for (auto& r : s.robots) {
+    r.type.base_model = scenario::BaseModel::kHolonomic;
+    s.planner.weights.control = {0.05, 0.05, 0.25, 2.5, 2.5, 2.5, 5.0, 2.5};
+  }
+  const LoopRun run = RunScenario(s);
+  ASSERT_TRUE(run.result.reached()) << run.result.reason;
+  const auto report = verify::VerifyRun(s, run.table);
+  EXPECT_TRUE(report.ok()) << report.Table();
+}
+
+// ---- The verifier sees tampering -------------------------------------------
+
+TEST(Verify, NudgedStateBreaksRk4Consistency) {
+  verify::TrajectoryTable t = ShortHopRun().table;
+  t.rows[t.rows.size() / 2][static_cast<std::size_t>(Column(t, "r1_x"))] += 1e-3;
+  const auto report = verify::VerifyRun(ShortHop(), t);
+  EXPECT_FALSE(Find(report, "states = RK4").ok);
+  EXPECT_FALSE(report.ok());
+}
+
+TEST(Verify, JointBeyondItsLimitFails) {
+  verify::TrajectoryTable t = ShortHopRun().table;
+  const scenario::Scenario s = ShortHop();
+  t.rows[3][static_cast<std::size_t>(Column(t, "r2_q2"))] = s.robots[1].type.joint_limits[1].hi + 0.01;
+  EXPECT_FALSE(Find(verify::VerifyRun(s, t), "joint and input limits").ok);
+}
+
+TEST(Verify, InputBeyondItsLimitFails) {
+  verify::TrajectoryTable t = ShortHopRun().table;
+  t.rows[3][static_cast<std::size_t>(Column(t, "r1_v"))] = 0.31;
+  EXPECT_FALSE(Find(verify::VerifyRun(ShortHop(), t), "joint and input limits").ok);
+}
+
+TEST(Verify, ObjectMovedOffTheGraspFails) {
+  verify::TrajectoryTable t = ShortHopRun().table;
+  t.rows[5][static_cast<std::size_t>(Column(t, "obj_x"))] += 0.002;  // 2 mm
+  EXPECT_FALSE(Find(verify::VerifyRun(ShortHop(), t), "grasp position").ok);
+}
+
+TEST(Verify, BaseInsideAnObstacleFails) {
+  verify::TrajectoryTable t = ShortHopRun().table;
+  auto& row = t.rows[4];
+  row[static_cast<std::size_t>(Column(t, "r1_x"))] = 2.2;  // the obstacle spans x 2.0..2.4, y 0..0.7
+  row[static_cast<std::size_t>(Column(t, "r1_y"))] = 0.3;
+  const auto report = verify::VerifyRun(ShortHop(), t);
+  EXPECT_FALSE(Find(report, "static margin").ok);
+  EXPECT_LE(report.min_static_margin, 0.0);
+}
+
+TEST(Verify, DynamicObstacleOnTheFormationFails) {
+  scenario::Scenario s = ShortHop();
+  const auto& t = ShortHopRun().table;
+  const auto& mid = t.rows[t.rows.size() / 2];
+  const double time = mid[0];
+  const geometry::Vec2 at(mid[static_cast<std::size_t>(Column(t, "r2_x"))], mid[static_cast<std::size_t>(Column(t, "r2_y"))]);
+  s.dynamic_obstacles.front().waypoints = {{0.0, at}, {time + 100.0, at}};
+  EXPECT_FALSE(Find(verify::VerifyRun(s, t), "dynamic margin").ok);
+}
+
+TEST(Verify, OverlappingBasesFail) {
+  verify::TrajectoryTable t = ShortHopRun().table;
+  auto& row = t.rows[2];
+  for (const char* c : {"x", "y", "phi"})
+    row[static_cast<std::size_t>(Column(t, std::string("r2_") + c))] = row[static_cast<std::size_t>(Column(t, std::string("r1_") + c))];
+  EXPECT_FALSE(Find(verify::VerifyRun(ShortHop(), t), "base separation").ok);
+}
+
+TEST(Verify, WrongColumnsAreRefusedByName) {
+  verify::TrajectoryTable t = ShortHopRun().table;
+  t.header[6] = "r1_why";
+  try {
+    verify::VerifyRun(ShortHop(), t);
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("r1_why"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace coopmmr
