@@ -15,3 +15,10 @@ target_link_libraries(table2_path_planners PRIVATE coopmmr ${OMPL_LIBRARIES})
 target_compile_definitions(table2_path_planners PRIVATE COOPMMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(table2_path_planners PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 coopmmr_warnings(table2_path_planners)
+
+# The online stage's tables: Table 3 and the scaling with team and horizon.
+add_executable(nmpc_tables nmpc_tables.cpp)
+target_link_libraries(nmpc_tables PRIVATE coopmmr fmt::fmt)
+target_compile_definitions(nmpc_tables PRIVATE COOPMMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(nmpc_tables PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+coopmmr_warnings(nmpc_tables)

@@ -84,18 +84,6 @@ double StaticViolation(const FormationModel& model, const FormationState& s, con
   return worst;
 }
 
-std::vector<Face> NearFaces(const FormationModel& model, const FormationState& s, const geometry::HPolygon& p,
-                            double distance) {
-  const std::vector<StaticDisc> discs = StaticDiscs(model, s);
-  std::vector<Face> kept;
-  for (const Face& f : FacesOf(p)) {
-    double slack = kInfinity;
-    for (const StaticDisc& d : discs) slack = std::min(slack, f.b - f.a.dot(d.centre) - d.radius - model.d_safe);
-    if (slack < distance) kept.push_back(f);
-  }
-  return kept;
-}
-
 NmpcController::NmpcController(const FormationModel& model, Route route, ControllerOptions options,
                                std::unique_ptr<NlpSolver> solver)
     : model_(model), route_(std::move(route)), options_(std::move(options)), solver_(std::move(solver)) {
@@ -168,11 +156,16 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
   data.initial = x0;
   for (int k = 0; k <= n; ++k) {
     data.reference.push_back(route_.samples[At(std::min(lambda_ + k, last))]);
-    data.faces.push_back(NearFaces(model_, states[At(k)], route_.regions[At(region_of_step[At(k)])], prune_distance));
+    data.faces.push_back(FacesOf(route_.regions[At(region_of_step[At(k)])]));
   }
   data.obstacles = obstacles;
+  const std::vector<double> guess = HorizonLayout(model_, n).Pack(states, inputs);
+  if (prune_distance < kInfinity) {
+    data.prune_at = guess;
+    data.prune_distance = prune_distance;
+  }
   HorizonNlp nlp(model_, std::move(data));
-  nlp.SetInitialPoint(nlp.Pack(states, inputs));
+  nlp.SetInitialPoint(guess);
   plan.num_variables = nlp.num_variables();
   plan.num_constraints = nlp.num_constraints();
   plan.setup_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -186,11 +179,8 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
   for (int k = 0; k < n; ++k)
     for (int i = 0; i < robots; ++i) plan.inputs[At(k)].push_back(nlp.InputAt(plan.solve.x, i, k));
   plan.executable = plan.solve.max_violation <= options_.feasibility_tolerance;
-  // Pruned faces were far from the guess; the plan must respect them too.
-  for (int k = 1; k <= n && plan.executable; ++k)
-    plan.full_region_violation =
-        std::max(plan.full_region_violation,
-                 StaticViolation(model_, plan.states[At(k)], route_.regions[At(region_of_step[At(k)])]));
+  // Pruned rows were far from active at the guess; the plan must hold them too.
+  plan.full_region_violation = std::max(0.0, nlp.FullViolation(plan.solve.x));
   if (plan.full_region_violation > options_.feasibility_tolerance) plan.executable = false;
   return plan;
 }

@@ -24,27 +24,36 @@ std::size_t At(int i) { return static_cast<std::size_t>(i); }
 
 }  // namespace
 
-HorizonNlp::HorizonNlp(const FormationModel& model, HorizonData data) : model_(model), data_(std::move(data)) {
+HorizonLayout::HorizonLayout(const FormationModel& model, int steps) : model_(&model), steps_(steps) {
+  int total_inputs = 0;
+  for (const RobotModel& r : model.robots) {
+    state_offset_.push_back(total_states_);
+    input_offset_.push_back(total_inputs);
+    total_states_ += r.num_states();
+    total_inputs += r.num_inputs();
+  }
+  int offset = 0;
+  for (int k = 0; k <= steps; ++k) {
+    stage_offset_.push_back(offset);
+    offset += 4 + total_states_ + (k < steps ? total_inputs : 0);
+  }
+  num_variables_ = offset;
+}
+
+HorizonNlp::HorizonNlp(const FormationModel& model, HorizonData data)
+    : model_(model), data_(std::move(data)), layout_(model, data_.steps) {
   const int n = static_cast<int>(model_.robots.size());
   const std::size_t points = At(data_.steps + 1);
   if (data_.steps < 1 || data_.reference.size() != points || data_.faces.size() != points)
     throw std::invalid_argument("HorizonNlp: reference and faces need steps + 1 entries");
   if (static_cast<int>(data_.initial.robots.size()) != n)
     throw std::invalid_argument("HorizonNlp: initial state has the wrong number of robots");
-  for (int i = 0; i < n; ++i) {
+  for (int i = 0; i < n; ++i)
     if (data_.initial.robots[At(i)].size() != model_.robots[At(i)].num_states())
       throw std::invalid_argument("HorizonNlp: initial robot state has the wrong size");
-    state_offset_.push_back(total_states_);
-    input_offset_.push_back(total_inputs_);
-    total_states_ += model_.robots[At(i)].num_states();
-    total_inputs_ += model_.robots[At(i)].num_inputs();
-  }
-  int offset = 0;
-  for (int k = 0; k <= data_.steps; ++k) {
-    stage_offset_.push_back(offset);
-    offset += 4 + total_states_ + (k < data_.steps ? total_inputs_ : 0);
-  }
-  num_variables_ = offset;
+  num_variables_ = layout_.num_variables();
+  if (!data_.prune_at.empty() && data_.prune_at.size() != At(num_variables_))
+    throw std::invalid_argument("HorizonNlp: prune_at is not a point of the program");
   BuildBlocks();
   BuildPatterns();
 }
@@ -53,6 +62,41 @@ void HorizonNlp::AddBlock(std::unique_ptr<StageBlock> block, bool equality) {
   row_is_equality_.insert(row_is_equality_.end(), At(block->num_rows()), equality ? 1 : 0);
   num_rows_ += block->num_rows();
   blocks_.push_back(std::move(block));
+}
+
+template <class F>
+void HorizonNlp::AddInequalities(std::vector<int> vars, F f) {
+  if (f.num_rows() == 0) return;
+  if (data_.prune_at.empty()) {
+    AddBlock(MakeBlock(std::move(vars), num_rows_, std::move(f)), false);
+    return;
+  }
+  std::vector<double> z, g(At(f.num_rows()));
+  for (int v : vars) z.push_back(data_.prune_at[At(v)]);
+  f(z.data(), g.data());
+  SelectedRows<F> selected{f, {}};
+  for (int r = 0; r < f.num_rows(); ++r)
+    if (g[At(r)] > -data_.prune_distance) selected.kept.push_back(r);
+  pruned_rows_ += f.num_rows() - selected.num_rows();
+  all_inequalities_.push_back(MakeBlock(vars, 0, f));
+  if (selected.num_rows() > 0) AddBlock(MakeBlock(std::move(vars), num_rows_, std::move(selected)), false);
+}
+
+double HorizonNlp::FullViolation(const std::vector<double>& x) const {
+  std::vector<double> z, g;
+  double worst = -kInfinity;
+  std::vector<double> all(At(num_rows_));
+  Constraints(x.data(), all.data());
+  for (int r = 0; r < num_rows_; ++r)
+    if (!row_is_equality_[At(r)]) worst = std::max(worst, all[At(r)]);
+  for (const auto& block : all_inequalities_) {
+    z.resize(At(block->num_vars()));
+    g.resize(At(block->num_rows()));
+    for (std::size_t c = 0; c < z.size(); ++c) z[c] = x[At(block->vars()[c])];
+    block->Values(z.data(), g.data());
+    for (double v : g) worst = std::max(worst, v);
+  }
+  return worst;
 }
 
 void HorizonNlp::BuildBlocks() {
@@ -80,12 +124,9 @@ void HorizonNlp::BuildBlocks() {
       const RobotModel& r = model_.robots[At(i)];
       const std::vector<int> state = Range(StateIndex(i, k), r.num_states());
       AddBlock(MakeBlock(Concat(state, Range(o, 4)), num_rows_, GraspRows{&r}), true);
-      RobotClearanceRows clearance{&r, faces, obstacles, model_.d_safe};
-      if (clearance.num_rows() > 0)
-        AddBlock(MakeBlock(Concat(state, {o, o + 1, o + 3}), num_rows_, std::move(clearance)), false);
+      AddInequalities(Concat(state, {o, o + 1, o + 3}), RobotClearanceRows{&r, faces, obstacles, model_.d_safe});
     }
-    ObjectClearanceRows object{&model_, faces, obstacles};
-    if (object.num_rows() > 0) AddBlock(MakeBlock({o, o + 1, o + 3}, num_rows_, std::move(object)), false);
+    AddInequalities({o, o + 1, o + 3}, ObjectClearanceRows{&model_, faces, obstacles});
   }
 }
 
@@ -288,35 +329,35 @@ void HorizonNlp::HessianValues(const double* x, double sigma, const double* lamb
   }
 }
 
-FormationState HorizonNlp::StateAt(const std::vector<double>& x, int k) const {
+FormationState HorizonLayout::StateAt(const std::vector<double>& x, int k) const {
   FormationState s;
   const int o = ObjectIndex(k);
   s.object = {x[At(o)], x[At(o + 1)], x[At(o + 2)], x[At(o + 3)]};
-  for (std::size_t i = 0; i < model_.robots.size(); ++i) {
+  for (std::size_t i = 0; i < model_->robots.size(); ++i) {
     const int first = StateIndex(static_cast<int>(i), k);
-    s.robots.push_back(Eigen::Map<const Eigen::VectorXd>(x.data() + first, model_.robots[i].num_states()));
+    s.robots.push_back(Eigen::Map<const Eigen::VectorXd>(x.data() + first, model_->robots[i].num_states()));
   }
   return s;
 }
 
-Eigen::VectorXd HorizonNlp::InputAt(const std::vector<double>& x, int robot, int k) const {
-  return Eigen::Map<const Eigen::VectorXd>(x.data() + InputIndex(robot, k), model_.robots[At(robot)].num_inputs());
+Eigen::VectorXd HorizonLayout::InputAt(const std::vector<double>& x, int robot, int k) const {
+  return Eigen::Map<const Eigen::VectorXd>(x.data() + InputIndex(robot, k), model_->robots[At(robot)].num_inputs());
 }
 
-std::vector<double> HorizonNlp::Pack(const std::vector<FormationState>& states,
+std::vector<double> HorizonLayout::Pack(const std::vector<FormationState>& states,
                                      const std::vector<std::vector<Eigen::VectorXd>>& inputs) const {
   std::vector<double> x(At(num_variables_), 0.0);
-  for (int k = 0; k <= data_.steps; ++k) {
+  for (int k = 0; k <= steps_; ++k) {
     const FormationState& s = states[At(k)];
     const int o = ObjectIndex(k);
     x[At(o)] = s.object.x;
     x[At(o + 1)] = s.object.y;
     x[At(o + 2)] = s.object.z;
     x[At(o + 3)] = s.object.yaw;
-    for (std::size_t i = 0; i < model_.robots.size(); ++i) {
+    for (std::size_t i = 0; i < model_->robots.size(); ++i) {
       const Eigen::VectorXd& r = s.robots[i];
       std::copy(r.data(), r.data() + r.size(), x.begin() + StateIndex(static_cast<int>(i), k));
-      if (k == data_.steps) continue;
+      if (k == steps_) continue;
       const Eigen::VectorXd& u = inputs[At(k)][i];
       std::copy(u.data(), u.data() + u.size(), x.begin() + InputIndex(static_cast<int>(i), k));
     }

@@ -146,9 +146,10 @@ class IpoptSolver final : public NlpSolver {
     if (auto stats = app_->Statistics(); Ipopt::IsValid(stats)) result.iterations = stats->IterationCount();
     if (auto data = app_->IpoptDataObject(); Ipopt::IsValid(data)) {
       auto& t = data->TimingStats();
-      result.timing.linear_solver = t.LinearSystemFactorization().TotalWallclockTime() +
-                                    t.LinearSystemBackSolve().TotalWallclockTime() +
-                                    t.LinearSystemSymbolicFactorization().TotalWallclockTime();
+      // The primal-dual system solves: MUMPS factorisations (Ipopt 3.11 books
+      // them here, not under LinearSystemFactorization), inertia corrections
+      // and back solves.
+      result.timing.linear_solver = t.PDSystemSolverTotal().TotalWallclockTime();
     }
     if (result.x.size() == static_cast<std::size_t>(nlp.num_variables()))
       result.max_violation = MaxViolation(nlp, result.x);

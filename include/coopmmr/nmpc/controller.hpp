@@ -23,10 +23,11 @@ struct ControllerOptions {
   /// failure): the robots stand still meanwhile, so it may exceed T_e.
   /// Default 30 s.
   double cold_start_max_cpu_time = 30.0;
-  /// Faces of a step's region farther than this from every body of the
-  /// starting guess are left out of a warm-started NLP; the solution is
-  /// then checked against the whole region and solved again with every face
-  /// if it leaves it. Default 0.5 m.
+  /// Inequalities (region faces, wedges, dynamic obstacles) with at least
+  /// this slack at the warm start are left out of its NLP; the solution is
+  /// then checked against all of them and solved again in full if it breaks
+  /// one. Default 0.5 (m for faces and wedges, m^2 for the squared distance
+  /// rows of dynamic obstacles).
   double face_prune_distance = 0.5;
   /// A plan is executed only when its largest constraint or bound
   /// violation is at most this. Default 1e-6.
@@ -59,8 +60,8 @@ struct HorizonPlan {
   int reference_index = 0;             ///< lambda
   int num_variables = 0, num_constraints = 0;
   double setup_seconds = 0.0;          ///< building the NLP and its patterns
-  double full_region_violation = 0.0;  ///< of the plan against its steps' whole regions
-  bool resolved_with_all_faces = false;  ///< the pruned NLP's plan left a region
+  double full_region_violation = 0.0;  ///< of the plan against every row, pruned ones included
+  bool resolved_with_all_faces = false;  ///< the pruned NLP's plan broke a pruned row
 };
 
 class NmpcController {
@@ -121,8 +122,5 @@ std::vector<StaticDisc> StaticDiscs(const FormationModel& model, const Formation
 /// (<= 0: all inside).
 double StaticViolation(const FormationModel& model, const FormationState& s, const geometry::HPolygon& p);
 
-/// The faces of `p` that some StaticDisc of `s` comes within `distance` of.
-std::vector<Face> NearFaces(const FormationModel& model, const FormationState& s, const geometry::HPolygon& p,
-                            double distance);
 
 }  // namespace coopmmr::nmpc

@@ -44,6 +44,36 @@ struct HorizonData {
   /// pruned ones far from the formation (it checks the full region after).
   std::vector<std::vector<Face>> faces;
   std::vector<PredictedObstacle> obstacles;
+  /// When not empty (a full point of the program, e.g. the warm start):
+  /// inequality rows with g <= -prune_distance there are left out of the
+  /// program; FullViolation still checks them.
+  std::vector<double> prune_at;
+  double prune_distance = 0.5;
+};
+
+/// Where each stage's variables sit in x (depends only on the team and N).
+class HorizonLayout {
+ public:
+  HorizonLayout(const FormationModel& model, int steps);
+  int steps() const { return steps_; }
+  int num_variables() const { return num_variables_; }
+  int ObjectIndex(int k) const { return stage_offset_[static_cast<std::size_t>(k)]; }
+  int StateIndex(int robot, int k) const { return ObjectIndex(k) + 4 + state_offset_[static_cast<std::size_t>(robot)]; }
+  /// @pre k < steps()
+  int InputIndex(int robot, int k) const {
+    return ObjectIndex(k) + 4 + total_states_ + input_offset_[static_cast<std::size_t>(robot)];
+  }
+  /// A point of the program from states (k = 0..N) and inputs (k < N).
+  std::vector<double> Pack(const std::vector<FormationState>& states,
+                           const std::vector<std::vector<Eigen::VectorXd>>& inputs) const;
+  FormationState StateAt(const std::vector<double>& x, int k) const;
+  Eigen::VectorXd InputAt(const std::vector<double>& x, int robot, int k) const;
+
+ private:
+  const FormationModel* model_;
+  int steps_ = 0;
+  std::vector<int> stage_offset_, state_offset_, input_offset_;
+  int total_states_ = 0, num_variables_ = 0;
 };
 
 class HorizonNlp final : public Nlp {
@@ -54,21 +84,24 @@ class HorizonNlp final : public Nlp {
   HorizonNlp(const FormationModel& model, HorizonData data);
 
   // Layout.
+  const HorizonLayout& layout() const { return layout_; }
   int steps() const { return data_.steps; }
-  int ObjectIndex(int k) const { return stage_offset_[static_cast<std::size_t>(k)]; }
-  int StateIndex(int robot, int k) const { return ObjectIndex(k) + 4 + state_offset_[static_cast<std::size_t>(robot)]; }
-  /// @pre k < steps()
-  int InputIndex(int robot, int k) const {
-    return ObjectIndex(k) + 4 + total_states_ + input_offset_[static_cast<std::size_t>(robot)];
-  }
-  FormationState StateAt(const std::vector<double>& x, int k) const;
-  Eigen::VectorXd InputAt(const std::vector<double>& x, int robot, int k) const;
-  /// A point of the program from states (k = 0..N) and inputs (k < N).
+  int ObjectIndex(int k) const { return layout_.ObjectIndex(k); }
+  int StateIndex(int robot, int k) const { return layout_.StateIndex(robot, k); }
+  int InputIndex(int robot, int k) const { return layout_.InputIndex(robot, k); }
+  FormationState StateAt(const std::vector<double>& x, int k) const { return layout_.StateAt(x, k); }
+  Eigen::VectorXd InputAt(const std::vector<double>& x, int robot, int k) const { return layout_.InputAt(x, robot, k); }
   std::vector<double> Pack(const std::vector<FormationState>& states,
-                           const std::vector<std::vector<Eigen::VectorXd>>& inputs) const;
+                           const std::vector<std::vector<Eigen::VectorXd>>& inputs) const {
+    return layout_.Pack(states, inputs);
+  }
   void SetInitialPoint(std::vector<double> x) { initial_point_ = std::move(x); }
   const HorizonData& data() const { return data_; }
   const std::vector<std::unique_ptr<StageBlock>>& blocks() const { return blocks_; }
+  /// Largest violation at x of every inequality row, those pruned included
+  /// (<= 0 when all hold).
+  double FullViolation(const std::vector<double>& x) const;
+  int num_pruned_rows() const { return pruned_rows_; }
 
   // Nlp.
   int num_variables() const override { return num_variables_; }
@@ -85,16 +118,19 @@ class HorizonNlp final : public Nlp {
 
  private:
   void AddBlock(std::unique_ptr<StageBlock> block, bool equality);
+  template <class F>
+  void AddInequalities(std::vector<int> vars, F f);
   void BuildBlocks();
   void BuildPatterns();
 
   const FormationModel& model_;
   HorizonData data_;
-  std::vector<int> stage_offset_, state_offset_, input_offset_;
-  int total_states_ = 0, total_inputs_ = 0;
+  HorizonLayout layout_;
   int num_variables_ = 0, num_rows_ = 0;
   std::vector<std::unique_ptr<StageBlock>> blocks_;
   std::vector<char> row_is_equality_;
+  std::vector<std::unique_ptr<StageBlock>> all_inequalities_;  ///< unpruned, for FullViolation
+  int pruned_rows_ = 0;
   std::vector<double> initial_point_;
   // Per block: which local entries are structurally nonzero and where they go.
   struct Scatter {

@@ -191,4 +191,21 @@ struct ObjectClearanceRows {
   }
 };
 
+/// Some rows of another stage function: those in `kept` (ascending). The
+/// NMPC leaves out inequalities that are far from active at its starting
+/// guess and checks them on the solution (see HorizonNlp).
+template <class F>
+struct SelectedRows {
+  F inner;
+  std::vector<int> kept;
+  int num_rows() const { return static_cast<int>(kept.size()); }
+  template <typename T>
+  void operator()(const T* z, T* out) const {
+    thread_local std::vector<T> all;
+    all.resize(static_cast<std::size_t>(inner.num_rows()));
+    inner(z, all.data());
+    for (std::size_t r = 0; r < kept.size(); ++r) out[r] = all[static_cast<std::size_t>(kept[r])];
+  }
+};
+
 }  // namespace coopmmr::nmpc

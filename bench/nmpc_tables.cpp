@@ -1,0 +1,153 @@
+// The online stage's tables (issue 3): the paper's Table 3 on compare.yaml
+// (differential drive against holonomic bases, same robots otherwise) and
+// the scaling of one horizon's solve with team size and horizon length,
+// with where the solve time goes. Prints Markdown tables.
+//
+//   ./build/bench/nmpc_tables [table3|scaling|all]
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <iostream>
+#include <numeric>
+
+#include "coopmmr/global/from_scenario.hpp"
+#include "coopmmr/io/run_outputs.hpp"
+#include "coopmmr/scenario/load.hpp"
+#include "coopmmr/sim/closed_loop.hpp"
+#include "coopmmr/sim/from_scenario.hpp"
+
+using namespace coopmmr;
+
+namespace {
+
+struct Stats {
+  double min = 0, mean = 0, sd = 0, max = 0, sum = 0;
+};
+
+Stats Of(const std::vector<double>& v) {
+  Stats s;
+  if (v.empty()) return s;
+  s.min = *std::min_element(v.begin(), v.end());
+  s.max = *std::max_element(v.begin(), v.end());
+  s.sum = std::accumulate(v.begin(), v.end(), 0.0);
+  s.mean = s.sum / static_cast<double>(v.size());
+  for (double x : v) s.sd += (x - s.mean) * (x - s.mean);
+  s.sd = std::sqrt(s.sd / static_cast<double>(v.size()));
+  return s;
+}
+
+scenario::Scenario Load(const std::string& name) {
+  return scenario::LoadScenario(std::string(COOPMMR_SOURCE_DIR) + "/scenarios/" + name + ".yaml");
+}
+
+sim::RunResult Run(const scenario::Scenario& s, int horizon_steps = -1) {
+  const auto formation = robot::NominalFormation(s, s.object.start);
+  if (formation.status != robot::FormationStatus::kOk) throw std::runtime_error(formation.message);
+  const auto plan = global::PlanGlobal(global::MakeGlobalProblem(s, formation.radius));
+  if (!plan.ok()) throw std::runtime_error(plan.reason);
+  const auto model = sim::MakeFormationModel(s, formation.robots);
+  auto options = sim::MakeControllerOptions(s);
+  if (horizon_steps > 0) options.horizon_steps = horizon_steps;
+  nmpc::NmpcController controller(model, sim::MakeRoute(plan), options, nmpc::MakeIpoptSolver());
+  return sim::RunClosedLoop(s, controller, sim::StartState(s, formation.robots));
+}
+
+std::vector<double> Norms(const sim::RunResult& r) {
+  std::vector<double> n;
+  for (std::size_t k = 0; k + 1 < r.rows.size(); ++k) {
+    double sq = 0;
+    for (const auto& u : r.rows[k].inputs) sq += u.squaredNorm();
+    n.push_back(std::sqrt(sq));
+  }
+  return n;
+}
+
+void Table3() {
+  scenario::Scenario diff = Load("compare");
+  scenario::Scenario holo = diff;
+  for (auto& r : holo.robots) r.type.base_model = scenario::BaseModel::kHolonomic;
+  // The holonomic base's extra input vy gets v's weight.
+  auto& w = holo.planner.weights.control;
+  w.insert(w.begin() + 1, w.front());
+  std::cout << "| bases | reached | horizons | solve min | solve mean ± sd | solve max | first (cold) solve | "
+               "iterations mean | effort sum ||u|| | effort mean ± sd ||u|| |\n|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& [name, s] : {std::pair{"differential drive", diff}, std::pair{"holonomic", holo}}) {
+    const sim::RunResult r = Run(s);
+    std::vector<double> t, it;
+    for (const auto& h : r.horizons) {
+      t.push_back(h.solve_time);
+      it.push_back(h.iterations);
+    }
+    const Stats st = Of(t), e = Of(Norms(r));
+    std::cout << fmt::format("| {} | {} at {:.2f} s | {} | {:.3f} s | {:.3f} ± {:.3f} s | {:.3f} s | {:.3f} s | {:.1f} | {:.2f} | {:.3f} ± {:.3f} |\n",
+                             name, r.reached() ? "yes" : "no", r.rows.back().t, r.horizons.size(), st.min, st.mean, st.sd,
+                             st.max, t.front(), Of(it).mean, e.sum, e.mean, e.sd);
+  }
+}
+
+// n robots around a regular n-gon plate in an open room, 6 m straight route
+// with one crate to pass; every robot of compare.yaml's type.
+scenario::Scenario Team(int n) {
+  scenario::Scenario s = Load("compare");
+  s.name = fmt::format("team_{}", n);
+  const double spacing = 0.75;  // m between neighbouring grasps
+  const double rho = std::max(0.3, n * spacing / (2 * M_PI));
+  s.workspace = geometry::Box({0.0, 0.0}, {12.0, 8.0});
+  s.static_obstacles = {{{5.5, 0.0}, {6.5, 0.0}, {6.5, 1.5}, {5.5, 1.5}}};
+  s.dynamic_obstacles.front().waypoints = {{0.0, {8.0, 7.5}}, {10.0, {8.0, 7.5}}, {40.0, {8.0, 0.5}}, {90.0, {8.0, 0.5}}};
+  s.object.footprint.clear();
+  const scenario::RobotSpec proto = s.robots.front();
+  s.robots.clear();
+  for (int i = 0; i < n; ++i) {
+    const double a = 2 * M_PI * i / n;
+    s.object.footprint.push_back(rho * geometry::Vec2(std::cos(a), std::sin(a)));
+    scenario::RobotSpec r = proto;
+    r.grasp_position = Eigen::Vector3d(rho * std::cos(a), rho * std::sin(a), 0.0);
+    r.grasp_yaw = a + M_PI;
+    s.robots.push_back(r);
+  }
+  s.object.start = {2.0, 4.0, 0.2, 0.0};
+  s.object.goal = {10.0, 4.0, 0.2, 0.0};
+  s.planner.max_time = 5 * s.planner.execute;  // a few horizons are enough to time them
+  return s;
+}
+
+void ScalingRow(const std::string& label, const scenario::Scenario& s, int steps) {
+  const sim::RunResult r = Run(s, steps);
+  std::vector<double> t, it, eval, lin;
+  for (std::size_t k = 1; k < r.horizons.size(); ++k) {  // warm-started horizons
+    const auto& h = r.horizons[k];
+    t.push_back(h.solve_time);
+    it.push_back(h.iterations);
+    eval.push_back(h.eval_time / h.solve_time);
+    lin.push_back(h.linear_solver_time / h.solve_time);
+  }
+  const auto& first = r.horizons.front();
+  std::cout << fmt::format("| {} | {} | {} x {} | {:.3f} s | {:.3f} s | {:.1f} | {:.3f} s / {} | {:.0f} % | {:.0f} % | {:.0f} % |\n",
+                           label, steps, first.num_variables, first.num_constraints, Of(t).mean, Of(t).max, Of(it).mean,
+                           first.solve_time, first.iterations, 100 * Of(eval).mean, 100 * Of(lin).mean,
+                           100 * (1 - Of(eval).mean - Of(lin).mean));
+}
+
+void Scaling() {
+  std::cout << "| robots | N_h | variables x constraints | warm solve mean | warm solve max | iterations mean | "
+               "cold solve / iterations | in evaluation | in linear algebra | rest of Ipopt |\n"
+               "|---|---|---|---|---|---|---|---|---|---|\n";
+  for (int n : {2, 3, 5, 8, 10}) ScalingRow(std::to_string(n), Team(n), 36);
+  for (int steps : {12, 24, 36, 48}) ScalingRow("5", Team(5), steps);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string what = argc > 1 ? argv[1] : "all";
+  try {
+    if (what == "table3" || what == "all") Table3();
+    if (what == "scaling" || what == "all") Scaling();
+  } catch (const std::exception& e) {
+    std::cerr << "nmpc_tables: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
