@@ -1,15 +1,14 @@
 #!/usr/bin/env bash
-# Installs what coopmmr needs, builds it (Release) and runs the built-in
-# default scenario (the paper's five-robot simulation) into out/default.
+# Installs what coopmmr needs, builds it (Release), runs the built-in default
+# scenario (the paper's five-robot simulation) into out/default and checks
+# the run with the independent verifier.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j "$(nproc)"
-# `run` (the closed loop) once it exists; the offline stage until then.
-if ./build/coopmmr --help 2>/dev/null | grep -qE '^ +run +'; then
-  ./build/coopmmr run --out out/default
-else
-  ./build/coopmmr plan paper_sim --out out/default
-fi
-echo "quickstart: results in out/default (open out/default/plan.svg)"
+status=0
+./build/coopmmr run --out out/default || status=$?
+./build/coopmmr verify paper_sim out/default || status=$?
+echo "quickstart: results in out/default (plan.svg, trajectory.csv, summary.json)"
+exit "$status"

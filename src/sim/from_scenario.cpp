@@ -78,7 +78,7 @@ nmpc::ControllerOptions MakeControllerOptions(const scenario::Scenario& s) {
   o.horizon_steps = static_cast<int>(std::lround(s.planner.horizon / s.planner.dt));
   o.execute_steps = static_cast<int>(std::lround(s.planner.execute / s.planner.dt));
   // The next plan must be ready when this one's executed part ends.
-  o.solver.max_cpu_time = std::max(0.1, 0.8 * s.planner.execute);
+  o.solver.max_cpu_time = std::max(0.1, 0.9 * s.planner.execute);
   return o;
 }
 

@@ -139,4 +139,79 @@ TEST(Cli, NoPathExitsOneAndStillWritesThePlanWithTheReason) {
   fs::remove_all(out);
 }
 
+std::string Fixture(const std::string& name) { return std::string(COOPMMR_SOURCE_DIR) + "/tests/data/" + name + ".yaml"; }
+
+TEST(Cli, RunWritesTheContractsFilesAndVerifyAgrees) {
+  const fs::path out = FreshDir("run");
+  const Result r = RunCli("run " + Fixture("short_hop") + " --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("horizon"), std::string::npos) << "progress on stderr";
+  for (const char* f : {"plan.json", "plan.svg", "trajectory.csv", "summary.json"}) EXPECT_TRUE(fs::exists(out / f)) << f;
+  const auto j = nlohmann::json::parse(ReadAll(out / "summary.json"));
+  EXPECT_EQ(j["status"], "reached");
+  for (const char* k : {"time_to_goal", "path_length", "min_static_margin", "min_dynamic_margin", "max_grasp_error"})
+    EXPECT_TRUE(j[k].is_number()) << k;
+  EXPECT_GT(j["min_static_margin"].get<double>(), 0.0);
+  EXPECT_LT(j["max_grasp_error"].get<double>(), 1e-3);
+  for (const char* k : {"min", "mean", "sd", "max"}) EXPECT_TRUE(j["solve_time_s"][k].is_number()) << k;
+  for (const char* k : {"sum_norm", "mean_norm", "sd_norm"}) EXPECT_TRUE(j["control_effort"][k].is_number()) << k;
+  ASSERT_FALSE(j["horizons"].empty());
+  for (const auto& h : j["horizons"]) {
+    EXPECT_TRUE(h["t0"].is_number());
+    EXPECT_TRUE(h["iterations"].is_number_integer());
+    EXPECT_EQ(h["status"], "solved");
+  }
+  const std::string header = ReadAll(out / "trajectory.csv").substr(0, 60);
+  EXPECT_EQ(header.rfind("t,obj_x,obj_y,obj_z,obj_yaw,r1_x,r1_y,r1_phi,r1_q1", 0), 0u) << header;
+
+  const Result v = RunCli("verify " + Fixture("short_hop") + " " + out.string());
+  EXPECT_EQ(v.status, 0) << v.output;
+  EXPECT_NE(v.output.find("all checks hold"), std::string::npos) << v.output;
+  fs::remove_all(out);
+}
+
+TEST(Cli, VerifyExitsOneOnATamperedRunAndTwoOnAMissingOne) {
+  const fs::path out = FreshDir("tamper");
+  ASSERT_EQ(RunCli("run " + Fixture("short_hop") + " -q --out " + out.string()).status, 0);
+  std::string csv = ReadAll(out / "trajectory.csv");
+  // Teleport robot 1 at row 3: its x column is the sixth.
+  std::vector<std::string> lines;
+  std::istringstream in(csv);
+  for (std::string l; std::getline(in, l);) lines.push_back(l);
+  ASSERT_GT(lines.size(), 4u);
+  std::string& row = lines[3];
+  std::size_t pos = 0;
+  for (int c = 0; c < 5; ++c) pos = row.find(',', pos) + 1;
+  row.replace(pos, row.find(',', pos) - pos, "0.5");
+  std::ofstream o(out / "trajectory.csv");
+  for (const auto& l : lines) o << l << "\n";
+  o.close();
+  const Result v = RunCli("verify " + Fixture("short_hop") + " " + out.string());
+  EXPECT_EQ(v.status, 1) << v.output;
+  EXPECT_NE(v.output.find("FAIL"), std::string::npos) << v.output;
+  EXPECT_EQ(RunCli("verify " + Fixture("short_hop") + " " + (out / "nowhere").string()).status, 2);
+  fs::remove_all(out);
+}
+
+TEST(Cli, RunThatDoesNotArriveExitsOneWithTheReasonInTheSummary) {
+  const fs::path out = FreshDir("late");
+  std::string yaml = ReadAll(Fixture("short_hop"));
+  yaml.replace(yaml.find("max_time: 40.0"), 14, "max_time: 2.0");
+  const fs::path file = WriteTemp("late", yaml);
+  const Result r = RunCli("run " + file.string() + " --out " + out.string());
+  EXPECT_EQ(r.status, 1) << r.output;
+  const auto j = nlohmann::json::parse(ReadAll(out / "summary.json"));
+  EXPECT_EQ(j["status"], "failed");
+  EXPECT_NE(j["reason"].get<std::string>().find("max_time"), std::string::npos);
+  EXPECT_TRUE(fs::exists(out / "trajectory.csv"));
+  fs::remove(file);
+  fs::remove_all(out);
+}
+
+TEST(Cli, RunHelpTeachesTheDefault) {
+  const Result r = RunCli("run --help");
+  EXPECT_EQ(r.status, 0);
+  EXPECT_NE(r.output.find("paper_sim"), std::string::npos) << r.output;
+}
+
 }  // namespace
