@@ -86,7 +86,7 @@ void Table3() {
   }
 }
 
-// n robots around a regular n-gon plate in an open room, 6 m straight route
+// n robots around a round plate (24-gon) in an open room, 6 m straight route
 // with one crate to pass; every robot of compare.yaml's type.
 scenario::Scenario Team(int n) {
   scenario::Scenario s = Load("compare");
@@ -97,11 +97,11 @@ scenario::Scenario Team(int n) {
   s.static_obstacles = {{{5.5, 0.0}, {6.5, 0.0}, {6.5, 1.5}, {5.5, 1.5}}};
   s.dynamic_obstacles.front().waypoints = {{0.0, {8.0, 7.5}}, {10.0, {8.0, 7.5}}, {40.0, {8.0, 0.5}}, {90.0, {8.0, 0.5}}};
   s.object.footprint.clear();
+  for (int i = 0; i < 24; ++i) s.object.footprint.push_back(rho * geometry::Vec2(std::cos(M_PI * i / 12), std::sin(M_PI * i / 12)));
   const scenario::RobotSpec proto = s.robots.front();
   s.robots.clear();
   for (int i = 0; i < n; ++i) {
     const double a = 2 * M_PI * i / n;
-    s.object.footprint.push_back(rho * geometry::Vec2(std::cos(a), std::sin(a)));
     scenario::RobotSpec r = proto;
     r.grasp_position = Eigen::Vector3d(rho * std::cos(a), rho * std::sin(a), 0.0);
     r.grasp_yaw = a + M_PI;

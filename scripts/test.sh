@@ -16,6 +16,6 @@ ctest --test-dir build --output-on-failure -j "$jobs"
 if [ "${COOPMMR_SKIP_SANITIZE:-0}" != 1 ]; then
   cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCOOPMMR_SANITIZE=ON -DCOOPMMR_BUILD_BENCH=OFF
   cmake --build build-sanitize -j "$jobs"
-  COOPMMR_TEST_MAPS=300 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+  COOPMMR_TEST_MAPS=300 COOPMMR_TEST_SCENARIO_RUNS=none ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
     ctest --test-dir build-sanitize --output-on-failure -j "$jobs"
 fi

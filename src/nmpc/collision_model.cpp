@@ -70,7 +70,8 @@ std::vector<ObjectDisc> CoverFootprint(const std::vector<Vec2>& footprint) {
   const Vec2 size = hi - lo;
   const int axis = size.x() >= size.y() ? 0 : 1;
   const double ratio = size[axis] / std::max(size[1 - axis], 1e-9);
-  const int pieces = std::max(1, static_cast<int>(std::lround(ratio)));
+  // Capped: a sliver (or a degenerate footprint) gets at most 64 discs.
+  const int pieces = std::clamp(static_cast<int>(std::lround(std::min(ratio, 64.0))), 1, 64);
   std::vector<ObjectDisc> discs;
   if (pieces == 1) {
     double r = 0.0;

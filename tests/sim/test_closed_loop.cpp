@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -188,6 +189,38 @@ TEST(Verify, WrongColumnsAreRefusedByName) {
     EXPECT_NE(std::string(e.what()).find("r1_why"), std::string::npos) << e.what();
   }
 }
+
+}  // namespace
+}  // namespace coopmmr
+
+namespace coopmmr {
+namespace {
+
+// Every shipped scenario run to the goal and checked by the verifier.
+// COOPMMR_TEST_SCENARIO_RUNS picks which: "fast" (default: the ones that
+// take seconds), "all" (adds the minutes-long ones), "none" (the sanitizer
+// build, where they would take too long).
+class ScenarioRunTest : public ::testing::TestWithParam<std::pair<const char*, bool>> {};
+
+TEST_P(ScenarioRunTest, ReachesTheGoalAndVerifies) {
+  const auto [name, fast] = GetParam();
+  const char* env = std::getenv("COOPMMR_TEST_SCENARIO_RUNS");
+  const std::string which = env ? env : "fast";
+  if (which == "none" || (which == "fast" && !fast))
+    GTEST_SKIP() << name << ": set COOPMMR_TEST_SCENARIO_RUNS=all to run it";
+  const scenario::Scenario s = scenario::LoadScenario(std::string(COOPMMR_SOURCE_DIR) + "/scenarios/" + name + ".yaml");
+  const LoopRun run = RunScenario(s);
+  ASSERT_TRUE(run.result.reached()) << name << ": " << run.result.reason;
+  const auto report = verify::VerifyRun(s, run.table);
+  EXPECT_TRUE(report.ok()) << name << "\n" << report.Table();
+}
+
+INSTANTIATE_TEST_SUITE_P(Shipped, ScenarioRunTest,
+                         ::testing::Values(std::pair{"compare", true}, std::pair{"paper_hw", true},
+                                           std::pair{"concave_clutter", true}, std::pair{"paper_sim", false},
+                                           std::pair{"maze", false}, std::pair{"warehouse_beam", false},
+                                           std::pair{"eight_robots", false}),
+                         [](const auto& param_info) { return std::string(param_info.param.first); });
 
 }  // namespace
 }  // namespace coopmmr
