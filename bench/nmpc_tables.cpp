@@ -41,7 +41,9 @@ scenario::Scenario Load(const std::string& name) {
   return scenario::LoadScenario(std::string(COOPMMR_SOURCE_DIR) + "/scenarios/" + name + ".yaml");
 }
 
-sim::RunResult Run(const scenario::Scenario& s, int horizon_steps = -1) {
+// horizon_steps > 0 overrides N_h; uncapped lifts the real-time cap on each
+// solve (for timing the solves themselves rather than the closed loop).
+sim::RunResult Run(const scenario::Scenario& s, int horizon_steps = -1, bool uncapped = false) {
   const auto formation = robot::NominalFormation(s, s.object.start);
   if (formation.status != robot::FormationStatus::kOk) throw std::runtime_error(formation.message);
   const auto plan = global::PlanGlobal(global::MakeGlobalProblem(s, formation.radius));
@@ -49,6 +51,7 @@ sim::RunResult Run(const scenario::Scenario& s, int horizon_steps = -1) {
   const auto model = sim::MakeFormationModel(s, formation.robots);
   auto options = sim::MakeControllerOptions(s);
   if (horizon_steps > 0) options.horizon_steps = horizon_steps;
+  if (uncapped) options.solver.max_cpu_time = options.cold_start_max_cpu_time = 120.0;
   nmpc::NmpcController controller(model, sim::MakeRoute(plan), options, nmpc::MakeIpoptSolver());
   return sim::RunClosedLoop(s, controller, sim::StartState(s, formation.robots));
 }
@@ -109,12 +112,12 @@ scenario::Scenario Team(int n) {
   }
   s.object.start = {2.0, 4.0, 0.2, 0.0};
   s.object.goal = {10.0, 4.0, 0.2, 0.0};
-  s.planner.max_time = 5 * s.planner.execute;  // a few horizons are enough to time them
+  s.planner.max_time = 4 * s.planner.execute;  // a cold start and three warm horizons
   return s;
 }
 
 void ScalingRow(const std::string& label, const scenario::Scenario& s, int steps) {
-  const sim::RunResult r = Run(s, steps);
+  const sim::RunResult r = Run(s, steps, /*uncapped=*/true);
   std::vector<double> t, it, eval, lin;
   for (std::size_t k = 1; k < r.horizons.size(); ++k) {  // warm-started horizons
     const auto& h = r.horizons[k];

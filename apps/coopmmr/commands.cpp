@@ -50,31 +50,45 @@ void PrepareOutDir(const std::string& dir) {
   if (ec) throw std::runtime_error(fmt::format("cannot create output directory {}: {}", dir, ec.message()));
 }
 
+// The scenario and its nominal formation; false (and the message printed)
+// for invalid input.
+bool LoadWithFormation(const std::string& what, scenario::Scenario& s, robot::FormationResult& formation) {
+  try {
+    s = Load(what);
+    formation = Formation(s);
+    return true;
+  } catch (const scenario::ScenarioError& e) {
+    std::cerr << "coopmmr: invalid scenario: " << e.what() << "\n";
+    return false;
+  }
+}
+
+// plan.json and plan.svg; false (and the message printed) if they cannot be written.
+bool WritePlanFiles(const std::string& dir, const scenario::Scenario& s, const global::GlobalPlan& plan,
+                    const robot::FormationResult& formation) {
+  try {
+    PrepareOutDir(dir);
+    io::WriteFileAtomically((fs::path(dir) / "plan.json").string(), io::PlanToJson(plan, formation.robots));
+    io::WriteFileAtomically((fs::path(dir) / "plan.svg").string(), io::PlanToSvg(s, plan, formation.robots));
+    return true;
+  } catch (const std::exception& e) {
+    std::cerr << "coopmmr: " << e.what() << "\n";
+    return false;
+  }
+}
+
 }  // namespace
 
 int PlanCommand(const std::string& scenario_arg, const std::string& out_dir, const Verbosity& v) {
   scenario::Scenario s;
   robot::FormationResult formation;
-  try {
-    s = Load(scenario_arg);
-    formation = Formation(s);
-  } catch (const scenario::ScenarioError& e) {
-    std::cerr << "coopmmr: invalid scenario: " << e.what() << "\n";
-    return kExitInvalid;
-  }
+  if (!LoadWithFormation(scenario_arg, s, formation)) return kExitInvalid;
   const double r_f = s.planner.has_formation_radius() ? s.planner.formation_radius : formation.radius;
   if (v.verbose)
     std::cerr << fmt::format("coopmmr: {} robots, formation radius {:.3f} m{}\n", s.robots.size(), r_f,
                              s.planner.has_formation_radius() ? " (from planner.formation_radius)" : "");
   const global::GlobalPlan plan = global::PlanGlobal(global::MakeGlobalProblem(s, r_f));
-  try {
-    PrepareOutDir(out_dir);
-    io::WriteFileAtomically((fs::path(out_dir) / "plan.json").string(), io::PlanToJson(plan, formation.robots));
-    io::WriteFileAtomically((fs::path(out_dir) / "plan.svg").string(), io::PlanToSvg(s, plan, formation.robots));
-  } catch (const std::exception& e) {
-    std::cerr << "coopmmr: " << e.what() << "\n";
-    return kExitInvalid;
-  }
+  if (!WritePlanFiles(out_dir, s, plan, formation)) return kExitInvalid;
   if (!v.quiet) std::cerr << (v.verbose ? plan.FullReport() : plan.BriefReport() + "\n");
   if (!plan.ok()) {
     std::cerr << "coopmmr: no plan: " << plan.reason << "\n";
@@ -103,24 +117,12 @@ void WriteRunFiles(const std::string& dir, const scenario::Scenario& s, const si
 int RunCommand(const std::string& scenario_arg, const std::string& out_dir, const Verbosity& v) {
   scenario::Scenario s;
   robot::FormationResult formation;
-  try {
-    s = Load(scenario_arg.empty() ? std::string("paper_sim") : scenario_arg);
-    formation = Formation(s);
-  } catch (const scenario::ScenarioError& e) {
-    std::cerr << "coopmmr: invalid scenario: " << e.what() << "\n";
+  if (!LoadWithFormation(scenario_arg.empty() ? std::string("paper_sim") : scenario_arg, s, formation))
     return kExitInvalid;
-  }
   if (!v.quiet && scenario_arg.empty()) std::cerr << "coopmmr: no scenario given: running the built-in paper_sim\n";
   const double r_f = s.planner.has_formation_radius() ? s.planner.formation_radius : formation.radius;
   const global::GlobalPlan plan = global::PlanGlobal(global::MakeGlobalProblem(s, r_f));
-  try {
-    PrepareOutDir(out_dir);
-    io::WriteFileAtomically((fs::path(out_dir) / "plan.json").string(), io::PlanToJson(plan, formation.robots));
-    io::WriteFileAtomically((fs::path(out_dir) / "plan.svg").string(), io::PlanToSvg(s, plan, formation.robots));
-  } catch (const std::exception& e) {
-    std::cerr << "coopmmr: " << e.what() << "\n";
-    return kExitInvalid;
-  }
+  if (!WritePlanFiles(out_dir, s, plan, formation)) return kExitInvalid;
   if (!v.quiet) std::cerr << plan.BriefReport() << "\n";
 
   const nmpc::FormationState start = sim::StartState(s, formation.robots);
