@@ -3,7 +3,7 @@
 // the scaling of one horizon's solve with team size and horizon length,
 // with where the solve time goes. Prints Markdown tables.
 //
-//   ./build/bench/nmpc_tables [table3|scaling|all]
+//   ./build/bench/nmpc_tables [table3|scaling|team|horizon|big|all]
 
 #include <fmt/format.h>
 
@@ -133,12 +133,10 @@ void ScalingRow(const std::string& label, const scenario::Scenario& s, int steps
                            100 * (1 - Of(eval).mean - Of(lin).mean));
 }
 
-void Scaling() {
+void ScalingHeader() {
   std::cout << "| robots | N_h | variables x constraints | warm solve mean | warm solve max | iterations mean | "
                "cold solve / iterations | in evaluation | in linear algebra | rest of Ipopt |\n"
                "|---|---|---|---|---|---|---|---|---|---|\n";
-  for (int n : {2, 3, 5, 8, 10}) ScalingRow(std::to_string(n), Team(n), 36);
-  for (int steps : {12, 24, 36, 48}) ScalingRow("5", Team(5), steps);
 }
 
 }  // namespace
@@ -147,7 +145,13 @@ int main(int argc, char** argv) {
   const std::string what = argc > 1 ? argv[1] : "all";
   try {
     if (what == "table3" || what == "all") Table3();
-    if (what == "scaling" || what == "all") Scaling();
+    if (what == "scaling" || what == "team" || what == "horizon" || what == "big" || what == "all") ScalingHeader();
+    if (what == "big")  // the large teams alone: their cold starts take minutes
+      for (int n : {8, 10}) ScalingRow(std::to_string(n), Team(n), 36);
+    if (what == "scaling" || what == "team" || what == "all")
+      for (int n : {2, 3, 5, 8, 10}) ScalingRow(std::to_string(n), Team(n), 36);
+    if (what == "scaling" || what == "horizon" || what == "all")
+      for (int steps : {12, 24, 36, 48}) ScalingRow("5", Team(5), steps);
   } catch (const std::exception& e) {
     std::cerr << "nmpc_tables: " << e.what() << "\n";
     return 1;
