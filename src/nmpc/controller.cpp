@@ -30,15 +30,19 @@ bool ControllerOptions::IsValid(std::string* error) const {
   return solver.IsValid(error);
 }
 
-Route Route::Build(std::vector<Vec2> samples, std::vector<geometry::HPolygon> regions) {
+Route Route::Build(std::vector<Vec2> samples, std::vector<geometry::HPolygon> regions, bool ends_in_goal_region) {
   Route route{std::move(samples), std::move(regions), {}};
   const int count = static_cast<int>(route.regions.size());
+  // The goal's own region serves the goal sample only: entered earlier (it is
+  // often deeper than the last segment's well before the goal), it asked the
+  // formation to be where it did not fit and stalled paper_hw 1.6 m short.
+  const int walk_end = ends_in_goal_region ? count - 1 : count;
   int r = 0;
   for (const Vec2& p : route.samples) {
     // Leave the current region for the next one where the next holds the
     // sample at least as deeply (the middle of their overlap along the
     // reference), or where the current one no longer holds it at all.
-    while (r + 1 < count) {
+    while (r + 1 < walk_end) {
       const auto& here = route.regions[At(r)];
       const auto& next = route.regions[At(r + 1)];
       const bool here_holds = here.Contains(p, 1e-9), next_holds = next.Contains(p, 1e-9);
@@ -46,14 +50,15 @@ Route Route::Build(std::vector<Vec2> samples, std::vector<geometry::HPolygon> re
       if (!here_holds && !next_holds) {
         // Only where regions meet in a point: take the first later one holding p.
         int later = r + 2;
-        while (later < count && !route.regions[At(later)].Contains(p, 1e-9)) ++later;
-        if (later < count) r = later;
+        while (later < walk_end && !route.regions[At(later)].Contains(p, 1e-9)) ++later;
+        if (later < walk_end) r = later;
         break;
       }
       ++r;
     }
     route.sample_region.push_back(r);
   }
+  if (ends_in_goal_region && !route.sample_region.empty()) route.sample_region.back() = count - 1;
   return route;
 }
 

@@ -70,7 +70,7 @@ nmpc::Route MakeRoute(const global::GlobalPlan& plan) {
   if (plan.start_region) regions.push_back(plan.start_region->polygon);
   for (const auto& r : plan.regions) regions.push_back(r.polygon);
   if (plan.goal_region) regions.push_back(plan.goal_region->polygon);
-  return nmpc::Route::Build(plan.reference.samples, std::move(regions));
+  return nmpc::Route::Build(plan.reference.samples, std::move(regions), plan.goal_region.has_value());
 }
 
 nmpc::ControllerOptions MakeControllerOptions(const scenario::Scenario& s) {

@@ -47,9 +47,11 @@ struct Route {
   std::vector<int> sample_region;           ///< one per sample
 
   /// Sample j's region: the deepest containing one among the current region
-  /// and the next, never going back (see docs/algorithms.md, "Regions per
-  /// step").
-  static Route Build(std::vector<Vec2> samples, std::vector<geometry::HPolygon> regions);
+  /// and the next, never going back (docs/algorithms.md §11). When
+  /// `ends_in_goal_region`, the last region is the one centred on the goal
+  /// and serves only the last sample (the goal).
+  static Route Build(std::vector<Vec2> samples, std::vector<geometry::HPolygon> regions,
+                     bool ends_in_goal_region = false);
 };
 
 struct HorizonPlan {
