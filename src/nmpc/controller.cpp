@@ -176,7 +176,7 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
   plan.setup_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   SolverOptions solver_options = options_.solver;
-  if (!last_) solver_options.max_cpu_time = options_.cold_start_max_cpu_time;
+  if (!last_ || retrying_) solver_options.max_cpu_time = options_.cold_start_max_cpu_time;
   plan.solve = solver_->Solve(nlp, solver_options);
   if (plan.solve.x.size() != At(nlp.num_variables())) return plan;
   for (int k = 0; k <= n; ++k) plan.states.push_back(nlp.StateAt(plan.solve.x, k));
@@ -224,10 +224,17 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
     plan.resolved_with_all_faces = true;
     plan.solve.timing.total += first_time;
   }
-  if (plan.executable)
+  if (plan.executable) {
     last_ = std::make_unique<LastPlan>(LastPlan{plan.states, plan.inputs, region_of_step});
-  else
-    last_.reset();
+    retrying_ = false;
+  } else if (last_ && !retrying_) {
+    // The robots now stop where this plan's guess starts: the next attempt
+    // reuses the same guess with the cold-start time (they stand still).
+    retrying_ = true;
+  } else {
+    last_.reset();  // then from rest
+    retrying_ = false;
+  }
   return plan;
 }
 
