@@ -114,7 +114,7 @@ void WriteRunFiles(const std::string& dir, const scenario::Scenario& s, const si
 
 }  // namespace
 
-int RunCommand(const std::string& scenario_arg, const std::string& out_dir, const Verbosity& v) {
+int RunCommand(const std::string& scenario_arg, const std::string& out_dir, const Verbosity& v, double solve_time_cap) {
   scenario::Scenario s;
   robot::FormationResult formation;
   if (!LoadWithFormation(scenario_arg.empty() ? std::string("paper_sim") : scenario_arg, s, formation))
@@ -134,7 +134,10 @@ int RunCommand(const std::string& scenario_arg, const std::string& out_dir, cons
     for (const auto& r : s.robots) run.rows.back().inputs.push_back(Eigen::VectorXd::Zero(r.type.num_inputs()));
   } else {
     const nmpc::FormationModel model = sim::MakeFormationModel(s, formation.robots);
-    nmpc::NmpcController controller(model, sim::MakeRoute(plan), sim::MakeControllerOptions(s), nmpc::MakeIpoptSolver());
+    nmpc::ControllerOptions controller_options = sim::MakeControllerOptions(s);
+    if (solve_time_cap > 0)
+      controller_options.solver.max_cpu_time = controller_options.cold_start_max_cpu_time = solve_time_cap;
+    nmpc::NmpcController controller(model, sim::MakeRoute(plan), controller_options, nmpc::MakeIpoptSolver());
     sim::RunOptions options;
     const int expected = static_cast<int>(std::ceil(plan.reference.duration() / s.planner.execute)) + 1;
     options.on_horizon = [&](const sim::HorizonRecord& h, double t, int k) {

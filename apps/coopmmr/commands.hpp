@@ -18,7 +18,8 @@ int PlanCommand(const std::string& scenario, const std::string& out_dir, const V
 
 /// `coopmmr run [SCENARIO] --out DIR`: offline stage, then the closed loop;
 /// writes plan.json, plan.svg, trajectory.csv and summary.json.
-int RunCommand(const std::string& scenario, const std::string& out_dir, const Verbosity& v);
+/// solve_time_cap > 0 replaces both per-horizon CPU caps (warm 0.9 T_e, from rest 30 s).
+int RunCommand(const std::string& scenario, const std::string& out_dir, const Verbosity& v, double solve_time_cap = 0.0);
 
 /// `coopmmr verify SCENARIO DIR`: exit 0 when every check holds.
 int VerifyCommand(const std::string& scenario, const std::string& dir, const Verbosity& v);

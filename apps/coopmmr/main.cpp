@@ -40,6 +40,11 @@ int main(int argc, char** argv) {
   run->add_option("--out", run_dir, "Directory for the result files (created if missing)")->required();
   run->add_flag("-q,--quiet", verbosity.quiet, "Print nothing but errors");
   run->add_flag("-v,--verbose", verbosity.verbose, "Print the verification table too");
+  double solve_time_cap = 0.0;
+  run->add_option("--solve-time-cap", solve_time_cap,
+                  "CPU seconds each horizon's solve may take (default: 0.9 T_e, or 30 s when planning from rest).\n"
+                  "A larger cap is not real time; it is for slow machines and instrumented builds.")
+      ->check(CLI::PositiveNumber);
 
   std::string verify_scenario, verify_dir;
   auto* verify = app.add_subcommand(
@@ -62,7 +67,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (*plan) return PlanCommand(scenario, out_dir, verbosity);
-    if (*run) return RunCommand(run_scenario, run_dir, verbosity);
+    if (*run) return RunCommand(run_scenario, run_dir, verbosity, solve_time_cap);
     if (*verify) return VerifyCommand(verify_scenario, verify_dir, verbosity);
     if (*list) return ListScenariosCommand();
   } catch (const std::exception& e) {

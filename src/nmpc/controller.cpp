@@ -27,6 +27,7 @@ bool ControllerOptions::IsValid(std::string* error) const {
   if (reference_search_window < 1) return fail("reference_search_window must be >= 1");
   if (!(cold_start_max_cpu_time > 0)) return fail("cold_start_max_cpu_time must be > 0");
   if (!(face_prune_distance > 0)) return fail("face_prune_distance must be > 0");
+  if (cold_start_max_iterations < 1) return fail("cold_start_max_iterations must be >= 1");
   return solver.IsValid(error);
 }
 
@@ -181,7 +182,10 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
   plan.setup_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   SolverOptions solver_options = options_.solver;
-  if (!last_ || retrying_) solver_options.max_cpu_time = options_.cold_start_max_cpu_time;
+  if (!last_ || retrying_) {
+    solver_options.max_cpu_time = options_.cold_start_max_cpu_time;
+    solver_options.max_iterations = options_.cold_start_max_iterations;
+  }
   plan.solve = solver_->Solve(nlp, solver_options);
   if (plan.solve.x.size() != At(nlp.num_variables())) return plan;
   for (int k = 0; k <= n; ++k) plan.states.push_back(nlp.StateAt(plan.solve.x, k));

@@ -35,7 +35,10 @@ LoopRun RunScenario(const scenario::Scenario& s) {
   const auto plan = global::PlanGlobal(global::MakeGlobalProblem(s, formation.radius));
   EXPECT_TRUE(plan.ok()) << plan.reason;
   const auto model = sim::MakeFormationModel(s, formation.robots);
-  nmpc::NmpcController controller(model, sim::MakeRoute(plan), sim::MakeControllerOptions(s), nmpc::MakeIpoptSolver());
+  // Lifted time caps: what a test sees must not depend on the machine's speed.
+  nmpc::ControllerOptions options = sim::MakeControllerOptions(s);
+  options.solver.max_cpu_time = options.cold_start_max_cpu_time = 1000.0;
+  nmpc::NmpcController controller(model, sim::MakeRoute(plan), options, nmpc::MakeIpoptSolver());
   LoopRun run;
   run.result = sim::RunClosedLoop(s, controller, sim::StartState(s, formation.robots));
   const fs::path csv = fs::temp_directory_path() / ("coopmmr_run_" + s.name + std::to_string(::getpid()) + ".csv");

@@ -23,6 +23,8 @@ struct ControllerOptions {
   /// failure): the robots stand still meanwhile, so it may exceed T_e.
   /// Default 30 s.
   double cold_start_max_cpu_time = 30.0;
+  /// Iteration cap for such a plan. Default 500.
+  int cold_start_max_iterations = 500;
   /// Inequalities (region faces, wedges, dynamic obstacles) with at least
   /// this slack at the warm start are left out of its NLP; the solution is
   /// then checked against all of them and solved again in full if it breaks
