@@ -131,15 +131,13 @@ std::vector<int> NmpcController::RegionsPerStep(int lambda, const std::vector<Fo
     // it, take one the guess fits (the last plan's region for that instant
     // first): the guess then satisfies every static row, and the formation
     // passes into the next region once it can, instead of being asked to jump.
-    // Then every other region, nearest along the route first: a formation
-    // stopped after a failure may lag the reference by several regions, and
-    // it fits the one its executed plan kept it in.
+    // Only the neighbours: falling back to any region the guess fits (tried)
+    // let a formation stay in its region for ever at paper_sim's corridor
+    // mouth; a step that fits none of these is asked to move on.
     std::vector<int> candidates = {preferred};
     if (last_) candidates.push_back(last_->regions[At(std::min(k + options_.execute_steps, n))]);
-    for (int d = 1; d < regions; ++d) {
-      candidates.push_back(preferred - d);
-      candidates.push_back(preferred + d);
-    }
+    candidates.push_back(preferred - 1);
+    candidates.push_back(preferred + 1);
     chosen[At(k)] = preferred;
     for (int c : candidates) {
       if (c < 0 || c >= regions) continue;
