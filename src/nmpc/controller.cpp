@@ -180,7 +180,7 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
   plan.setup_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   SolverOptions solver_options = options_.solver;
-  if (!last_ || retrying_) {
+  if (!last_) {
     solver_options.max_cpu_time = options_.cold_start_max_cpu_time;
     solver_options.max_iterations = options_.cold_start_max_iterations;
   }
@@ -231,17 +231,13 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
     plan.resolved_with_all_faces = true;
     plan.solve.timing.total += first_time;
   }
-  if (plan.executable) {
+  // After a plan that may not run, the next starts from rest. Retrying the
+  // same warm start first (with the cold-start caps) was tried: at
+  // paper_sim's corridor mouth it settled into a plan that never moved.
+  if (plan.executable)
     last_ = std::make_unique<LastPlan>(LastPlan{plan.states, plan.inputs, region_of_step});
-    retrying_ = false;
-  } else if (last_ && !retrying_) {
-    // The robots now stop where this plan's guess starts: the next attempt
-    // reuses the same guess with the cold-start time (they stand still).
-    retrying_ = true;
-  } else {
-    last_.reset();  // then from rest
-    retrying_ = false;
-  }
+  else
+    last_.reset();
   return plan;
 }
 

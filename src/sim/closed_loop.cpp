@@ -97,8 +97,7 @@ RunResult RunClosedLoop(const scenario::Scenario& s, nmpc::NmpcController& contr
     if (options.on_horizon) options.on_horizon(h, t_of(step), static_cast<int>(run.horizons.size()));
 
     if (!plan.executable) {
-      // Stop where we are for one step, then plan again from this state (the
-      // controller retries its warm start once, then starts from rest).
+      // Stop where we are for one step; the controller plans again from rest.
       ++run.failures;
       if (++consecutive_failures >= options.max_consecutive_failures) {
         run.status = RunStatus::kSolverFailures;

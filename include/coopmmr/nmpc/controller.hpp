@@ -78,13 +78,9 @@ class NmpcController {
   /// Plans from `x0`, with obstacles as measured at this instant.
   HorizonPlan Plan(const FormationState& x0, const std::vector<PredictedObstacle>& obstacles);
 
-  /// Forget the last plan: the next one starts from rest. (Plan itself, after
-  /// a plan that may not be executed, first retries the same warm start with
-  /// the cold-start time cap, the robots standing still, then from rest.)
-  void ResetWarmStart() {
-    last_.reset();
-    retrying_ = false;
-  }
+  /// Forget the last plan: the next one starts from rest (Plan does this
+  /// itself after a plan that may not be executed).
+  void ResetWarmStart() { last_.reset(); }
 
   const ControllerOptions& options() const { return options_; }
   const Route& route() const { return route_; }
@@ -115,7 +111,6 @@ class NmpcController {
     std::vector<int> regions;  ///< per step
   };
   std::unique_ptr<LastPlan> last_;
-  bool retrying_ = false;  ///< the last warm start failed; robots stopped at its start
 };
 
 std::vector<Face> FacesOf(const geometry::HPolygon& p);
