@@ -85,10 +85,14 @@ void HorizonNlp::AddInequalities(std::vector<int> vars, F f) {
 double HorizonNlp::FullViolation(const std::vector<double>& x) const {
   std::vector<double> z, g;
   double worst = -kInfinity;
-  std::vector<double> all(At(num_rows_));
-  Constraints(x.data(), all.data());
-  for (int r = 0; r < num_rows_; ++r)
-    if (!row_is_equality_[At(r)]) worst = std::max(worst, all[At(r)]);
+  if (all_inequalities_.empty()) {  // nothing pruned: the program's own rows are all of them
+    std::vector<double> all(At(num_rows_));
+    Constraints(x.data(), all.data());
+    for (int r = 0; r < num_rows_; ++r)
+      if (!row_is_equality_[At(r)]) worst = std::max(worst, all[At(r)]);
+    return worst;
+  }
+  // Pruned: the unpruned blocks hold every inequality, kept rows included.
   for (const auto& block : all_inequalities_) {
     z.resize(At(block->num_vars()));
     g.resize(At(block->num_rows()));
