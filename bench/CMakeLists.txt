@@ -22,3 +22,10 @@ target_link_libraries(nmpc_tables PRIVATE coopmmr fmt::fmt)
 target_compile_definitions(nmpc_tables PRIVATE COOPMMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(nmpc_tables PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 coopmmr_warnings(nmpc_tables)
+
+# One horizon NLP's evaluation costs (values, Jacobian, Hessian).
+add_executable(bench_nlp_eval bench_nlp_eval.cpp)
+target_link_libraries(bench_nlp_eval PRIVATE coopmmr benchmark::benchmark)
+target_compile_definitions(bench_nlp_eval PRIVATE COOPMMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(bench_nlp_eval PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+coopmmr_warnings(bench_nlp_eval)

@@ -21,6 +21,10 @@ add_library(coopmmr
   nmpc/formation_model.cpp
   nmpc/horizon_nlp.cpp
   nmpc/ipopt_solver.cpp
+  nmpc/nlp_solver.cpp
+  nmpc/box.cpp
+  nmpc/kkt_system.cpp
+  nmpc/interior_point_solver.cpp
   nmpc/controller.cpp
   sim/from_scenario.cpp
   sim/closed_loop.cpp
@@ -31,7 +35,7 @@ add_library(coopmmr::coopmmr ALIAS coopmmr)
 target_include_directories(coopmmr PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(coopmmr PUBLIC Eigen3::Eigen Boost::boost fmt::fmt
+target_link_libraries(coopmmr PUBLIC Eigen3::Eigen Boost::boost fmt::fmt Threads::Threads
                       PRIVATE yaml-cpp nlohmann_json::nlohmann_json PkgConfig::IPOPT)
 # Boost.Geometry default-constructs points; Eigen would leave them
 # uninitialised. Zeroing costs nothing measurable here and removes that UB.

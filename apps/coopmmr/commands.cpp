@@ -137,7 +137,7 @@ int RunCommand(const std::string& scenario_arg, const std::string& out_dir, cons
     nmpc::ControllerOptions controller_options = sim::MakeControllerOptions(s);
     if (solve_time_cap > 0)
       controller_options.solver.max_cpu_time = controller_options.cold_start_max_cpu_time = solve_time_cap;
-    nmpc::NmpcController controller(model, sim::MakeRoute(plan), controller_options, nmpc::MakeIpoptSolver());
+    nmpc::NmpcController controller(model, sim::MakeRoute(plan), controller_options, nmpc::MakeSolver(s.planner.solver));
     sim::RunOptions options;
     const int expected = static_cast<int>(std::ceil(plan.reference.duration() / s.planner.execute)) + 1;
     options.on_horizon = [&](const sim::HorizonRecord& h, double t, int k) {

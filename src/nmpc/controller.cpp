@@ -28,6 +28,8 @@ bool ControllerOptions::IsValid(std::string* error) const {
   if (!(cold_start_max_cpu_time > 0)) return fail("cold_start_max_cpu_time must be > 0");
   if (!(face_prune_distance > 0)) return fail("face_prune_distance must be > 0");
   if (cold_start_max_iterations < 1) return fail("cold_start_max_iterations must be >= 1");
+  if (!(warm_start_barrier > 0)) return fail("warm_start_barrier must be > 0");
+  if (evaluation_threads < 1) return fail("evaluation_threads must be >= 1");
   return solver.IsValid(error);
 }
 
@@ -168,6 +170,7 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
     data.faces.push_back(FacesOf(route_.regions[At(region_of_step[At(k)])]));
   }
   data.obstacles = obstacles;
+  data.evaluation_threads = options_.evaluation_threads;
   const std::vector<double> guess = HorizonLayout(model_, n).Pack(states, inputs);
   if (prune_distance < kInfinity) {
     data.prune_at = guess;
@@ -180,6 +183,7 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
   plan.setup_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   SolverOptions solver_options = options_.solver;
+  if (last_) solver_options.initial_barrier = options_.warm_start_barrier;
   if (!last_) {
     solver_options.max_cpu_time = options_.cold_start_max_cpu_time;
     solver_options.max_iterations = options_.cold_start_max_iterations;

@@ -4,6 +4,7 @@
 #include <map>
 #include <random>
 #include <stdexcept>
+#include <thread>
 
 namespace coopmmr::nmpc {
 
@@ -56,6 +57,17 @@ HorizonNlp::HorizonNlp(const FormationModel& model, HorizonData data)
     throw std::invalid_argument("HorizonNlp: prune_at is not a point of the program");
   BuildBlocks();
   BuildPatterns();
+  // Halves of about equal work for two threads: a block's jets cost about
+  // the square of its width, and more with its rows.
+  std::vector<double> work;
+  double total = 0.0;
+  for (const auto& b : blocks_) {
+    work.push_back(static_cast<double>(b->num_vars() * b->num_vars()) * (2.0 + 0.25 * b->num_rows()));
+    total += work.back();
+  }
+  double sum = 0.0;
+  split_ = 0;
+  while (split_ < blocks_.size() && sum < 0.5 * total) sum += work[split_++];
 }
 
 void HorizonNlp::AddBlock(std::unique_ptr<StageBlock> block, bool equality) {
@@ -292,9 +304,9 @@ void HorizonNlp::Constraints(const double* x, double* g) const {
   }
 }
 
-void HorizonNlp::JacobianValues(const double* x, double* values) const {
+void HorizonNlp::JacobianOfBlocks(std::size_t first, std::size_t last, const double* x, double* values) const {
   std::vector<double> z, jac;
-  for (std::size_t b = 0; b < blocks_.size(); ++b) {
+  for (std::size_t b = first; b < last; ++b) {
     const StageBlock& block = *blocks_[b];
     z.resize(At(block.num_vars()));
     for (std::size_t c = 0; c < z.size(); ++c) z[c] = x[block.vars()[c]];
@@ -305,10 +317,19 @@ void HorizonNlp::JacobianValues(const double* x, double* values) const {
   }
 }
 
-void HorizonNlp::HessianValues(const double* x, double sigma, const double* lambda, double* values) const {
+void HorizonNlp::JacobianValues(const double* x, double* values) const {
+  const std::size_t half = data_.evaluation_threads > 1 ? split_ : blocks_.size();
+  std::thread other;
+  if (half < blocks_.size()) other = std::thread([&] { JacobianOfBlocks(half, blocks_.size(), x, values); });
+  JacobianOfBlocks(0, half, x, values);
+  if (other.joinable()) other.join();
+}
+
+void HorizonNlp::HessianOfBlocks(std::size_t first, std::size_t last, const double* x, const double* lambda,
+                                 double* values) const {
   std::fill(values, values + hessian_.size(), 0.0);
   std::vector<double> z, hess;
-  for (std::size_t b = 0; b < blocks_.size(); ++b) {
+  for (std::size_t b = first; b < last; ++b) {
     const StageBlock& block = *blocks_[b];
     const Scatter& sc = scatter_[b];
     if (sc.hess_local.empty()) continue;
@@ -317,6 +338,20 @@ void HorizonNlp::HessianValues(const double* x, double sigma, const double* lamb
     hess.resize(At(block.num_vars() * block.num_vars()));
     block.WeightedHessian(z.data(), lambda + block.row0(), hess.data());
     for (std::size_t e = 0; e < sc.hess_local.size(); ++e) values[sc.hess_global[e]] += hess[At(sc.hess_local[e])];
+  }
+}
+
+void HorizonNlp::HessianValues(const double* x, double sigma, const double* lambda, double* values) const {
+  const std::size_t half = data_.evaluation_threads > 1 ? split_ : blocks_.size();
+  std::thread other;
+  if (half < blocks_.size()) {
+    second_half_.resize(At(hessian_.size()));
+    other = std::thread([&] { HessianOfBlocks(half, blocks_.size(), x, lambda, second_half_.data()); });
+  }
+  HessianOfBlocks(0, half, x, lambda, values);
+  if (other.joinable()) {
+    other.join();
+    for (int e = 0; e < hessian_.size(); ++e) values[e] += second_half_[At(e)];
   }
   const int n = static_cast<int>(model_.robots.size());
   for (int k = 0; k <= data_.steps; ++k) {

@@ -133,8 +133,8 @@ class IpoptSolver final : public NlpSolver {
     o.SetStringValue("mu_strategy", "adaptive");
     o.SetNumericValue("mu_init", options.initial_barrier);
     // A warm start sits close to the solution: do not push it far from bounds.
-    o.SetNumericValue("bound_push", 1e-6);
-    o.SetNumericValue("bound_frac", 1e-6);
+    o.SetNumericValue("bound_push", options.bound_push);
+    o.SetNumericValue("bound_frac", options.bound_push);
     // Bounds are joint and input limits: never relax them.
     o.SetNumericValue("bound_relax_factor", 0.0);
     if (app_->Initialize() != Ipopt::Solve_Succeeded) return result;
@@ -165,30 +165,5 @@ class IpoptSolver final : public NlpSolver {
 }  // namespace
 
 std::unique_ptr<NlpSolver> MakeIpoptSolver() { return std::make_unique<IpoptSolver>(); }
-
-const char* ToString(SolveStatus status) {
-  switch (status) {
-    case SolveStatus::kSolved: return "solved";
-    case SolveStatus::kAcceptable: return "acceptable";
-    case SolveStatus::kIterationLimit: return "iteration_limit";
-    case SolveStatus::kTimeLimit: return "time_limit";
-    case SolveStatus::kInfeasible: return "infeasible";
-    case SolveStatus::kFailed: return "failed";
-  }
-  return "failed";
-}
-
-bool SolverOptions::IsValid(std::string* error) const {
-  auto fail = [&](const char* m) {
-    if (error) *error = m;
-    return false;
-  };
-  if (max_iterations < 1) return fail("max_iterations must be >= 1");
-  if (!(tolerance > 0)) return fail("tolerance must be > 0");
-  if (!(constraint_tolerance > 0)) return fail("constraint_tolerance must be > 0");
-  if (!(max_cpu_time > 0)) return fail("max_cpu_time must be > 0");
-  if (!(initial_barrier > 0)) return fail("initial_barrier must be > 0");
-  return true;
-}
 
 }  // namespace coopmmr::nmpc

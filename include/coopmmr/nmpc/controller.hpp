@@ -25,6 +25,13 @@ struct ControllerOptions {
   double cold_start_max_cpu_time = 30.0;
   /// Iteration cap for such a plan. Default 500.
   int cold_start_max_iterations = 500;
+  /// Starting barrier parameter of a warm-started solve (the cold start
+  /// keeps solver.initial_barrier): the shifted plan is close to optimal,
+  /// so its multipliers need not be pushed far from the boundary. Ipopt's
+  /// adaptive rule ignores it. Default 1e-3.
+  double warm_start_barrier = 1e-2;
+  /// Threads evaluating the NLP's derivatives (HorizonData). Default 2.
+  int evaluation_threads = 2;
   /// Inequalities (region faces, wedges, dynamic obstacles) with at least
   /// this slack at the warm start are left out of its NLP; the solution is
   /// then checked against all of them and solved again in full if it breaks

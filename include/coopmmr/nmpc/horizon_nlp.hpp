@@ -49,6 +49,9 @@ struct HorizonData {
   /// program; FullViolation still checks them.
   std::vector<double> prune_at;
   double prune_distance = 0.5;
+  /// Threads sharing the Jacobian and Hessian evaluations (blocks split in
+  /// fixed halves, so results do not depend on timing). Default 1.
+  int evaluation_threads = 1;
 };
 
 /// Where each stage's variables sit in x (depends only on the team and N).
@@ -141,6 +144,10 @@ class HorizonNlp final : public Nlp {
   };
   std::vector<Scatter> scatter_;
   std::vector<int> cost_hessian_;  ///< value index of each variable's diagonal, or -1
+  void JacobianOfBlocks(std::size_t first, std::size_t last, const double* x, double* values) const;
+  void HessianOfBlocks(std::size_t first, std::size_t last, const double* x, const double* lambda, double* values) const;
+  mutable std::vector<double> second_half_;  ///< the other thread's Hessian sum
+  std::size_t split_ = 0;                    ///< first block of the second thread
   SparsityPattern jacobian_, hessian_;
 };
 

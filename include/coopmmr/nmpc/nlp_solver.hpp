@@ -31,6 +31,10 @@ struct SolverOptions {
   /// horizons took 151 iterations in all for mu_init 0.1 to 1e-4, and
   /// 198-234 with a monotone barrier started at 1e-2..1e-4. Default 0.1.
   double initial_barrier = 0.1;
+  /// How far a starting point is moved inside its bounds, relative to
+  /// max(1, |bound|) (Ipopt's bound_push and bound_frac). A warm start sits
+  /// close to the solution: keep it small. Default 1e-6.
+  double bound_push = 1e-6;
   bool IsValid(std::string* error) const;
 };
 
@@ -38,6 +42,8 @@ struct SolveTiming {
   double total = 0.0;          ///< s, wall time of the solve
   double evaluation = 0.0;     ///< s, in f, g and their derivatives
   double linear_solver = 0.0;  ///< s, factorisations and back solves
+  int factorizations = 0;      ///< numeric KKT factorisations (own solver only)
+  int second_order_corrections = 0;  ///< accepted ones (own solver only)
 };
 
 struct SolveResult {
@@ -47,6 +53,7 @@ struct SolveResult {
   double max_violation = 0.0;  ///< of x, as measured by MaxViolation
   int iterations = 0;
   SolveTiming timing;
+  bool fell_back = false;  ///< the fallback backend produced this result
   bool converged() const { return status == SolveStatus::kSolved || status == SolveStatus::kAcceptable; }
 };
 
@@ -59,5 +66,21 @@ class NlpSolver {
 
 /// Ipopt with MUMPS, exact Hessian, options for warm-started MPC.
 std::unique_ptr<NlpSolver> MakeIpoptSolver();
+
+/// Our primal-dual interior-point method (Waechter & Biegler 2006) with a
+/// sparse quasi-definite LDL^T Newton step; no restoration phase (see
+/// MakeSolverWithFallback).
+std::unique_ptr<NlpSolver> MakeInteriorPointSolver();
+
+/// `primary`, and `fallback` on the same program when the primary ends
+/// kFailed or kInfeasible (numerical trouble, a failed line search). The
+/// result's timing covers both; `fell_back` says it happened.
+std::unique_ptr<NlpSolver> MakeSolverWithFallback(std::unique_ptr<NlpSolver> primary,
+                                                  std::unique_ptr<NlpSolver> fallback);
+
+/// The backend a scenario names: "ipopt", or "interior_point" / "" (the
+/// default: ours with Ipopt as fallback).
+/// @throws std::invalid_argument for another name.
+std::unique_ptr<NlpSolver> MakeSolver(const std::string& name);
 
 }  // namespace coopmmr::nmpc

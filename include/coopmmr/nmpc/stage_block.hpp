@@ -7,6 +7,7 @@
 // (Hessian), N the smallest supported size >= vars.size().
 
 #include <array>
+#include <concepts>
 #include <memory>
 #include <stdexcept>
 #include <vector>
@@ -58,13 +59,26 @@ void JacobianN(const F& f, int n, int rows, const double* z, double* jac) {
     for (int c = 0; c < n; ++c) jac[r * n + c] = out[static_cast<std::size_t>(r)].g[c];
 }
 
+/// A stage function that can give sum_r w[r] out[r] directly, cheaper than
+/// its rows one by one.
+template <class F>
+concept HasWeightedSum = requires(const F& f, const Jet<4, 2>* z, const double* w) {
+  { f.Weighted(z, w) } -> std::convertible_to<Jet<4, 2>>;
+};
+
 template <int N, class F>
 void HessianN(const F& f, int n, int rows, const double* z, const double* w, double* hess) {
-  thread_local std::vector<Jet<N, 2>> out;
-  EvaluateJets<N, 2>(f, n, rows, z, out);
   Eigen::Matrix<double, N, N> h = Eigen::Matrix<double, N, N>::Zero();
-  for (int r = 0; r < rows; ++r)
-    if (w[r] != 0.0) h += w[r] * out[static_cast<std::size_t>(r)].h;
+  if constexpr (HasWeightedSum<F>) {
+    std::array<Jet<N, 2>, N> zj;
+    for (int i = 0; i < n; ++i) zj[static_cast<std::size_t>(i)] = Jet<N, 2>::Variable(z[i], i);
+    h = f.Weighted(zj.data(), w).h;
+  } else {
+    thread_local std::vector<Jet<N, 2>> out;
+    EvaluateJets<N, 2>(f, n, rows, z, out);
+    for (int r = 0; r < rows; ++r)
+      if (w[r] != 0.0) h += w[r] * out[static_cast<std::size_t>(r)].h;
+  }
   for (int c = 0; c < n; ++c)
     for (int r = 0; r < n; ++r) hess[c * n + r] = h(r, c);
 }

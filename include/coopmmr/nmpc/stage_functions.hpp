@@ -7,6 +7,7 @@
 #include <cmath>
 #include <vector>
 
+#include "coopmmr/nmpc/arm_jets.hpp"
 #include "coopmmr/nmpc/formation_model.hpp"
 #include "coopmmr/robot/dynamics.hpp"
 #include "coopmmr/robot/kinematics.hpp"
@@ -71,7 +72,7 @@ struct GraspRows {
     using std::cos, std::sin;
     const int m = robot->num_joints();
     Eigen::Map<const VecXT<T>> q(z + 3, m);
-    const robot::ArmPose<T> arm = robot::ForwardKinematics<T>(robot->type, z[0], z[1], z[2], q);
+    const robot::ArmPose<T> arm = ArmPoseOf(robot->type, z[0], z[1], z[2], q);
     const T& ox = z[3 + m];
     const T& oy = z[4 + m];
     const T& oz = z[5 + m];
@@ -109,30 +110,20 @@ struct RobotClearanceRows {
   void operator()(const T* z, T* out) const {
     using std::cos, std::sin;
     const int m = robot->num_joints();
-    const RobotCollisionModel& cm = robot->collision;
     Eigen::Map<const VecXT<T>> q(z + 3, m);
-    const robot::ArmPose<T> arm = robot::ForwardKinematics<T>(robot->type, z[0], z[1], z[2], q);
-    const Vec2T<T> base(z[0], z[1]);
+    const robot::ArmPose<T> arm = ArmPoseOf(robot->type, z[0], z[1], z[2], q);
     const Vec2T<T> centre(z[3 + m], z[4 + m]);
     const T c = cos(z[5 + m]), s = sin(z[5 + m]);
 
     int row = 0;
     const int discs = num_static_discs();
-    auto static_disc = [&](int j, Vec2T<T>& p) -> double {
-      if (j == 0) {
-        p = base;
-        return cm.base_radius;
-      }
-      p = GroundPoint(arm, z[0], z[1], cm.arm_points[static_cast<std::size_t>(j - 1)]);
-      return cm.arm_radius;
-    };
     Vec2T<T> p;
     for (int j = 0; j < discs; ++j) {
-      const double r = static_disc(j, p);
+      const double r = StaticDisc(arm, z, j, p);
       for (const Face& f : faces) out[row++] = p[0] * f.a.x() + p[1] * f.a.y() + (r + d_safe - f.b);
     }
     for (int j = 0; j < discs; ++j) {
-      static_disc(j, p);
+      StaticDisc(arm, z, j, p);
       const double margin = robot->wedge_margins[static_cast<std::size_t>(j)];
       const Vec2T<T> rel = p - centre;
       for (const WedgeSide& w : robot->wedge) {
@@ -142,20 +133,93 @@ struct RobotClearanceRows {
       }
     }
     for (int j = 0; j < num_dynamic_discs(); ++j) {
-      double r = cm.base_radius;
-      if (j == 0) {
-        p = base;
-      } else {
-        const LinkDisc& d = cm.link_discs[static_cast<std::size_t>(j - 1)];
-        p = DiscCentre(arm, z[0], z[1], d);
-        r = d.radius;
-      }
+      const double r = DynamicDisc(arm, z, j, p);
       for (const ObstacleDisc& o : obstacles) {
         const T dx = p[0] - o.centre.x(), dy = p[1] - o.centre.y();
         const double reach = r + o.radius;
         out[row++] = reach * reach - (dx * dx + dy * dy);
       }
     }
+  }
+
+  /// sum_r w[r] out[r], with the row weights folded into double
+  /// coefficients first: the rows are affine in a disc centre (static),
+  /// bilinear in it and the object's rotation (wedges) or quadratic in it
+  /// (dynamic), so a jet Hessian costs a few products per disc instead of
+  /// several per row.
+  template <typename T>
+  T Weighted(const T* z, const double* w) const {
+    using std::cos, std::sin;
+    const int m = robot->num_joints();
+    const RobotCollisionModel& cm = robot->collision;
+    Eigen::Map<const VecXT<T>> q(z + 3, m);
+    const robot::ArmPose<T> arm = ArmPoseOf(robot->type, z[0], z[1], z[2], q);
+    const Vec2T<T> centre(z[3 + m], z[4 + m]);
+    const T c = cos(z[5 + m]), s = sin(z[5 + m]);
+    T sum(0.0);
+    double constant = 0.0;
+    int row = 0;
+    Vec2T<T> p;
+    const int discs = num_static_discs();
+    for (int j = 0; j < discs; ++j) {
+      const double r = StaticDisc(arm, z, j, p);
+      Vec2 a = Vec2::Zero();
+      for (const Face& f : faces) {
+        a += w[row] * f.a;
+        constant += w[row++] * (r + d_safe - f.b);
+      }
+      if (!a.isZero(0.0)) sum = sum + p[0] * a.x() + p[1] * a.y();
+    }
+    for (int j = 0; j < discs; ++j) {
+      Vec2 n = Vec2::Zero();
+      const double margin = robot->wedge_margins[static_cast<std::size_t>(j)];
+      for (const WedgeSide& side : robot->wedge) {
+        n += w[row] * side.normal;
+        constant += w[row++] * margin;
+      }
+      if (n.isZero(0.0)) continue;
+      StaticDisc(arm, z, j, p);
+      const Vec2T<T> rel = p - centre;
+      sum = sum - ((c * n.x() - s * n.y()) * rel[0] + (s * n.x() + c * n.y()) * rel[1]);
+    }
+    for (int j = 0; j < num_dynamic_discs(); ++j) {
+      double total = 0.0;
+      Vec2 b = Vec2::Zero();
+      double r = j == 0 ? cm.base_radius : cm.link_discs[static_cast<std::size_t>(j - 1)].radius;
+      for (const ObstacleDisc& o : obstacles) {
+        const double reach = r + o.radius;
+        total += w[row];
+        b += w[row] * o.centre;
+        constant += w[row++] * (reach * reach - o.centre.squaredNorm());
+      }
+      if (total == 0.0 && b.isZero(0.0)) continue;
+      DynamicDisc(arm, z, j, p);
+      sum = sum - total * (p[0] * p[0] + p[1] * p[1]) + 2.0 * (b.x() * p[0] + b.y() * p[1]);
+    }
+    return sum + constant;
+  }
+
+ private:
+  // Disc j of the static list (base, then arm points): centre p, radius.
+  template <typename T>
+  double StaticDisc(const robot::ArmPose<T>& arm, const T* z, int j, Vec2T<T>& p) const {
+    if (j == 0) {
+      p = Vec2T<T>(z[0], z[1]);
+      return robot->collision.base_radius;
+    }
+    p = GroundPoint(arm, z[0], z[1], robot->collision.arm_points[static_cast<std::size_t>(j - 1)]);
+    return robot->collision.arm_radius;
+  }
+  // Disc j of the dynamic list (base, then links).
+  template <typename T>
+  double DynamicDisc(const robot::ArmPose<T>& arm, const T* z, int j, Vec2T<T>& p) const {
+    if (j == 0) {
+      p = Vec2T<T>(z[0], z[1]);
+      return robot->collision.base_radius;
+    }
+    const LinkDisc& d = robot->collision.link_discs[static_cast<std::size_t>(j - 1)];
+    p = DiscCentre(arm, z[0], z[1], d);
+    return d.radius;
   }
 };
 
@@ -189,6 +253,41 @@ struct ObjectClearanceRows {
       }
     }
   }
+  /// sum_r w[r] out[r] with the weights folded first (see RobotClearanceRows).
+  template <typename T>
+  T Weighted(const T* z, const double* w) const {
+    using std::cos, std::sin;
+    const T c = cos(z[2]), s = sin(z[2]);
+    T sum(0.0);
+    double constant = 0.0;
+    int row = 0;
+    // Static rows: sum_f w a_f . (o + R v) over all vertices.
+    Vec2 a_total = Vec2::Zero();
+    double cc = 0.0, cs = 0.0;  // coefficients of cos and sin
+    for (const Vec2& v : model->object_footprint)
+      for (const Face& f : faces) {
+        const double wr = w[row++];
+        a_total += wr * f.a;
+        cc += wr * (f.a.x() * v.x() + f.a.y() * v.y());
+        cs += wr * (f.a.y() * v.x() - f.a.x() * v.y());
+        constant += wr * (model->d_safe - f.b);
+      }
+    sum = sum + z[0] * a_total.x() + z[1] * a_total.y() + c * cc + s * cs;
+    for (const ObjectDisc& d : model->object_discs) {
+      double total = 0.0;
+      Vec2 b = Vec2::Zero();
+      for (const ObstacleDisc& o : obstacles) {
+        const double reach = d.radius + o.radius;
+        total += w[row];
+        b += w[row] * o.centre;
+        constant += w[row++] * (reach * reach - o.centre.squaredNorm());
+      }
+      if (total == 0.0 && b.isZero(0.0)) continue;
+      const Vec2T<T> p(z[0] + c * d.centre.x() - s * d.centre.y(), z[1] + s * d.centre.x() + c * d.centre.y());
+      sum = sum - total * (p[0] * p[0] + p[1] * p[1]) + 2.0 * (b.x() * p[0] + b.y() * p[1]);
+    }
+    return sum + constant;
+  }
 };
 
 /// Some rows of another stage function: those in `kept` (ascending). The
@@ -205,6 +304,13 @@ struct SelectedRows {
     all.resize(static_cast<std::size_t>(inner.num_rows()));
     inner(z, all.data());
     for (std::size_t r = 0; r < kept.size(); ++r) out[r] = all[static_cast<std::size_t>(kept[r])];
+  }
+  template <typename T>
+  T Weighted(const T* z, const double* w) const {
+    thread_local std::vector<double> all;
+    all.assign(static_cast<std::size_t>(inner.num_rows()), 0.0);
+    for (std::size_t r = 0; r < kept.size(); ++r) all[static_cast<std::size_t>(kept[r])] = w[r];
+    return inner.Weighted(z, all.data());
   }
 };
 

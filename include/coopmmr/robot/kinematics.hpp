@@ -25,6 +25,8 @@ struct ArmPose {
   std::vector<Vec3T<T>> points;
   Vec3T<T> end_effector;
   Vec3T<T> approach;  ///< the last frame's z axis (unit)
+  /// Joint i turns about the unit axis axes[i] through points[i].
+  std::vector<Vec3T<T>> axes;
 };
 
 namespace detail {
@@ -65,8 +67,10 @@ ArmPose<T> ForwardKinematics(const RobotType& type, const T& x, const T& y, cons
   pos += rot * type.arm_mount;
   pose.points.reserve(type.dh.size() + 2);
   pose.points.push_back(pos);
+  pose.axes.reserve(type.dh.size());
   for (std::size_t i = 0; i < type.dh.size(); ++i) {
     const auto& row = type.dh[i];
+    pose.axes.push_back(rot.col(2));
     const T theta = q[static_cast<Eigen::Index>(i)] + T(row.theta_offset);
     detail::TurnAboutZ<T>(rot, theta);
     // Constant factors stay doubles: differentiating scalars then skip them.

@@ -1,0 +1,64 @@
+#pragma once
+// The Newton system of a primal-dual interior-point step, slacks
+// eliminated:
+//
+//   K = [ H + diag(p)   J^T      ]      p: primal diagonal (barrier + delta_w)
+//       [ J            -diag(d)  ]      d: row diagonal (>= 0)
+//
+// a sparse symmetric quasi-definite matrix of size n + m, factorised as
+// P K P^T = L D L^T (Eigen SimplicialLDLT, AMD ordering) without pivoting.
+// The symbolic analysis (ordering, elimination tree) is done once when the
+// system is built; each Factorize is numeric only. The inertia is read off
+// D: the step is a descent direction for the barrier problem iff D has
+// exactly n positive and m negative entries.
+
+#include <Eigen/Core>
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+#include <vector>
+
+#include "coopmmr/nmpc/nlp.hpp"
+
+namespace coopmmr::nmpc {
+
+struct Inertia {
+  int positive = 0, negative = 0, zero = 0;
+};
+
+class KktSystem {
+ public:
+  /// `hessian` (lower triangle, in primal indices) and `jacobian` (row,
+  /// primal column) entries, in the order their values will be given;
+  /// an entry with a negative index is dropped (a fixed variable's).
+  /// @pre rows >= cols for every Hessian entry; indices < n (or m).
+  KktSystem(int n, int m, const SparsityPattern& hessian, const SparsityPattern& jacobian);
+
+  int num_primal() const { return n_; }
+  int num_rows() const { return m_; }
+  int size() const { return n_ + m_; }
+
+  /// Numeric factorisation of K with Hessian values scaled by
+  /// `hessian_scale` (0 leaves H out). Returns false when a pivot is
+  /// exactly zero (K singular in this ordering); `inertia` is set either way.
+  bool Factorize(const double* hessian, double hessian_scale, const double* jacobian, const Eigen::VectorXd& p,
+                 const Eigen::VectorXd& d, Inertia* inertia);
+
+  /// Solves K v = rhs with the last factorisation, refined against the
+  /// matrix whose row diagonal is `exact_d` (the factorised one plus the
+  /// static regularisation the caller wants removed). At most
+  /// `refinement_steps` corrections; stops when the residual is below
+  /// 1e-12 (relative).
+  Eigen::VectorXd Solve(const Eigen::VectorXd& rhs, const Eigen::VectorXd& exact_d, int refinement_steps) const;
+
+  /// K v with the last factorised values and row diagonal `d`.
+  Eigen::VectorXd Multiply(const Eigen::VectorXd& v, const Eigen::VectorXd& d) const;
+
+ private:
+  int n_ = 0, m_ = 0;
+  Eigen::SparseMatrix<double> k_;  ///< lower triangle, column-major
+  std::vector<int> hessian_slot_, jacobian_slot_, diagonal_slot_;  ///< into k_.valuePtr()
+  Eigen::VectorXd last_d_;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt_;
+};
+
+}  // namespace coopmmr::nmpc

@@ -1,0 +1,526 @@
+// A primal-dual interior-point method after Waechter & Biegler (2006), the
+// algorithm of Ipopt, with its Newton step from our quasi-definite sparse
+// LDL^T (kkt_system.hpp). The program
+//   min f(x)  s.t.  c_E(x) = 0,  d(x) - s = 0,  s_lo <= s <= s_hi,  x_lo <= x <= x_hi
+// is solved in scaled form; fixed variables (x_lo = x_hi) are parameters.
+// Pieces: gradient-based scaling, centred bound multipliers and
+// least-squares equality multipliers at the start, monotone barrier update,
+// fraction-to-boundary rule, inertia correction by regularisation, filter
+// line search with second-order corrections. There is no restoration phase:
+// a failed line search ends the solve (kFailed) and MakeSolverWithFallback
+// hands the program to Ipopt.
+
+#include <chrono>
+#include <cstdio>
+#include <cmath>
+#include <limits>
+
+#include "box.hpp"
+#include "coopmmr/nmpc/kkt_system.hpp"
+#include "coopmmr/nmpc/nlp_solver.hpp"
+
+namespace coopmmr::nmpc {
+
+namespace {
+
+using detail::Box;
+using detail::BoxDuals;
+using Eigen::VectorXd;
+using Clock = std::chrono::steady_clock;
+
+std::size_t At(int i) { return static_cast<std::size_t>(i); }
+double Seconds(Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); }
+
+// Ipopt's defaults (Waechter & Biegler 2006, Table 1 and section 3).
+constexpr double kKappaEpsilon = 10.0, kKappaMu = 0.2, kThetaMu = 1.5, kTauMin = 0.99, kKappaSigma = 1e10;
+constexpr double kGammaTheta = 1e-5, kGammaPhi = 1e-8, kDelta = 1.0, kSTheta = 1.1, kSPhi = 2.3, kEtaPhi = 1e-8;
+constexpr double kKappaSoc = 0.99, kGammaAlpha = 0.05, kScaleMax = 100.0, kMaxMultiplierInit = 1e3;
+constexpr int kMaxSoc = 4;
+constexpr double kFirstPerturbation = 1e-4, kMinPerturbation = 1e-20, kMaxPerturbation = 1e40;
+constexpr double kEqualityRegularisation = 1e-9;  ///< static, removed again by iterative refinement
+constexpr int kRefinementSteps = 3;
+
+struct Filter {
+  std::vector<std::pair<double, double>> entries;  ///< (theta, phi)
+  bool Acceptable(double theta, double phi) const {
+    for (const auto& [t, p] : entries)
+      if (theta >= t && phi >= p) return false;
+    return true;
+  }
+};
+
+struct Step {
+  VectorXd x, s, y;  ///< x over the free variables only
+  BoxDuals zx, zs;
+};
+
+class InteriorPointRun {
+ public:
+  InteriorPointRun(const Nlp& nlp, const SolverOptions& options) : nlp_(nlp), options_(options) {}
+  SolveResult Run();
+
+ private:
+  void Classify();
+  void EvaluateAll(const VectorXd& x, bool derivatives);
+  VectorXd Full(const VectorXd& free_x) const;
+  // Residuals at the current point.
+  VectorXd RowResidual(const VectorXd& g, const VectorXd& s) const;
+  VectorXd DualResidualX() const;
+  double OptimalityError(double mu, double* dual, double* primal, double* compl_err) const;
+  double UnscaledViolation(const VectorXd& g) const;
+  double Theta(const VectorXd& g, const VectorXd& s) const { return RowResidual(g, s).lpNorm<1>(); }
+  double Phi(double f, const VectorXd& x, const VectorXd& s, double mu) const {
+    return scale_f_ * f + mu * (detail::LogBarrier(box_x_, x) + detail::LogBarrier(box_s_, s));
+  }
+  VectorXd ScaledJacobian() const;
+  bool FactorizeWithCorrection(double mu);
+  Step Direction(const VectorXd& row_residual, double mu);
+  void InitialiseMultipliers();
+  bool LineSearch(double mu, const Step& d, Filter& filter, double theta_max, double theta_min);
+
+  const Nlp& nlp_;
+  const SolverOptions& options_;
+  SolveResult result_;
+  Clock::time_point start_;
+  int n_ = 0, m_ = 0, nf_ = 0;
+  std::vector<int> free_;        ///< free variable -> index in x
+  std::vector<int> ineq_;        ///< slack -> row
+  std::vector<int> slack_of_;    ///< row -> slack or -1
+  VectorXd x_lo_, x_hi_, g_lo_, g_hi_;
+  Box box_x_, box_s_;            ///< in free / slack coordinates, scaled for s
+  double scale_f_ = 1.0;
+  VectorXd scale_g_;
+  std::unique_ptr<KktSystem> kkt_;
+  // The current point and its evaluations (unscaled f, g, grad, Jacobian).
+  VectorXd full_x_, x_, s_, y_;
+  BoxDuals zx_, zs_;
+  double f_ = 0.0;
+  VectorXd g_, grad_, jac_;
+  std::vector<double> hess_;
+  VectorXd sigma_s_;             ///< Sigma_s + delta_w of the last factorisation
+  VectorXd row_d_, exact_row_d_;
+  double delta_w_last_ = 0.0, delta_w_ = 0.0;
+  double last_alpha_ = 0.0, last_alpha_z_ = 0.0;
+  int last_trials_ = 0;
+};
+
+void InteriorPointRun::Classify() {
+  n_ = nlp_.num_variables();
+  m_ = nlp_.num_constraints();
+  x_lo_.resize(n_);
+  x_hi_.resize(n_);
+  g_lo_.resize(m_);
+  g_hi_.resize(m_);
+  nlp_.Bounds(x_lo_.data(), x_hi_.data(), g_lo_.data(), g_hi_.data());
+  std::vector<int> free_of(At(n_), -1);
+  for (int i = 0; i < n_; ++i)
+    if (x_lo_[i] != x_hi_[i]) {
+      free_of[At(i)] = static_cast<int>(free_.size());
+      free_.push_back(i);
+    }
+  nf_ = static_cast<int>(free_.size());
+  box_x_.Resize(nf_);
+  for (int j = 0; j < nf_; ++j) {
+    const int i = free_[At(j)];
+    box_x_.has_lo[At(j)] = x_lo_[i] > -0.1 * kInfinity;
+    box_x_.has_hi[At(j)] = x_hi_[i] < 0.1 * kInfinity;
+    box_x_.lo[j] = x_lo_[i];
+    box_x_.hi[j] = x_hi_[i];
+  }
+  slack_of_.assign(At(m_), -1);
+  for (int r = 0; r < m_; ++r)
+    if (g_lo_[r] != g_hi_[r]) {
+      slack_of_[At(r)] = static_cast<int>(ineq_.size());
+      ineq_.push_back(r);
+    }
+  // The KKT pattern over free variables and all rows.
+  SparsityPattern hessian = nlp_.HessianPattern(), jacobian = nlp_.JacobianPattern();
+  for (int e = 0; e < hessian.size(); ++e) {
+    hessian.rows[At(e)] = free_of[At(hessian.rows[At(e)])];
+    hessian.cols[At(e)] = free_of[At(hessian.cols[At(e)])];
+    if (hessian.rows[At(e)] < 0) hessian.cols[At(e)] = -1;
+    if (hessian.cols[At(e)] < 0) hessian.rows[At(e)] = -1;
+  }
+  for (int e = 0; e < jacobian.size(); ++e) jacobian.cols[At(e)] = free_of[At(jacobian.cols[At(e)])];
+  kkt_ = std::make_unique<KktSystem>(nf_, m_, hessian, jacobian);
+}
+
+VectorXd InteriorPointRun::Full(const VectorXd& free_x) const {
+  VectorXd x = full_x_;
+  for (int j = 0; j < nf_; ++j) x[free_[At(j)]] = free_x[j];
+  return x;
+}
+
+void InteriorPointRun::EvaluateAll(const VectorXd& x, bool derivatives) {
+  const auto t = Clock::now();
+  f_ = nlp_.Cost(x.data());
+  g_.resize(m_);
+  nlp_.Constraints(x.data(), g_.data());
+  if (derivatives) {
+    grad_.resize(n_);
+    nlp_.CostGradient(x.data(), grad_.data());
+    jac_.resize(nlp_.JacobianPattern().size());
+    nlp_.JacobianValues(x.data(), jac_.data());
+  }
+  result_.timing.evaluation += Seconds(t);
+}
+
+VectorXd InteriorPointRun::ScaledJacobian() const {
+  const SparsityPattern& p = nlp_.JacobianPattern();
+  VectorXd j(jac_.size());
+  for (int e = 0; e < p.size(); ++e) j[e] = scale_g_[p.rows[At(e)]] * jac_[e];
+  return j;
+}
+
+// c(x, s): scaled equality residuals and d(x) - s.
+VectorXd InteriorPointRun::RowResidual(const VectorXd& g, const VectorXd& s) const {
+  VectorXd c(m_);
+  for (int r = 0; r < m_; ++r) {
+    const int k = slack_of_[At(r)];
+    c[r] = k < 0 ? scale_g_[r] * (g[r] - g_lo_[r]) : scale_g_[r] * g[r] - s[k];
+  }
+  return c;
+}
+
+// grad f + J^T y - z_L + z_U over the free variables (scaled).
+VectorXd InteriorPointRun::DualResidualX() const {
+  VectorXd full = scale_f_ * grad_;
+  const SparsityPattern& p = nlp_.JacobianPattern();
+  for (int e = 0; e < p.size(); ++e) full[p.cols[At(e)]] += jac_[e] * scale_g_[p.rows[At(e)]] * y_[p.rows[At(e)]];
+  VectorXd r(nf_);
+  for (int j = 0; j < nf_; ++j) r[j] = full[free_[At(j)]] - zx_.lo[j] + zx_.hi[j];
+  return r;
+}
+
+double InteriorPointRun::OptimalityError(double mu, double* dual, double* primal, double* compl_err) const {
+  VectorXd rs(static_cast<Eigen::Index>(ineq_.size()));
+  for (std::size_t k = 0; k < ineq_.size(); ++k)
+    rs[static_cast<Eigen::Index>(k)] = -y_[ineq_[k]] - zs_.lo[static_cast<Eigen::Index>(k)] + zs_.hi[static_cast<Eigen::Index>(k)];
+  const double d = std::max(DualResidualX().lpNorm<Eigen::Infinity>(), rs.size() ? rs.lpNorm<Eigen::Infinity>() : 0.0);
+  const double p = m_ ? RowResidual(g_, s_).lpNorm<Eigen::Infinity>() : 0.0;
+  const double c = std::max(detail::ComplementarityError(box_x_, x_, zx_, mu), detail::ComplementarityError(box_s_, s_, zs_, mu));
+  const int bounds = box_x_.num_bounds() + box_s_.num_bounds();
+  const double z1 = zx_.L1() + zs_.L1();
+  const double sd = std::max(kScaleMax, (y_.lpNorm<1>() + z1) / std::max(1, m_ + bounds)) / kScaleMax;
+  const double sc = std::max(kScaleMax, z1 / std::max(1, bounds)) / kScaleMax;
+  if (dual) *dual = d;
+  if (primal) *primal = p;
+  if (compl_err) *compl_err = c;
+  return std::max({d / sd, p, c / sc});
+}
+
+double InteriorPointRun::UnscaledViolation(const VectorXd& g) const {
+  double v = 0.0;
+  for (int r = 0; r < m_; ++r) v = std::max({v, g_lo_[r] - g[r], g[r] - g_hi_[r]});
+  return v;
+}
+
+// Factorises the Newton matrix at the current point, regularising until its
+// inertia is (n, m) (Waechter & Biegler Algorithm IC).
+bool InteriorPointRun::FactorizeWithCorrection(double mu) {
+  const VectorXd jac = ScaledJacobian();
+  const VectorXd sigma_x = detail::Sigma(box_x_, x_, zx_);
+  const VectorXd sigma_s = detail::Sigma(box_s_, s_, zs_);
+  double delta_c = 0.0;
+  auto attempt = [&](double delta_w) {
+    sigma_s_ = sigma_s.array() + delta_w;
+    row_d_.resize(m_);
+    exact_row_d_.resize(m_);
+    for (int r = 0; r < m_; ++r) {
+      const int k = slack_of_[At(r)];
+      exact_row_d_[r] = (k < 0 ? 0.0 : 1.0 / sigma_s_[k]) + delta_c;
+      row_d_[r] = exact_row_d_[r] + (k < 0 ? kEqualityRegularisation : 0.0);
+    }
+    Inertia inertia;
+    const auto t = Clock::now();
+    const bool ok = kkt_->Factorize(hess_.data(), 1.0, jac.data(), sigma_x.array() + delta_w, row_d_, &inertia);
+    result_.timing.linear_solver += Seconds(t);
+    ++result_.timing.factorizations;
+    if (!ok || inertia.zero > 0) return -1;  // singular
+    return inertia.positive == nf_ && inertia.negative == m_ ? 1 : 0;
+  };
+  int outcome = attempt(0.0);
+  if (outcome == 1) {
+    delta_w_ = 0.0;
+    return true;
+  }
+  if (outcome < 0) delta_c = 1e-8 * std::pow(mu, 0.25);
+  double delta_w = delta_w_last_ == 0.0 ? kFirstPerturbation : std::max(kMinPerturbation, delta_w_last_ / 3.0);
+  while (delta_w <= kMaxPerturbation) {
+    outcome = attempt(delta_w);
+    if (outcome == 1) {
+      delta_w_ = delta_w_last_ = delta_w;
+      return true;
+    }
+    if (outcome < 0 && delta_c == 0.0) delta_c = 1e-8 * std::pow(mu, 0.25);
+    delta_w *= delta_w_last_ == 0.0 ? 100.0 : 8.0;
+  }
+  return false;
+}
+
+// The Newton direction for the barrier problem with the factorised matrix,
+// given the row part of the right-hand side (c, or a second-order correction).
+Step InteriorPointRun::Direction(const VectorXd& row_residual, double mu) {
+  const int mi = static_cast<int>(ineq_.size());
+  VectorXd rhs(nf_ + m_);
+  rhs.head(nf_) = -(DualResidualX() + zx_.lo - zx_.hi + detail::BarrierGradient(box_x_, x_, mu));
+  const VectorXd barrier_s = detail::BarrierGradient(box_s_, s_, mu);
+  VectorXd rs(mi);
+  for (int k = 0; k < mi; ++k) rs[k] = barrier_s[k] - y_[ineq_[At(k)]];
+  for (int r = 0; r < m_; ++r) {
+    const int k = slack_of_[At(r)];
+    rhs[nf_ + r] = -row_residual[r] - (k < 0 ? 0.0 : rs[k] / sigma_s_[k]);
+  }
+  const auto t = Clock::now();
+  const VectorXd sol = kkt_->Solve(rhs, exact_row_d_, kRefinementSteps);
+  result_.timing.linear_solver += Seconds(t);
+  Step d;
+  d.x = sol.head(nf_);
+  d.y = sol.tail(m_);
+  d.s.resize(mi);
+  for (int k = 0; k < mi; ++k) d.s[k] = (d.y[ineq_[At(k)]] - rs[k]) / sigma_s_[k];
+  d.zx = detail::DualDirection(box_x_, x_, d.x, zx_, mu);
+  d.zs = detail::DualDirection(box_s_, s_, d.s, zs_, mu);
+  return d;
+}
+
+// Least-squares equality multipliers (Ipopt's constr_mult_init), discarded
+// when large.
+void InteriorPointRun::InitialiseMultipliers() {
+  y_ = VectorXd::Zero(m_);
+  if (m_ == 0) return;
+  const VectorXd jac = ScaledJacobian();
+  VectorXd d(m_), exact(m_);
+  for (int r = 0; r < m_; ++r) {
+    exact[r] = slack_of_[At(r)] < 0 ? 0.0 : 1.0;
+    d[r] = exact[r] + (slack_of_[At(r)] < 0 ? kEqualityRegularisation : 0.0);
+  }
+  const auto t = Clock::now();
+  const bool ok = kkt_->Factorize(hess_.data(), 0.0, jac.data(), VectorXd::Ones(nf_), d, nullptr);
+  ++result_.timing.factorizations;
+  if (ok) {
+    VectorXd rhs = VectorXd::Zero(nf_ + m_);
+    rhs.head(nf_) = -(DualResidualX());  // y = 0 here: grad f - z_L + z_U
+    for (std::size_t k = 0; k < ineq_.size(); ++k) {
+      const auto kk = static_cast<Eigen::Index>(k);
+      rhs[nf_ + ineq_[k]] = -(-zs_.lo[kk] + zs_.hi[kk]);
+    }
+    const VectorXd sol = kkt_->Solve(rhs, exact, kRefinementSteps);
+    if (sol.tail(m_).lpNorm<Eigen::Infinity>() <= kMaxMultiplierInit) y_ = sol.tail(m_);
+  }
+  result_.timing.linear_solver += Seconds(t);
+}
+
+bool InteriorPointRun::LineSearch(double mu, const Step& d, Filter& filter, double theta_max, double theta_min) {
+  const double tau = std::max(kTauMin, 1.0 - mu);
+  const VectorXd c = RowResidual(g_, s_);
+  const double theta = c.lpNorm<1>();
+  const double phi = Phi(f_, x_, s_, mu);
+  VectorXd grad_free(nf_);
+  for (int j = 0; j < nf_; ++j) grad_free[j] = scale_f_ * grad_[free_[At(j)]];
+  const double slope = (grad_free + detail::BarrierGradient(box_x_, x_, mu)).dot(d.x) +
+                       detail::BarrierGradient(box_s_, s_, mu).dot(d.s);
+  const double alpha_max = std::min(detail::MaxPrimalStep(box_x_, x_, d.x, tau), detail::MaxPrimalStep(box_s_, s_, d.s, tau));
+  double alpha_min = kGammaTheta;
+  if (slope < 0) {
+    alpha_min = std::min(kGammaTheta, kGammaPhi * theta / -slope);
+    if (theta <= theta_min) alpha_min = std::min(alpha_min, kDelta * std::pow(theta, kSTheta) / std::pow(-slope, kSPhi));
+  }
+  alpha_min *= kGammaAlpha;
+
+  // Numerically tiny steps are taken whole (Ipopt's tiny_step_tol).
+  double tiny = 0.0;
+  for (int j = 0; j < nf_; ++j) tiny = std::max(tiny, std::abs(d.x[j]) / (1.0 + std::abs(x_[j])));
+  const bool tiny_step = tiny < 10.0 * std::numeric_limits<double>::epsilon();
+
+  VectorXd g_trial(m_);
+  double f_trial = 0.0;
+  auto evaluate = [&](const VectorXd& x) {
+    const auto t = Clock::now();
+    const VectorXd full = Full(x);
+    f_trial = nlp_.Cost(full.data());
+    nlp_.Constraints(full.data(), g_trial.data());
+    result_.timing.evaluation += Seconds(t);
+  };
+  bool armijo_type = false;
+  auto acceptable = [&](double alpha, double theta_t, double phi_t) {
+    if (!std::isfinite(phi_t) || !std::isfinite(theta_t) || theta_t > theta_max) return false;
+    const bool switching = slope < 0 && alpha * std::pow(-slope, kSPhi) > kDelta * std::pow(theta, kSTheta);
+    armijo_type = theta <= theta_min && switching;
+    const bool decrease = armijo_type ? phi_t <= phi + kEtaPhi * alpha * slope
+                                      : theta_t <= (1 - kGammaTheta) * theta || phi_t <= phi - kGammaPhi * theta;
+    return decrease && filter.Acceptable(theta_t, phi_t);
+  };
+
+  VectorXd x_new, s_new;
+  double alpha = alpha_max, alpha_accepted = -1.0;
+  for (bool first = true; alpha >= alpha_min || tiny_step; first = false, alpha *= 0.5) {
+    x_new = x_ + alpha * d.x;
+    s_new = s_ + alpha * d.s;
+    evaluate(x_new);
+    const double theta_t = Theta(g_trial, s_new), phi_t = Phi(f_trial, x_new, s_new, mu);
+    if (tiny_step || acceptable(alpha, theta_t, phi_t)) {
+      alpha_accepted = alpha;
+      break;
+    }
+    if (!first || theta_t < theta) continue;
+    // Second-order corrections of the full step (Waechter & Biegler ).
+    VectorXd c_soc = alpha * c + RowResidual(g_trial, s_new);
+    double theta_old = theta;
+    for (int p = 0; p < kMaxSoc; ++p) {
+      const Step soc = Direction(c_soc, mu);
+      const double a_soc = std::min(detail::MaxPrimalStep(box_x_, x_, soc.x, tau), detail::MaxPrimalStep(box_s_, s_, soc.s, tau));
+      VectorXd xs = x_ + a_soc * soc.x, ss = s_ + a_soc * soc.s;
+      evaluate(xs);
+      const double theta_soc = Theta(g_trial, ss), phi_soc = Phi(f_trial, xs, ss, mu);
+      if (acceptable(alpha, theta_soc, phi_soc)) {
+        x_new = std::move(xs);
+        s_new = std::move(ss);
+        alpha_accepted = alpha;
+        ++result_.timing.second_order_corrections;
+        break;
+      }
+      if (theta_soc > kKappaSoc * theta_old) break;
+      theta_old = theta_soc;
+      c_soc = a_soc * c_soc + RowResidual(g_trial, ss);
+    }
+    if (alpha_accepted > 0) break;
+  }
+  if (alpha_accepted < 0) return false;
+  last_alpha_ = alpha_accepted;
+  if (!armijo_type && !tiny_step) filter.entries.emplace_back((1 - kGammaTheta) * theta, phi - kGammaPhi * theta);
+
+  // Accept: primal, equality multipliers with alpha, bound multipliers with
+  // their own fraction-to-boundary step.
+  const double alpha_z = std::min(detail::MaxDualStep(zx_, d.zx, tau), detail::MaxDualStep(zs_, d.zs, tau));
+  last_alpha_z_ = alpha_z;
+  x_ = std::move(x_new);
+  s_ = std::move(s_new);
+  y_ += alpha_accepted * d.y;
+  zx_.lo += alpha_z * d.zx.lo;
+  zx_.hi += alpha_z * d.zx.hi;
+  zs_.lo += alpha_z * d.zs.lo;
+  zs_.hi += alpha_z * d.zs.hi;
+  detail::SafeguardDuals(box_x_, x_, mu, kKappaSigma, zx_);
+  detail::SafeguardDuals(box_s_, s_, mu, kKappaSigma, zs_);
+  full_x_ = Full(x_);
+  EvaluateAll(full_x_, true);
+  return true;
+}
+
+SolveResult InteriorPointRun::Run() {
+  start_ = Clock::now();
+  Classify();
+  full_x_.resize(n_);
+  nlp_.InitialPoint(full_x_.data());
+  x_.resize(nf_);
+  for (int j = 0; j < nf_; ++j) x_[j] = full_x_[free_[At(j)]];
+  detail::PushInside(box_x_, options_.bound_push, x_);
+  full_x_ = Full(x_);
+  EvaluateAll(full_x_, true);
+
+  // Gradient-based scaling at the starting point (Ipopt's default).
+  scale_f_ = std::min(1.0, kScaleMax / std::max(1e-300, grad_.lpNorm<Eigen::Infinity>()));
+  scale_g_ = VectorXd::Ones(m_);
+  {
+    VectorXd row_max = VectorXd::Zero(m_);
+    const SparsityPattern& p = nlp_.JacobianPattern();
+    for (int e = 0; e < p.size(); ++e) row_max[p.rows[At(e)]] = std::max(row_max[p.rows[At(e)]], std::abs(jac_[e]));
+    for (int r = 0; r < m_; ++r) scale_g_[r] = std::min(1.0, kScaleMax / std::max(1e-300, row_max[r]));
+  }
+  const int mi = static_cast<int>(ineq_.size());
+  box_s_.Resize(mi);
+  s_.resize(mi);
+  for (int k = 0; k < mi; ++k) {
+    const int r = ineq_[At(k)];
+    box_s_.has_lo[At(k)] = g_lo_[r] > -0.1 * kInfinity;
+    box_s_.has_hi[At(k)] = g_hi_[r] < 0.1 * kInfinity;
+    box_s_.lo[k] = scale_g_[r] * g_lo_[r];
+    box_s_.hi[k] = scale_g_[r] * g_hi_[r];
+    s_[k] = scale_g_[r] * g_[r];
+  }
+  detail::PushInside(box_s_, options_.bound_push, s_);
+
+  double mu = options_.initial_barrier;
+  zx_ = detail::CentredDuals(box_x_, x_, mu);
+  zs_ = detail::CentredDuals(box_s_, s_, mu);
+  hess_.assign(At(nlp_.HessianPattern().size()), 0.0);
+  InitialiseMultipliers();
+
+  Filter filter;
+  const double theta0 = Theta(g_, s_);
+  const double theta_max = 1e4 * std::max(1.0, theta0), theta_min = 1e-4 * std::max(1.0, theta0);
+  const double mu_min = options_.tolerance / 10.0;
+  int acceptable_count = 0;
+  result_.status = SolveStatus::kIterationLimit;
+  for (int it = 0;; ++it) {
+    result_.iterations = it;
+    double dual = 0, primal = 0, compl_err = 0;
+    const double error = OptimalityError(0.0, &dual, &primal, &compl_err);
+    const double violation = UnscaledViolation(g_);
+    if (error <= options_.tolerance && violation <= options_.constraint_tolerance) {
+      result_.status = SolveStatus::kSolved;
+      break;
+    }
+    const bool acceptable_point = error <= 100 * options_.tolerance && violation <= 100 * options_.constraint_tolerance;
+    acceptable_count = acceptable_point ? acceptable_count + 1 : 0;
+    if (acceptable_count >= 10) {
+      result_.status = SolveStatus::kAcceptable;
+      break;
+    }
+    if (it >= options_.max_iterations || Seconds(start_) >= options_.max_cpu_time) {
+      const bool out_of_time = it < options_.max_iterations;
+      result_.status = acceptable_point ? SolveStatus::kAcceptable
+                       : out_of_time    ? SolveStatus::kTimeLimit
+                                        : SolveStatus::kIterationLimit;
+      break;
+    }
+    // Monotone barrier update, repeated while the barrier problem is solved.
+    while (mu > mu_min && OptimalityError(mu, nullptr, nullptr, nullptr) <= kKappaEpsilon * mu) {
+      mu = std::max(mu_min, std::min(kKappaMu * mu, std::pow(mu, kThetaMu)));
+      filter.entries.clear();
+    }
+    {
+      const auto t = Clock::now();
+      VectorXd weights(m_);
+      for (int r = 0; r < m_; ++r) weights[r] = scale_g_[r] * y_[r];
+      nlp_.HessianValues(full_x_.data(), scale_f_, weights.data(), hess_.data());
+      result_.timing.evaluation += Seconds(t);
+    }
+    if (!FactorizeWithCorrection(mu)) {
+      result_.status = acceptable_point ? SolveStatus::kAcceptable : SolveStatus::kFailed;
+      break;
+    }
+    const Step d = Direction(RowResidual(g_, s_), mu);
+    if (options_.print_level > 0)
+      std::fprintf(stderr, "ip %3d  mu %.1e  err %.2e  dual %.2e  primal %.2e  compl %.2e  f %.6e  dw %.1e  a %.1e az %.1e\n", it,
+                   mu, error, dual, primal, compl_err, f_, delta_w_, last_alpha_, last_alpha_z_);
+    if (!d.x.allFinite() || !d.y.allFinite()) {
+      result_.status = acceptable_point ? SolveStatus::kAcceptable : SolveStatus::kFailed;
+      break;
+    }
+    if (!LineSearch(mu, d, filter, theta_max, theta_min)) {
+      result_.status = acceptable_point ? SolveStatus::kAcceptable : SolveStatus::kFailed;
+      break;
+    }
+  }
+  result_.x.assign(full_x_.data(), full_x_.data() + n_);
+  result_.cost = f_;
+  result_.max_violation = MaxViolation(nlp_, result_.x);
+  result_.timing.total = Seconds(start_);
+  return result_;
+}
+
+class InteriorPointSolver final : public NlpSolver {
+ public:
+  std::string name() const override { return "interior_point"; }
+  SolveResult Solve(const Nlp& nlp, const SolverOptions& options) override {
+    return InteriorPointRun(nlp, options).Run();
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<NlpSolver> MakeInteriorPointSolver() { return std::make_unique<InteriorPointSolver>(); }
+
+}  // namespace coopmmr::nmpc

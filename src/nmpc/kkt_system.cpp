@@ -1,0 +1,89 @@
+#include "coopmmr/nmpc/kkt_system.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace coopmmr::nmpc {
+
+namespace {
+
+using Triplet = Eigen::Triplet<double>;
+
+// Position of (row, col) among the stored values of a compressed matrix.
+int SlotOf(const Eigen::SparseMatrix<double>& k, int row, int col) {
+  const int* first = k.innerIndexPtr() + k.outerIndexPtr()[col];
+  const int* last = k.innerIndexPtr() + k.outerIndexPtr()[col + 1];
+  const int* it = std::lower_bound(first, last, row);
+  if (it == last || *it != row) throw std::logic_error("KktSystem: entry missing from the pattern");
+  return static_cast<int>(it - k.innerIndexPtr());
+}
+
+}  // namespace
+
+KktSystem::KktSystem(int n, int m, const SparsityPattern& hessian, const SparsityPattern& jacobian)
+    : n_(n), m_(m), k_(n + m, n + m) {
+  std::vector<Triplet> entries;
+  entries.reserve(static_cast<std::size_t>(hessian.size() + jacobian.size() + n + m));
+  for (int e = 0; e < hessian.size(); ++e)
+    if (hessian.rows[e] >= 0 && hessian.cols[e] >= 0) entries.emplace_back(hessian.rows[e], hessian.cols[e], 0.0);
+  for (int e = 0; e < jacobian.size(); ++e)
+    if (jacobian.rows[e] >= 0 && jacobian.cols[e] >= 0) entries.emplace_back(n + jacobian.rows[e], jacobian.cols[e], 0.0);
+  for (int i = 0; i < n + m; ++i) entries.emplace_back(i, i, 0.0);
+  k_.setFromTriplets(entries.begin(), entries.end());
+  k_.makeCompressed();
+  auto slot = [&](int r, int c) { return r < 0 || c < 0 ? -1 : SlotOf(k_, r, c); };
+  for (int e = 0; e < hessian.size(); ++e) hessian_slot_.push_back(slot(hessian.rows[e], hessian.cols[e]));
+  for (int e = 0; e < jacobian.size(); ++e)
+    jacobian_slot_.push_back(jacobian.rows[e] < 0 ? -1 : slot(n + jacobian.rows[e], jacobian.cols[e]));
+  for (int i = 0; i < n + m; ++i) diagonal_slot_.push_back(SlotOf(k_, i, i));
+  ldlt_.analyzePattern(k_);
+}
+
+bool KktSystem::Factorize(const double* hessian, double hessian_scale, const double* jacobian, const Eigen::VectorXd& p,
+                          const Eigen::VectorXd& d, Inertia* inertia) {
+  double* v = k_.valuePtr();
+  std::fill(v, v + k_.nonZeros(), 0.0);
+  if (hessian_scale != 0.0)
+    for (std::size_t e = 0; e < hessian_slot_.size(); ++e)
+      if (hessian_slot_[e] >= 0) v[hessian_slot_[e]] += hessian_scale * hessian[e];
+  for (std::size_t e = 0; e < jacobian_slot_.size(); ++e)
+    if (jacobian_slot_[e] >= 0) v[jacobian_slot_[e]] += jacobian[e];
+  for (int i = 0; i < n_; ++i) v[diagonal_slot_[static_cast<std::size_t>(i)]] += p[i];
+  for (int r = 0; r < m_; ++r) v[diagonal_slot_[static_cast<std::size_t>(n_ + r)]] -= d[r];
+  last_d_ = d;
+  ldlt_.factorize(k_);
+  Inertia in;
+  const bool ok = ldlt_.info() == Eigen::Success;
+  if (ok) {
+    const Eigen::VectorXd& diag = ldlt_.vectorD();
+    for (Eigen::Index i = 0; i < diag.size(); ++i) {
+      if (diag[i] > 0) ++in.positive;
+      else if (diag[i] < 0) ++in.negative;
+      else ++in.zero;
+    }
+  } else {
+    in.zero = 1;
+  }
+  if (inertia) *inertia = in;
+  return ok;
+}
+
+Eigen::VectorXd KktSystem::Multiply(const Eigen::VectorXd& v, const Eigen::VectorXd& d) const {
+  Eigen::VectorXd out = k_.selfadjointView<Eigen::Lower>() * v;
+  // k_ holds -last_d_ on the row diagonal; swap in -d.
+  out.tail(m_) += (last_d_ - d).cwiseProduct(v.tail(m_));
+  return out;
+}
+
+Eigen::VectorXd KktSystem::Solve(const Eigen::VectorXd& rhs, const Eigen::VectorXd& exact_d, int refinement_steps) const {
+  Eigen::VectorXd v = ldlt_.solve(rhs);
+  const double scale = std::max(1.0, rhs.lpNorm<Eigen::Infinity>());
+  for (int step = 0; step < refinement_steps; ++step) {
+    const Eigen::VectorXd residual = rhs - Multiply(v, exact_d);
+    if (residual.lpNorm<Eigen::Infinity>() <= 1e-12 * scale) break;
+    v += ldlt_.solve(residual);
+  }
+  return v;
+}
+
+}  // namespace coopmmr::nmpc

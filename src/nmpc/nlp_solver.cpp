@@ -1,0 +1,77 @@
+// What every backend shares: statuses, option checks, the fallback chain
+// and the choice by name.
+
+#include "coopmmr/nmpc/nlp_solver.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace coopmmr::nmpc {
+
+namespace {
+
+class FallbackSolver final : public NlpSolver {
+ public:
+  FallbackSolver(std::unique_ptr<NlpSolver> primary, std::unique_ptr<NlpSolver> fallback)
+      : primary_(std::move(primary)), fallback_(std::move(fallback)) {}
+  std::string name() const override { return primary_->name(); }
+  SolveResult Solve(const Nlp& nlp, const SolverOptions& options) override {
+    SolveResult first = primary_->Solve(nlp, options);
+    if (first.status != SolveStatus::kFailed && first.status != SolveStatus::kInfeasible) return first;
+    SolverOptions rest = options;
+    rest.max_cpu_time = std::max(0.05 * options.max_cpu_time, options.max_cpu_time - first.timing.total);
+    SolveResult second = fallback_->Solve(nlp, rest);
+    second.fell_back = true;
+    second.timing.total += first.timing.total;
+    second.timing.evaluation += first.timing.evaluation;
+    second.timing.linear_solver += first.timing.linear_solver;
+    second.timing.factorizations += first.timing.factorizations;
+    second.iterations += first.iterations;
+    return second;
+  }
+
+ private:
+  std::unique_ptr<NlpSolver> primary_, fallback_;
+};
+
+}  // namespace
+
+std::unique_ptr<NlpSolver> MakeSolverWithFallback(std::unique_ptr<NlpSolver> primary,
+                                                  std::unique_ptr<NlpSolver> fallback) {
+  return std::make_unique<FallbackSolver>(std::move(primary), std::move(fallback));
+}
+
+std::unique_ptr<NlpSolver> MakeSolver(const std::string& name) {
+  if (name == "ipopt") return MakeIpoptSolver();
+  if (name.empty() || name == "interior_point")
+    return MakeSolverWithFallback(MakeInteriorPointSolver(), MakeIpoptSolver());
+  throw std::invalid_argument("unknown NLP solver '" + name + "' (expected ipopt or interior_point)");
+}
+
+const char* ToString(SolveStatus status) {
+  switch (status) {
+    case SolveStatus::kSolved: return "solved";
+    case SolveStatus::kAcceptable: return "acceptable";
+    case SolveStatus::kIterationLimit: return "iteration_limit";
+    case SolveStatus::kTimeLimit: return "time_limit";
+    case SolveStatus::kInfeasible: return "infeasible";
+    case SolveStatus::kFailed: return "failed";
+  }
+  return "failed";
+}
+
+bool SolverOptions::IsValid(std::string* error) const {
+  auto fail = [&](const char* m) {
+    if (error) *error = m;
+    return false;
+  };
+  if (max_iterations < 1) return fail("max_iterations must be >= 1");
+  if (!(tolerance > 0)) return fail("tolerance must be > 0");
+  if (!(constraint_tolerance > 0)) return fail("constraint_tolerance must be > 0");
+  if (!(max_cpu_time > 0)) return fail("max_cpu_time must be > 0");
+  if (!(initial_barrier > 0)) return fail("initial_barrier must be > 0");
+  if (!(bound_push > 0 && bound_push < 0.5)) return fail("bound_push must be in (0, 0.5)");
+  return true;
+}
+
+}  // namespace coopmmr::nmpc
