@@ -121,6 +121,16 @@ void SafeguardDuals(const Box& box, const Eigen::VectorXd& v, double mu, double 
   }
 }
 
+double ComplementaritySum(const Box& box, const Eigen::VectorXd& v, const Eigen::VectorXd& dv, double a,
+                          const BoxDuals& z, const BoxDuals& dz, double a_z) {
+  double sum = 0.0;
+  for (int i = 0; i < box.size(); ++i) {
+    if (box.has_lo[At(i)]) sum += (v[i] + a * dv[i] - box.lo[i]) * (z.lo[i] + a_z * dz.lo[i]);
+    if (box.has_hi[At(i)]) sum += (box.hi[i] - v[i] - a * dv[i]) * (z.hi[i] + a_z * dz.hi[i]);
+  }
+  return sum;
+}
+
 BoxDuals CentredDuals(const Box& box, const Eigen::VectorXd& v, double mu) {
   BoxDuals z{Eigen::VectorXd::Zero(box.size()), Eigen::VectorXd::Zero(box.size())};
   for (int i = 0; i < box.size(); ++i) {

@@ -41,6 +41,10 @@ BoxDuals DualDirection(const Box& box, const Eigen::VectorXd& v, const Eigen::Ve
 double ComplementarityError(const Box& box, const Eigen::VectorXd& v, const BoxDuals& z, double mu);
 /// z_i kept within [mu / (kappa gap_i), kappa mu / gap_i] (Ipopt eq. 16).
 void SafeguardDuals(const Box& box, const Eigen::VectorXd& v, double mu, double kappa, BoxDuals& z);
+/// sum over present sides of gap_i z_i after steps a (primal) and a_z
+/// (multipliers); a = a_z = 0 gives the current complementarity.
+double ComplementaritySum(const Box& box, const Eigen::VectorXd& v, const Eigen::VectorXd& dv, double a,
+                          const BoxDuals& z, const BoxDuals& dz, double a_z);
 /// z_i = mu / gap_i: perfectly centred multipliers.
 BoxDuals CentredDuals(const Box& box, const Eigen::VectorXd& v, double mu);
 

@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cmath>
+#include <algorithm>
 #include <limits>
 
 #include "box.hpp"
@@ -36,8 +37,15 @@ constexpr double kKappaEpsilon = 10.0, kKappaMu = 0.2, kThetaMu = 1.5, kTauMin =
 constexpr double kGammaTheta = 1e-5, kGammaPhi = 1e-8, kDelta = 1.0, kSTheta = 1.1, kSPhi = 2.3, kEtaPhi = 1e-8;
 constexpr double kKappaSoc = 0.99, kGammaAlpha = 0.05, kScaleMax = 100.0, kMaxMultiplierInit = 1e3;
 constexpr int kMaxSoc = 4;
+constexpr double kMaxSigma = 100.0, kMaxBarrier = 1e5;        ///< Ipopt's sigma_max, mu_max
+constexpr double kAdaptiveProgress = 0.9999;                   ///< Ipopt's adaptive_mu_kkterror_red_fact
+constexpr int kAdaptiveMemory = 4;                             ///< Ipopt's adaptive_mu_kkterror_red_iters
+constexpr double kMonotoneRestart = 0.8;                       ///< Ipopt's adaptive_mu_monotone_init_factor
 constexpr double kFirstPerturbation = 1e-4, kMinPerturbation = 1e-20, kMaxPerturbation = 1e40;
-constexpr double kEqualityRegularisation = 1e-9;  ///< static, removed again by iterative refinement
+// Static regularisation making K quasi-definite, so that LDL^T without
+// pivoting never meets an exactly zero pivot (a variable without curvature
+// or bounds, eliminated first); iterative refinement removes it again.
+constexpr double kEqualityRegularisation = 1e-8, kPrimalRegularisation = 1e-8;
 constexpr int kRefinementSteps = 3;
 
 struct Filter {
@@ -76,6 +84,8 @@ class InteriorPointRun {
   bool FactorizeWithCorrection(double mu);
   Step Direction(const VectorXd& row_residual, double mu);
   void InitialiseMultipliers();
+  double AverageComplementarity() const;
+  double ProbedBarrier(double mu_min);
   bool LineSearch(double mu, const Step& d, Filter& filter, double theta_max, double theta_min);
 
   const Nlp& nlp_;
@@ -233,9 +243,13 @@ bool InteriorPointRun::FactorizeWithCorrection(double mu) {
     }
     Inertia inertia;
     const auto t = Clock::now();
-    const bool ok = kkt_->Factorize(hess_.data(), 1.0, jac.data(), sigma_x.array() + delta_w, row_d_, &inertia);
+    const bool ok =
+        kkt_->Factorize(hess_.data(), 1.0, jac.data(), sigma_x.array() + (delta_w + kPrimalRegularisation), row_d_, &inertia);
     result_.timing.linear_solver += Seconds(t);
     ++result_.timing.factorizations;
+    if (options_.print_level > 1)
+      std::fprintf(stderr, "  factor dw %.1e dc %.1e: ok %d +%d -%d 0%d (want +%d -%d)\n", delta_w, delta_c, ok, inertia.positive,
+                   inertia.negative, inertia.zero, nf_, m_);
     if (!ok || inertia.zero > 0) return -1;  // singular
     return inertia.positive == nf_ && inertia.negative == m_ ? 1 : 0;
   };
@@ -272,7 +286,7 @@ Step InteriorPointRun::Direction(const VectorXd& row_residual, double mu) {
     rhs[nf_ + r] = -row_residual[r] - (k < 0 ? 0.0 : rs[k] / sigma_s_[k]);
   }
   const auto t = Clock::now();
-  const VectorXd sol = kkt_->Solve(rhs, exact_row_d_, kRefinementSteps);
+  const VectorXd sol = kkt_->Solve(rhs, exact_row_d_, kPrimalRegularisation, kRefinementSteps);
   result_.timing.linear_solver += Seconds(t);
   Step d;
   d.x = sol.head(nf_);
@@ -282,6 +296,31 @@ Step InteriorPointRun::Direction(const VectorXd& row_residual, double mu) {
   d.zx = detail::DualDirection(box_x_, x_, d.x, zx_, mu);
   d.zs = detail::DualDirection(box_s_, s_, d.s, zs_, mu);
   return d;
+}
+
+double InteriorPointRun::AverageComplementarity() const {
+  const int bounds = box_x_.num_bounds() + box_s_.num_bounds();
+  if (bounds == 0) return 0.0;
+  const VectorXd zero_x = VectorXd::Zero(nf_), zero_s = VectorXd::Zero(static_cast<Eigen::Index>(ineq_.size()));
+  return (detail::ComplementaritySum(box_x_, x_, zero_x, 0.0, zx_, zx_, 0.0) +
+          detail::ComplementaritySum(box_s_, s_, zero_s, 0.0, zs_, zs_, 0.0)) /
+         bounds;
+}
+
+// Mehrotra's probing rule (Ipopt's mu_oracle probing): the affine-scaling
+// step (mu = 0) from the same factorisation, and sigma = (mu_aff / mu)^3.
+double InteriorPointRun::ProbedBarrier(double mu_min) {
+  const int bounds = box_x_.num_bounds() + box_s_.num_bounds();
+  const double mu_now = AverageComplementarity();
+  if (bounds == 0 || mu_now <= 0.0) return mu_min;
+  const Step affine = Direction(RowResidual(g_, s_), 0.0);
+  const double a = std::min(detail::MaxPrimalStep(box_x_, x_, affine.x, 1.0), detail::MaxPrimalStep(box_s_, s_, affine.s, 1.0));
+  const double az = std::min(detail::MaxDualStep(zx_, affine.zx, 1.0), detail::MaxDualStep(zs_, affine.zs, 1.0));
+  const double mu_affine = (detail::ComplementaritySum(box_x_, x_, affine.x, a, zx_, affine.zx, az) +
+                            detail::ComplementaritySum(box_s_, s_, affine.s, a, zs_, affine.zs, az)) /
+                           bounds;
+  const double sigma = std::min(kMaxSigma, std::pow(mu_affine / mu_now, 3.0));
+  return std::clamp(sigma * mu_now, mu_min, kMaxBarrier);
 }
 
 // Least-squares equality multipliers (Ipopt's constr_mult_init), discarded
@@ -305,7 +344,7 @@ void InteriorPointRun::InitialiseMultipliers() {
       const auto kk = static_cast<Eigen::Index>(k);
       rhs[nf_ + ineq_[k]] = -(-zs_.lo[kk] + zs_.hi[kk]);
     }
-    const VectorXd sol = kkt_->Solve(rhs, exact, kRefinementSteps);
+    const VectorXd sol = kkt_->Solve(rhs, exact, 0.0, kRefinementSteps);
     if (sol.tail(m_).lpNorm<Eigen::Infinity>() <= kMaxMultiplierInit) y_ = sol.tail(m_);
   }
   result_.timing.linear_solver += Seconds(t);
@@ -452,6 +491,8 @@ SolveResult InteriorPointRun::Run() {
   const double theta_max = 1e4 * std::max(1.0, theta0), theta_min = 1e-4 * std::max(1.0, theta0);
   const double mu_min = options_.tolerance / 10.0;
   int acceptable_count = 0;
+  bool free_mode = options_.barrier == BarrierStrategy::kAdaptive;
+  std::vector<double> recent_errors;
   result_.status = SolveStatus::kIterationLimit;
   for (int it = 0;; ++it) {
     result_.iterations = it;
@@ -475,10 +516,24 @@ SolveResult InteriorPointRun::Run() {
                                         : SolveStatus::kIterationLimit;
       break;
     }
-    // Monotone barrier update, repeated while the barrier problem is solved.
-    while (mu > mu_min && OptimalityError(mu, nullptr, nullptr, nullptr) <= kKappaEpsilon * mu) {
-      mu = std::max(mu_min, std::min(kKappaMu * mu, std::pow(mu, kThetaMu)));
-      filter.entries.clear();
+    // Adaptive (free) mode while the KKT error keeps falling; monotone
+    // otherwise, and after a stall for good.
+    if (free_mode) {
+      recent_errors.push_back(error);
+      if (recent_errors.size() > kAdaptiveMemory + 1) recent_errors.erase(recent_errors.begin());
+      const double reference = *std::max_element(recent_errors.begin(), recent_errors.end() - 1);
+      if (recent_errors.size() == kAdaptiveMemory + 1 && error > kAdaptiveProgress * reference) {
+        free_mode = false;
+        mu = std::max(mu_min, kMonotoneRestart * AverageComplementarity());
+        filter.entries.clear();
+      }
+    }
+    if (!free_mode) {
+      // Monotone update, repeated while the barrier problem is solved.
+      while (mu > mu_min && OptimalityError(mu, nullptr, nullptr, nullptr) <= kKappaEpsilon * mu) {
+        mu = std::max(mu_min, std::min(kKappaMu * mu, std::pow(mu, kThetaMu)));
+        filter.entries.clear();
+      }
     }
     {
       const auto t = Clock::now();
@@ -490,6 +545,10 @@ SolveResult InteriorPointRun::Run() {
     if (!FactorizeWithCorrection(mu)) {
       result_.status = acceptable_point ? SolveStatus::kAcceptable : SolveStatus::kFailed;
       break;
+    }
+    if (free_mode) {
+      mu = ProbedBarrier(mu_min);
+      filter.entries.clear();  // each iteration is its own barrier problem
     }
     const Step d = Direction(RowResidual(g_, s_), mu);
     if (options_.print_level > 0)

@@ -68,18 +68,20 @@ bool KktSystem::Factorize(const double* hessian, double hessian_scale, const dou
   return ok;
 }
 
-Eigen::VectorXd KktSystem::Multiply(const Eigen::VectorXd& v, const Eigen::VectorXd& d) const {
+Eigen::VectorXd KktSystem::Multiply(const Eigen::VectorXd& v, const Eigen::VectorXd& d, double primal_shift) const {
   Eigen::VectorXd out = k_.selfadjointView<Eigen::Lower>() * v;
+  out.head(n_) -= primal_shift * v.head(n_);
   // k_ holds -last_d_ on the row diagonal; swap in -d.
   out.tail(m_) += (last_d_ - d).cwiseProduct(v.tail(m_));
   return out;
 }
 
-Eigen::VectorXd KktSystem::Solve(const Eigen::VectorXd& rhs, const Eigen::VectorXd& exact_d, int refinement_steps) const {
+Eigen::VectorXd KktSystem::Solve(const Eigen::VectorXd& rhs, const Eigen::VectorXd& exact_d, double primal_shift,
+                                 int refinement_steps) const {
   Eigen::VectorXd v = ldlt_.solve(rhs);
   const double scale = std::max(1.0, rhs.lpNorm<Eigen::Infinity>());
   for (int step = 0; step < refinement_steps; ++step) {
-    const Eigen::VectorXd residual = rhs - Multiply(v, exact_d);
+    const Eigen::VectorXd residual = rhs - Multiply(v, exact_d, primal_shift);
     if (residual.lpNorm<Eigen::Infinity>() <= 1e-12 * scale) break;
     v += ldlt_.solve(residual);
   }

@@ -17,7 +17,7 @@ class FallbackSolver final : public NlpSolver {
   std::string name() const override { return primary_->name(); }
   SolveResult Solve(const Nlp& nlp, const SolverOptions& options) override {
     SolveResult first = primary_->Solve(nlp, options);
-    if (first.status != SolveStatus::kFailed && first.status != SolveStatus::kInfeasible) return first;
+    if (first.converged()) return first;
     SolverOptions rest = options;
     rest.max_cpu_time = std::max(0.05 * options.max_cpu_time, options.max_cpu_time - first.timing.total);
     SolveResult second = fallback_->Solve(nlp, rest);

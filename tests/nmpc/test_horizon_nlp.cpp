@@ -31,7 +31,10 @@ Fixture Make(const std::string& name) {
 
 // A horizon of `steps` with obstacles near the formation and a random point
 // near the start state (so trigonometric terms are far from special angles).
-std::unique_ptr<HorizonNlp> MakeNlp(const Fixture& f, int steps, std::vector<double>& x, unsigned seed) {
+// `pruned_threaded`: rows with slack >= 0.3 at x left out (their weighted
+// Hessians then go through SelectedRows), and two evaluation threads.
+std::unique_ptr<HorizonNlp> MakeNlp(const Fixture& f, int steps, std::vector<double>& x, unsigned seed,
+                                    bool pruned_threaded = false) {
   HorizonData d;
   d.steps = steps;
   d.initial = sim::StartState(f.s, f.formation.robots);
@@ -41,26 +44,33 @@ std::unique_ptr<HorizonNlp> MakeNlp(const Fixture& f, int steps, std::vector<dou
   }
   d.obstacles.push_back({d.initial.object.xy() + Vec2(1.0, 0.5), Vec2(-0.1, 0.05), 0.2});
   d.obstacles.push_back({d.initial.object.xy() + Vec2(-0.8, -0.9), Vec2(0.0, 0.1), 0.3});
-  auto nlp = std::make_unique<HorizonNlp>(f.model, d);
   std::mt19937 rng(seed);
   std::normal_distribution<double> noise(0.0, 0.3);
-  x.assign(static_cast<std::size_t>(nlp->num_variables()), 0.0);
   std::vector<FormationState> states(static_cast<std::size_t>(steps + 1), d.initial);
   std::vector<std::vector<Eigen::VectorXd>> inputs(static_cast<std::size_t>(steps));
   for (auto& u : inputs)
     for (const auto& r : f.model.robots) u.push_back(Eigen::VectorXd::Zero(r.num_inputs()));
-  x = nlp->Pack(states, inputs);
+  x = HorizonLayout(f.model, steps).Pack(states, inputs);
   for (double& v : x) v += noise(rng);
+  if (pruned_threaded) {
+    d.prune_at = x;
+    d.prune_distance = 0.3;
+    d.evaluation_threads = 2;
+  }
+  auto nlp = std::make_unique<HorizonNlp>(f.model, d);
+  if (pruned_threaded) {
+    EXPECT_GT(nlp->num_pruned_rows(), 0);
+  }
   return nlp;
 }
 
 double Scale(double a, double b) { return std::max({1.0, std::abs(a), std::abs(b)}); }
 
-void CheckDerivatives(const std::string& scenario_name) {
+void CheckDerivatives(const std::string& scenario_name, bool pruned_threaded = false) {
   const Fixture f = Make(scenario_name);
   ASSERT_TRUE(f.plan.ok());
   std::vector<double> x;
-  const auto nlp = MakeNlp(f, 4, x, 7);
+  const auto nlp = MakeNlp(f, 4, x, 7, pruned_threaded);
   const int n = nlp->num_variables(), m = nlp->num_constraints();
   const SparsityPattern& jp = nlp->JacobianPattern();
   std::vector<double> jac(static_cast<std::size_t>(jp.size()));
@@ -126,6 +136,9 @@ void CheckDerivatives(const std::string& scenario_name) {
 TEST(HorizonNlp, DerivativesMatchFiniteDifferencesDifferentialDrive) { CheckDerivatives("compare"); }
 TEST(HorizonNlp, DerivativesMatchFiniteDifferencesFiveRobots) { CheckDerivatives("paper_sim"); }
 TEST(HorizonNlp, DerivativesMatchFiniteDifferencesHolonomic) { CheckDerivatives("concave_clutter"); }
+// Pruned blocks fold their weights through SelectedRows; two threads split
+// the blocks.
+TEST(HorizonNlp, DerivativesMatchFiniteDifferencesPrunedAndThreaded) { CheckDerivatives("paper_sim", true); }
 
 }  // namespace
 }  // namespace coopmmr::nmpc

@@ -38,7 +38,7 @@ LoopRun RunScenario(const scenario::Scenario& s) {
   // Lifted time caps: what a test sees must not depend on the machine's speed.
   nmpc::ControllerOptions options = sim::MakeControllerOptions(s);
   options.solver.max_cpu_time = options.cold_start_max_cpu_time = 1000.0;
-  nmpc::NmpcController controller(model, sim::MakeRoute(plan), options, nmpc::MakeIpoptSolver());
+  nmpc::NmpcController controller(model, sim::MakeRoute(plan), options, nmpc::MakeSolver(s.planner.solver));
   LoopRun run;
   run.result = sim::RunClosedLoop(s, controller, sim::StartState(s, formation.robots));
   const fs::path csv = fs::temp_directory_path() / ("coopmmr_run_" + s.name + std::to_string(::getpid()) + ".csv");
@@ -123,6 +123,14 @@ TEST(ClosedLoop, HolonomicBasesReachTheGoal) {
   ASSERT_TRUE(run.result.reached()) << run.result.reason;
   const auto report = verify::VerifyRun(s, run.table);
   EXPECT_TRUE(report.ok()) << report.Table();
+}
+
+TEST(ClosedLoop, IpoptStaysSelectableAndReachesTheGoal) {
+  scenario::Scenario s = ShortHop();
+  s.planner.solver = "ipopt";
+  const LoopRun run = RunScenario(s);
+  ASSERT_TRUE(run.result.reached()) << run.result.reason;
+  EXPECT_TRUE(verify::VerifyRun(s, run.table).ok());
 }
 
 // ---- The verifier sees tampering -------------------------------------------

@@ -44,14 +44,16 @@ class KktSystem {
                  const Eigen::VectorXd& d, Inertia* inertia);
 
   /// Solves K v = rhs with the last factorisation, refined against the
-  /// matrix whose row diagonal is `exact_d` (the factorised one plus the
-  /// static regularisation the caller wants removed). At most
-  /// `refinement_steps` corrections; stops when the residual is below
-  /// 1e-12 (relative).
-  Eigen::VectorXd Solve(const Eigen::VectorXd& rhs, const Eigen::VectorXd& exact_d, int refinement_steps) const;
+  /// matrix whose row diagonal is `exact_d` and whose primal diagonal is
+  /// the factorised one less `primal_shift` (the static regularisation the
+  /// caller wants removed). At most `refinement_steps` corrections; stops
+  /// when the residual is below 1e-12 (relative).
+  Eigen::VectorXd Solve(const Eigen::VectorXd& rhs, const Eigen::VectorXd& exact_d, double primal_shift,
+                        int refinement_steps) const;
 
-  /// K v with the last factorised values and row diagonal `d`.
-  Eigen::VectorXd Multiply(const Eigen::VectorXd& v, const Eigen::VectorXd& d) const;
+  /// K v with the last factorised values, row diagonal `d` and primal
+  /// diagonal less `primal_shift`.
+  Eigen::VectorXd Multiply(const Eigen::VectorXd& v, const Eigen::VectorXd& d, double primal_shift) const;
 
  private:
   int n_ = 0, m_ = 0;

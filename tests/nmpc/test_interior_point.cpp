@@ -1,0 +1,341 @@
+// Our interior-point solver: the quasi-definite LDL^T and its inertia, and
+// agreement with Ipopt on a classic test problem, on random convex
+// programs and on NMPC horizons.
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <random>
+
+#include "coopmmr/global/from_scenario.hpp"
+#include "coopmmr/nmpc/controller.hpp"
+#include "coopmmr/nmpc/kkt_system.hpp"
+#include "coopmmr/nmpc/nlp_solver.hpp"
+#include "coopmmr/scenario/load.hpp"
+#include "coopmmr/sim/from_scenario.hpp"
+
+namespace coopmmr::nmpc {
+namespace {
+
+std::size_t At(int i) { return static_cast<std::size_t>(i); }
+
+// ---- KKT system -------------------------------------------------------------
+
+struct RandomKkt {
+  int n = 12, m = 5;
+  SparsityPattern hessian, jacobian;
+  std::vector<double> h, j;
+  Eigen::MatrixXd dense;  // full K for reference
+};
+
+RandomKkt MakeKkt(unsigned seed, double hessian_shift, const Eigen::VectorXd& p, const Eigen::VectorXd& d) {
+  RandomKkt k;
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> normal;
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(k.n, k.n);
+  for (int r = 0; r < k.n; ++r)
+    for (int c = 0; c < k.n; ++c) a(r, c) = normal(rng);
+  const Eigen::MatrixXd h = a * a.transpose() / k.n + hessian_shift * Eigen::MatrixXd::Identity(k.n, k.n);
+  k.dense = Eigen::MatrixXd::Zero(k.n + k.m, k.n + k.m);
+  for (int r = 0; r < k.n; ++r)
+    for (int c = 0; c <= r; ++c) {
+      k.hessian.rows.push_back(r);
+      k.hessian.cols.push_back(c);
+      k.h.push_back(h(r, c));
+    }
+  for (int r = 0; r < k.m; ++r)
+    for (int c = 0; c < k.n; ++c)
+      if ((r + c) % 3 == 0) {
+        k.jacobian.rows.push_back(r);
+        k.jacobian.cols.push_back(c);
+        k.j.push_back(normal(rng));
+        k.dense(k.n + r, c) = k.dense(c, k.n + r) = k.j.back();
+      }
+  k.dense.topLeftCorner(k.n, k.n) = h + Eigen::MatrixXd(p.asDiagonal());
+  k.dense.bottomRightCorner(k.m, k.m) = -Eigen::MatrixXd(d.asDiagonal());
+  return k;
+}
+
+TEST(KktSystem, SolvesAndCountsTheInertiaOfAQuasiDefiniteSystem) {
+  const Eigen::VectorXd p = Eigen::VectorXd::Constant(12, 0.1), d = Eigen::VectorXd::Constant(5, 1e-3);
+  RandomKkt k = MakeKkt(1, 0.5, p, d);
+  KktSystem system(k.n, k.m, k.hessian, k.jacobian);
+  Inertia inertia;
+  ASSERT_TRUE(system.Factorize(k.h.data(), 1.0, k.j.data(), p, d, &inertia));
+  EXPECT_EQ(inertia.positive, k.n);
+  EXPECT_EQ(inertia.negative, k.m);
+  const Eigen::VectorXd rhs = Eigen::VectorXd::LinSpaced(k.n + k.m, -1.0, 2.0);
+  const Eigen::VectorXd v = system.Solve(rhs, d, 0.0, 2);
+  EXPECT_LT((k.dense * v - rhs).lpNorm<Eigen::Infinity>(), 1e-10);
+}
+
+TEST(KktSystem, SeesANegativeCurvatureInTheInertia) {
+  const Eigen::VectorXd p = Eigen::VectorXd::Zero(12), d = Eigen::VectorXd::Constant(5, 1e-3);
+  RandomKkt k = MakeKkt(2, -3.0, p, d);  // H has eigenvalues below zero
+  KktSystem system(k.n, k.m, k.hessian, k.jacobian);
+  Inertia inertia;
+  system.Factorize(k.h.data(), 1.0, k.j.data(), p, d, &inertia);
+  EXPECT_NE(inertia.positive, k.n);
+}
+
+TEST(KktSystem, RefinementRemovesTheStaticRegularisation) {
+  const Eigen::VectorXd p = Eigen::VectorXd::Constant(12, 0.1), exact = Eigen::VectorXd::Zero(5);
+  const Eigen::VectorXd regularised = Eigen::VectorXd::Constant(5, 1e-6);
+  RandomKkt k = MakeKkt(3, 0.5, p, exact);  // dense K has a zero row block
+  KktSystem system(k.n, k.m, k.hessian, k.jacobian);
+  ASSERT_TRUE(system.Factorize(k.h.data(), 1.0, k.j.data(), p, regularised, nullptr));
+  const Eigen::VectorXd rhs = Eigen::VectorXd::Ones(k.n + k.m);
+  const Eigen::VectorXd once = system.Solve(rhs, exact, 0.0, 0), refined = system.Solve(rhs, exact, 0.0, 3);
+  EXPECT_LT((k.dense * refined - rhs).lpNorm<Eigen::Infinity>(), 1e-10);
+  EXPECT_GT((k.dense * once - rhs).lpNorm<Eigen::Infinity>(), 1e-9);
+}
+
+// ---- Small programs ---------------------------------------------------------
+
+// A dense NLP from callbacks, enough for tests.
+class DenseNlp final : public Nlp {
+ public:
+  int n = 0, m = 0;
+  std::vector<double> x_lo, x_hi, g_lo, g_hi, x0;
+  std::function<double(const double*)> f;
+  std::function<void(const double*, double*)> grad, g;
+  std::function<void(const double*, double*)> jac;                    // dense row-major m x n
+  std::function<void(const double*, double, const double*, double*)> hess;  // dense n x n
+  void Finish() {
+    jp_ = {};
+    hp_ = {};
+    for (int r = 0; r < m; ++r)
+      for (int c = 0; c < n; ++c) {
+        jp_.rows.push_back(r);
+        jp_.cols.push_back(c);
+      }
+    for (int r = 0; r < n; ++r)
+      for (int c = 0; c <= r; ++c) {
+        hp_.rows.push_back(r);
+        hp_.cols.push_back(c);
+      }
+  }
+  int num_variables() const override { return n; }
+  int num_constraints() const override { return m; }
+  void Bounds(double* xl, double* xu, double* gl, double* gu) const override {
+    std::copy(x_lo.begin(), x_lo.end(), xl);
+    std::copy(x_hi.begin(), x_hi.end(), xu);
+    std::copy(g_lo.begin(), g_lo.end(), gl);
+    std::copy(g_hi.begin(), g_hi.end(), gu);
+  }
+  void InitialPoint(double* x) const override { std::copy(x0.begin(), x0.end(), x); }
+  double Cost(const double* x) const override { return f(x); }
+  void CostGradient(const double* x, double* out) const override { grad(x, out); }
+  void Constraints(const double* x, double* out) const override { g(x, out); }
+  const SparsityPattern& JacobianPattern() const override { return jp_; }
+  void JacobianValues(const double* x, double* v) const override { jac(x, v); }
+  const SparsityPattern& HessianPattern() const override { return hp_; }
+  void HessianValues(const double* x, double sigma, const double* lambda, double* v) const override {
+    std::vector<double> full(At(n * n));
+    hess(x, sigma, lambda, full.data());
+    int e = 0;
+    for (int r = 0; r < n; ++r)
+      for (int c = 0; c <= r; ++c) v[e++] = full[At(r * n + c)];
+  }
+
+ private:
+  SparsityPattern jp_, hp_;
+};
+
+// Hock & Schittkowski problem 71 (Ipopt's tutorial problem), f* = 17.0140173.
+DenseNlp Hs071() {
+  DenseNlp p;
+  p.n = 4;
+  p.m = 2;
+  p.x_lo.assign(4, 1.0);
+  p.x_hi.assign(4, 5.0);
+  p.g_lo = {25.0, 40.0};
+  p.g_hi = {kInfinity, 40.0};
+  p.x0 = {1.0, 5.0, 5.0, 1.0};
+  p.f = [](const double* x) { return x[0] * x[3] * (x[0] + x[1] + x[2]) + x[2]; };
+  p.grad = [](const double* x, double* o) {
+    o[0] = x[3] * (2 * x[0] + x[1] + x[2]);
+    o[1] = x[0] * x[3];
+    o[2] = x[0] * x[3] + 1;
+    o[3] = x[0] * (x[0] + x[1] + x[2]);
+  };
+  p.g = [](const double* x, double* o) {
+    o[0] = x[0] * x[1] * x[2] * x[3];
+    o[1] = x[0] * x[0] + x[1] * x[1] + x[2] * x[2] + x[3] * x[3];
+  };
+  p.jac = [](const double* x, double* o) {
+    o[0] = x[1] * x[2] * x[3];
+    o[1] = x[0] * x[2] * x[3];
+    o[2] = x[0] * x[1] * x[3];
+    o[3] = x[0] * x[1] * x[2];
+    for (int i = 0; i < 4; ++i) o[4 + i] = 2 * x[i];
+  };
+  p.hess = [](const double* x, double s, const double* l, double* h) {
+    Eigen::Map<Eigen::Matrix4d> H(h);
+    H.setZero();
+    H(0, 0) = s * 2 * x[3];
+    H(1, 0) = H(0, 1) = s * x[3];
+    H(2, 0) = H(0, 2) = s * x[3];
+    H(3, 0) = H(0, 3) = s * (2 * x[0] + x[1] + x[2]);
+    H(3, 1) = H(1, 3) = s * x[0];
+    H(3, 2) = H(2, 3) = s * x[0];
+    H(1, 0) += l[0] * x[2] * x[3];
+    H(2, 0) += l[0] * x[1] * x[3];
+    H(3, 0) += l[0] * x[1] * x[2];
+    H(2, 1) += l[0] * x[0] * x[3];
+    H(3, 1) += l[0] * x[0] * x[2];
+    H(3, 2) += l[0] * x[0] * x[1];
+    for (int r = 0; r < 4; ++r)
+      for (int c = 0; c < r; ++c) H(c, r) = H(r, c);
+    for (int i = 0; i < 4; ++i) H(i, i) += l[1] * 2;
+  };
+  p.Finish();
+  return p;
+}
+
+TEST(InteriorPoint, SolvesHs071LikeIpopt) {
+  const DenseNlp p = Hs071();
+  SolverOptions options;
+  options.bound_push = 1e-2;
+  const SolveResult ours = MakeInteriorPointSolver()->Solve(p, options);
+  const SolveResult ipopt = MakeIpoptSolver()->Solve(p, options);
+  ASSERT_TRUE(ours.converged()) << ToString(ours.status);
+  ASSERT_TRUE(ipopt.converged());
+  EXPECT_NEAR(ours.cost, 17.0140173, 1e-6);
+  EXPECT_NEAR(ours.cost, ipopt.cost, 1e-6 * std::abs(ipopt.cost));
+  EXPECT_LT(ours.max_violation, 1e-8);
+}
+
+// min 1/2 x'Qx + q'x, A x = b, |x - c|^2 <= r^2, lo <= x <= hi: convex, so
+// both backends must find the one optimum.
+DenseNlp RandomConvex(unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> normal;
+  const int n = 8, me = 2;
+  Eigen::MatrixXd a(n, n);
+  for (int i = 0; i < n * n; ++i) a.data()[i] = normal(rng);
+  const Eigen::MatrixXd q = a * a.transpose() / n + 0.1 * Eigen::MatrixXd::Identity(n, n);
+  Eigen::VectorXd lin(n), centre(n), feasible(n);
+  for (int i = 0; i < n; ++i) {
+    lin[i] = 3 * normal(rng);
+    feasible[i] = 0.3 * normal(rng);
+    centre[i] = feasible[i] + 0.2 * normal(rng);
+  }
+  Eigen::MatrixXd eq(me, n);
+  for (int i = 0; i < me * n; ++i) eq.data()[i] = normal(rng);
+  const Eigen::VectorXd rhs = eq * feasible;
+  const double radius2 = (feasible - centre).squaredNorm() + 0.5;
+  DenseNlp p;
+  p.n = n;
+  p.m = me + 1;
+  p.x_lo.assign(At(n), -1.0);
+  p.x_hi.assign(At(n), 1.0);
+  p.x_lo[0] = p.x_hi[0] = feasible[0];  // one fixed variable
+  p.g_lo = {rhs[0], rhs[1], -kInfinity};
+  p.g_hi = {rhs[0], rhs[1], radius2};
+  p.x0.assign(feasible.data(), feasible.data() + n);
+  p.f = [=](const double* x) {
+    Eigen::Map<const Eigen::VectorXd> v(x, n);
+    return 0.5 * v.dot(q * v) + lin.dot(v);
+  };
+  p.grad = [=](const double* x, double* o) {
+    Eigen::Map<Eigen::VectorXd>(o, n) = q * Eigen::Map<const Eigen::VectorXd>(x, n) + lin;
+  };
+  p.g = [=](const double* x, double* o) {
+    Eigen::Map<const Eigen::VectorXd> v(x, n);
+    o[0] = eq.row(0).dot(v);
+    o[1] = eq.row(1).dot(v);
+    o[2] = (v - centre).squaredNorm();
+  };
+  p.jac = [=](const double* x, double* o) {
+    Eigen::Map<const Eigen::VectorXd> v(x, n);
+    for (int c = 0; c < n; ++c) {
+      o[c] = eq(0, c);
+      o[n + c] = eq(1, c);
+      o[2 * n + c] = 2 * (v[c] - centre[c]);
+    }
+  };
+  p.hess = [=](const double*, double s, const double* l, double* h) {
+    Eigen::Map<Eigen::MatrixXd>(h, n, n) = s * q + 2 * l[2] * Eigen::MatrixXd::Identity(n, n);
+  };
+  p.Finish();
+  return p;
+}
+
+TEST(InteriorPoint, AgreesWithIpoptOnRandomConvexPrograms) {
+  for (unsigned seed = 1; seed <= 20; ++seed) {
+    const DenseNlp p = RandomConvex(seed);
+    SolverOptions options;
+    options.tolerance = 1e-8;
+    const SolveResult ours = MakeInteriorPointSolver()->Solve(p, options);
+    const SolveResult ipopt = MakeIpoptSolver()->Solve(p, options);
+    ASSERT_TRUE(ipopt.converged()) << seed;
+    ASSERT_TRUE(ours.converged()) << seed << ": " << ToString(ours.status);
+    EXPECT_NEAR(ours.cost, ipopt.cost, 1e-6 * std::max(1.0, std::abs(ipopt.cost))) << seed;
+    EXPECT_LT(ours.max_violation, 1e-8) << seed;
+  }
+}
+
+TEST(InteriorPoint, ReportsTheIterationLimit) {
+  const DenseNlp p = Hs071();
+  SolverOptions options;
+  options.max_iterations = 2;
+  EXPECT_EQ(MakeInteriorPointSolver()->Solve(p, options).status, SolveStatus::kIterationLimit);
+}
+
+// ---- NMPC horizons ----------------------------------------------------------
+
+// The first horizon of a scenario from the formation held still, as the
+// controller builds it.
+void CheckHorizonAgreement(const std::string& name) {
+  const auto s = scenario::LoadScenario(std::string(COOPMMR_SOURCE_DIR) + "/scenarios/" + name + ".yaml");
+  const auto formation = robot::NominalFormation(s, s.object.start);
+  const auto plan = global::PlanGlobal(global::MakeGlobalProblem(s, formation.radius));
+  ASSERT_TRUE(plan.ok());
+  const FormationModel model = sim::MakeFormationModel(s, formation.robots);
+  const Route route = sim::MakeRoute(plan);
+  HorizonData d;
+  d.steps = 12;
+  d.initial = sim::StartState(s, formation.robots);
+  for (int k = 0; k <= d.steps; ++k) {
+    d.reference.push_back(route.samples[At(k)]);
+    d.faces.push_back(FacesOf(route.regions[At(route.sample_region[0])]));
+  }
+  HorizonNlp nlp(model, d);
+  std::vector<FormationState> states(At(d.steps + 1), d.initial);
+  std::vector<std::vector<Eigen::VectorXd>> inputs(At(d.steps));
+  for (auto& u : inputs)
+    for (const auto& r : model.robots) u.push_back(Eigen::VectorXd::Zero(r.num_inputs()));
+  nlp.SetInitialPoint(nlp.Pack(states, inputs));
+  SolverOptions options;
+  options.max_cpu_time = 1000.0;
+  options.max_iterations = 500;
+  options.tolerance = 1e-8;
+  const SolveResult ipopt = MakeIpoptSolver()->Solve(nlp, options);
+  // One decade tighter for ours: with multipliers of ~1e3 (the terminal
+  // weight) the cost still moves by y . c at a 1e-8 violation, and ours
+  // stopped 4.5e-6 (compare) above Ipopt's optimum at equal tolerances.
+  options.tolerance = 1e-9;
+  options.constraint_tolerance = 1e-9;
+  const SolveResult ours = MakeInteriorPointSolver()->Solve(nlp, options);
+  ASSERT_TRUE(ipopt.converged()) << name;
+  ASSERT_TRUE(ours.converged()) << name << ": " << ToString(ours.status);
+  EXPECT_NEAR(ours.cost, ipopt.cost, 1e-6 * std::abs(ipopt.cost))
+      << name << ": " << ToString(ours.status) << " after " << ours.iterations << " iterations";
+  EXPECT_LT(ours.max_violation, 1e-8) << name;
+  EXPECT_LE(nlp.FullViolation(ours.x), 1e-8) << name;
+}
+
+TEST(InteriorPoint, AgreesWithIpoptOnAHorizonDifferentialDrive) { CheckHorizonAgreement("compare"); }
+TEST(InteriorPoint, AgreesWithIpoptOnAHorizonHolonomic) { CheckHorizonAgreement("concave_clutter"); }
+TEST(InteriorPoint, AgreesWithIpoptOnAHorizonFiveRobots) { CheckHorizonAgreement("paper_sim"); }
+
+TEST(SolverChoice, ByNameWithOursAsTheDefault) {
+  EXPECT_EQ(MakeSolver("")->name(), "interior_point");
+  EXPECT_EQ(MakeSolver("interior_point")->name(), "interior_point");
+  EXPECT_EQ(MakeSolver("ipopt")->name(), "ipopt");
+  EXPECT_THROW(MakeSolver("magic"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace coopmmr::nmpc
