@@ -3,7 +3,10 @@
 // the scaling of one horizon's solve with team size and horizon length,
 // with where the solve time goes. Prints Markdown tables.
 //
-//   ./build/bench/nmpc_tables [table3|scaling|team|horizon|big|all]
+//   ./build/bench/nmpc_tables [table3|solvers|solvers_fast|scaling|team|horizon|big|all]
+//
+// solvers: both NLP backends side by side (compare with both base models,
+// teams of 2, 3, 5, paper_sim); solvers_fast leaves paper_sim out.
 
 #include <fmt/format.h>
 
@@ -133,6 +136,46 @@ void ScalingRow(const std::string& label, const scenario::Scenario& s, int steps
                            100 * (1 - Of(eval).mean - Of(lin).mean));
 }
 
+// Both backends on the same closed loop, real-time caps as in a run.
+void SolverRow(const std::string& label, scenario::Scenario s, const std::string& solver, bool uncapped) {
+  s.planner.solver = solver;
+  const sim::RunResult r = Run(s, -1, uncapped);
+  std::vector<double> t, it, eval, lin;
+  int fallbacks = 0;
+  for (const auto& h : r.horizons) {
+    t.push_back(h.solve_time);
+    it.push_back(h.iterations);
+    eval.push_back(h.eval_time);
+    lin.push_back(h.linear_solver_time);
+    fallbacks += h.fell_back ? 1 : 0;
+  }
+  std::vector<double> warm(t.begin() + (t.size() > 1 ? 1 : 0), t.end());
+  const Stats all = Of(t), w = Of(warm);
+  const double total = all.sum > 0 ? all.sum : 1.0;
+  std::cout << fmt::format(
+      "| {} | {} | {} | {} | {:.3f} | {:.3f} ± {:.3f} | {:.3f} | {:.3f} ± {:.3f} | {:.3f} | {:.1f} | {:.0f} % | {:.0f} % | {:.0f} % | {} |\n",
+      label, solver, r.reached() ? fmt::format("yes, {:.2f} s", r.rows.back().t) : "no: " + r.reason, t.size(), all.min,
+      all.mean, all.sd, all.max, w.mean, w.sd, w.max, Of(it).mean, 100 * Of(eval).sum / total, 100 * Of(lin).sum / total,
+      100 * (1 - (Of(eval).sum + Of(lin).sum) / total), fallbacks);
+}
+
+void SolverTable(bool with_paper_sim) {
+  std::cout << "| scenario | backend | reached | horizons | solve min (s) | solve mean ± sd (s) | solve max (s) | warm mean ± sd (s) | "
+               "warm max (s) | iterations mean | evaluation | factorisation + solves | rest | fallbacks to Ipopt |\n"
+               "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  scenario::Scenario holo = Load("compare");
+  for (auto& r : holo.robots) r.type.base_model = scenario::BaseModel::kHolonomic;
+  auto& w = holo.planner.weights.control;
+  w.insert(w.begin() + 1, w.front());
+  for (const char* solver : {"interior_point", "ipopt"}) SolverRow("compare, differential drive", Load("compare"), solver, false);
+  for (const char* solver : {"interior_point", "ipopt"}) SolverRow("compare, holonomic", holo, solver, false);
+  for (int n : {2, 3, 5})
+    for (const char* solver : {"interior_point", "ipopt"})
+      SolverRow(fmt::format("team of {} (uncapped)", n), Team(n), solver, true);
+  if (with_paper_sim)
+    for (const char* solver : {"interior_point", "ipopt"}) SolverRow("paper_sim", Load("paper_sim"), solver, false);
+}
+
 void ScalingHeader() {
   std::cout << "| robots | N_h | variables x constraints | warm solve mean | warm solve max | iterations mean | "
                "cold solve / iterations | in evaluation | in linear algebra | rest of Ipopt |\n"
@@ -145,6 +188,7 @@ int main(int argc, char** argv) {
   const std::string what = argc > 1 ? argv[1] : "all";
   try {
     if (what == "table3" || what == "all") Table3();
+    if (what == "solvers" || what == "solvers_fast" || what == "all") SolverTable(what != "solvers_fast");
     if (what == "scaling" || what == "team" || what == "horizon" || what == "big" || what == "all") ScalingHeader();
     if (what == "big")  // the large teams alone: their cold starts take minutes
       for (int n : {8, 10}) ScalingRow(std::to_string(n), Team(n), 36);

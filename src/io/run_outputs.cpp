@@ -82,6 +82,7 @@ std::string SummaryToJson(const sim::RunResult& run, const verify::VerifyReport&
                         {"iterations", h.iterations},
                         {"status", h.status()},
                         {"solver_status", nmpc::ToString(h.solver_status)},
+                        {"fell_back_to_ipopt", h.fell_back},
                         {"setup_time_s", h.setup_time},
                         {"evaluation_time_s", h.eval_time},
                         {"linear_solver_time_s", h.linear_solver_time},

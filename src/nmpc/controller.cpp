@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <stdexcept>
+#include <unordered_map>
 
 #include "coopmmr/robot/kinematics.hpp"
 
@@ -153,6 +154,34 @@ std::vector<int> NmpcController::RegionsPerStep(int lambda, const std::vector<Fo
   return chosen;
 }
 
+// The last plan's multipliers moved by T_e: rows by their keys, bound
+// multipliers by stage (the layout of a stage does not change).
+Multipliers NmpcController::ShiftedMultipliers(const HorizonNlp& nlp) const {
+  Multipliers warm;
+  const Multipliers& old = last_->multipliers;
+  if (old.empty()) return warm;
+  const int n = options_.horizon_steps, ne = options_.execute_steps;
+  std::unordered_map<std::uint64_t, double> by_key;
+  for (std::size_t r = 0; r < last_->row_keys.size() && r < old.constraints.size(); ++r)
+    by_key.emplace(last_->row_keys[r], old.constraints[r]);
+  for (std::uint64_t key : nlp.RowKeys()) {
+    const auto it = by_key.find(HorizonNlp::ShiftKey(key, ne));
+    warm.constraints.push_back(it == by_key.end() ? 0.0 : it->second);
+  }
+  warm.lower.assign(At(nlp.num_variables()), 0.0);
+  warm.upper.assign(At(nlp.num_variables()), 0.0);
+  for (int k = 0; k + ne <= n; ++k) {
+    const int first = nlp.ObjectIndex(k), old_first = nlp.ObjectIndex(k + ne);
+    const int size = (k + 1 <= n ? nlp.ObjectIndex(k + 1) : nlp.num_variables()) - first;
+    const int old_size = (k + ne + 1 <= n ? nlp.ObjectIndex(k + ne + 1) : nlp.num_variables()) - old_first;
+    for (int c = 0; c < std::min(size, old_size); ++c) {
+      warm.lower[At(first + c)] = old.lower[At(old_first + c)];
+      warm.upper[At(first + c)] = old.upper[At(old_first + c)];
+    }
+  }
+  return warm;
+}
+
 HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<PredictedObstacle>& obstacles,
                                   const std::vector<FormationState>& states,
                                   const std::vector<std::vector<Eigen::VectorXd>>& inputs,
@@ -171,6 +200,7 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
   }
   data.obstacles = obstacles;
   data.evaluation_threads = options_.evaluation_threads;
+  data.region_of_step = region_of_step;
   const std::vector<double> guess = HorizonLayout(model_, n).Pack(states, inputs);
   if (prune_distance < kInfinity) {
     data.prune_at = guess;
@@ -188,7 +218,9 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
     solver_options.max_cpu_time = options_.cold_start_max_cpu_time;
     solver_options.max_iterations = options_.cold_start_max_iterations;
   }
-  plan.solve = solver_->Solve(nlp, solver_options);
+  const Multipliers warm = last_ && options_.warm_start_multipliers ? ShiftedMultipliers(nlp) : Multipliers{};
+  plan.solve = solver_->Solve(nlp, solver_options, warm.empty() ? nullptr : &warm);
+  plan.row_keys = nlp.RowKeys();
   if (plan.solve.x.size() != At(nlp.num_variables())) return plan;
   for (int k = 0; k <= n; ++k) plan.states.push_back(nlp.StateAt(plan.solve.x, k));
   plan.inputs.resize(At(n));
@@ -239,7 +271,8 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
   // same warm start first (with the cold-start caps) was tried: at
   // paper_sim's corridor mouth it settled into a plan that never moved.
   if (plan.executable)
-    last_ = std::make_unique<LastPlan>(LastPlan{plan.states, plan.inputs, region_of_step});
+    last_ = std::make_unique<LastPlan>(LastPlan{plan.states, plan.inputs, region_of_step, plan.row_keys,
+                                                plan.solve.multipliers});
   else
     last_.reset();
   return plan;

@@ -4,7 +4,6 @@
 #include <map>
 #include <random>
 #include <stdexcept>
-#include <thread>
 
 namespace coopmmr::nmpc {
 
@@ -22,6 +21,8 @@ std::vector<int> Concat(std::vector<int> a, const std::vector<int>& b) {
 }
 
 std::size_t At(int i) { return static_cast<std::size_t>(i); }
+
+enum RowKind { kBaseDynamicsRows = 1, kJointDynamicsRows, kGraspRows, kRobotClearanceRows, kObjectClearanceRows };
 
 }  // namespace
 
@@ -68,19 +69,32 @@ HorizonNlp::HorizonNlp(const FormationModel& model, HorizonData data)
   double sum = 0.0;
   split_ = 0;
   while (split_ < blocks_.size() && sum < 0.5 * total) sum += work[split_++];
+  if (data_.evaluation_threads > 1 && split_ < blocks_.size()) helper_ = std::make_unique<HelperThread>();
 }
 
-void HorizonNlp::AddBlock(std::unique_ptr<StageBlock> block, bool equality) {
+// Key layout: kind 4 bits | robot 8 | step 16 | region 16 | row 20.
+std::uint64_t HorizonNlp::ShiftKey(std::uint64_t key, int steps) {
+  const std::uint64_t step = (key >> 36) & 0xFFFF;
+  return (key & ~(std::uint64_t{0xFFFF} << 36)) | (((step + static_cast<std::uint64_t>(steps)) & 0xFFFF) << 36);
+}
+
+void HorizonNlp::AddBlock(std::unique_ptr<StageBlock> block, bool equality, RowTag tag, const std::vector<int>* full_rows) {
   row_is_equality_.insert(row_is_equality_.end(), At(block->num_rows()), equality ? 1 : 0);
+  const std::uint64_t region =
+      data_.region_of_step.size() > At(tag.step) ? static_cast<std::uint64_t>(data_.region_of_step[At(tag.step)] + 1) : 0;
+  const std::uint64_t base = (static_cast<std::uint64_t>(tag.kind) << 60) | (static_cast<std::uint64_t>(tag.robot & 0xFF) << 52) |
+                             (static_cast<std::uint64_t>(tag.step & 0xFFFF) << 36) | ((region & 0xFFFF) << 20);
+  for (int r = 0; r < block->num_rows(); ++r)
+    row_keys_.push_back(base | static_cast<std::uint64_t>(full_rows ? (*full_rows)[At(r)] : r));
   num_rows_ += block->num_rows();
   blocks_.push_back(std::move(block));
 }
 
 template <class F>
-void HorizonNlp::AddInequalities(std::vector<int> vars, F f) {
+void HorizonNlp::AddInequalities(std::vector<int> vars, F f, RowTag tag) {
   if (f.num_rows() == 0) return;
   if (data_.prune_at.empty()) {
-    AddBlock(MakeBlock(std::move(vars), num_rows_, std::move(f)), false);
+    AddBlock(MakeBlock(std::move(vars), num_rows_, std::move(f)), false, tag);
     return;
   }
   std::vector<double> z, g(At(f.num_rows()));
@@ -91,7 +105,8 @@ void HorizonNlp::AddInequalities(std::vector<int> vars, F f) {
     if (g[At(r)] > -data_.prune_distance) selected.kept.push_back(r);
   pruned_rows_ += f.num_rows() - selected.num_rows();
   all_inequalities_.push_back(MakeBlock(vars, 0, f));
-  if (selected.num_rows() > 0) AddBlock(MakeBlock(std::move(vars), num_rows_, std::move(selected)), false);
+  const std::vector<int> kept = selected.kept;
+  if (selected.num_rows() > 0) AddBlock(MakeBlock(std::move(vars), num_rows_, std::move(selected)), false, tag, &kept);
 }
 
 double HorizonNlp::FullViolation(const std::vector<double>& x) const {
@@ -125,9 +140,12 @@ void HorizonNlp::BuildBlocks() {
       const int s = StateIndex(i, k), u = InputIndex(i, k), s1 = StateIndex(i, k + 1);
       AddBlock(MakeBlock(Concat(Concat(Range(s, 3), Range(u, nb)), Range(s1, 3)), num_rows_,
                          BaseDynamics{r.type.base_model, nb, dt}),
-               true);
-      for (int j = 0; j < r.num_joints(); ++j)
-        AddBlock(MakeBlock({s + 3 + j, u + nb + j, s1 + 3 + j}, num_rows_, JointDynamics{dt}), true);
+               true, {kBaseDynamicsRows, k, i});
+      for (int j = 0; j < r.num_joints(); ++j) {
+        const std::vector<int> joint{j};
+        AddBlock(MakeBlock({s + 3 + j, u + nb + j, s1 + 3 + j}, num_rows_, JointDynamics{dt}), true,
+                 {kJointDynamicsRows, k, i}, &joint);
+      }
     }
   }
   for (int k = 1; k <= data_.steps; ++k) {
@@ -139,10 +157,11 @@ void HorizonNlp::BuildBlocks() {
     for (int i = 0; i < n; ++i) {
       const RobotModel& r = model_.robots[At(i)];
       const std::vector<int> state = Range(StateIndex(i, k), r.num_states());
-      AddBlock(MakeBlock(Concat(state, Range(o, 4)), num_rows_, GraspRows{&r}), true);
-      AddInequalities(Concat(state, {o, o + 1, o + 3}), RobotClearanceRows{&r, faces, obstacles, model_.d_safe});
+      AddBlock(MakeBlock(Concat(state, Range(o, 4)), num_rows_, GraspRows{&r}), true, {kGraspRows, k, i});
+      AddInequalities(Concat(state, {o, o + 1, o + 3}), RobotClearanceRows{&r, faces, obstacles, model_.d_safe},
+                      {kRobotClearanceRows, k, i});
     }
-    AddInequalities({o, o + 1, o + 3}, ObjectClearanceRows{&model_, faces, obstacles});
+    AddInequalities({o, o + 1, o + 3}, ObjectClearanceRows{&model_, faces, obstacles}, {kObjectClearanceRows, k, 0});
   }
 }
 
@@ -318,11 +337,9 @@ void HorizonNlp::JacobianOfBlocks(std::size_t first, std::size_t last, const dou
 }
 
 void HorizonNlp::JacobianValues(const double* x, double* values) const {
-  const std::size_t half = data_.evaluation_threads > 1 ? split_ : blocks_.size();
-  std::thread other;
-  if (half < blocks_.size()) other = std::thread([&] { JacobianOfBlocks(half, blocks_.size(), x, values); });
-  JacobianOfBlocks(0, half, x, values);
-  if (other.joinable()) other.join();
+  if (!helper_) return JacobianOfBlocks(0, blocks_.size(), x, values);
+  helper_->RunBoth([&] { JacobianOfBlocks(split_, blocks_.size(), x, values); },
+                   [&] { JacobianOfBlocks(0, split_, x, values); });
 }
 
 void HorizonNlp::HessianOfBlocks(std::size_t first, std::size_t last, const double* x, const double* lambda,
@@ -342,16 +359,13 @@ void HorizonNlp::HessianOfBlocks(std::size_t first, std::size_t last, const doub
 }
 
 void HorizonNlp::HessianValues(const double* x, double sigma, const double* lambda, double* values) const {
-  const std::size_t half = data_.evaluation_threads > 1 ? split_ : blocks_.size();
-  std::thread other;
-  if (half < blocks_.size()) {
+  if (helper_) {
     second_half_.resize(At(hessian_.size()));
-    other = std::thread([&] { HessianOfBlocks(half, blocks_.size(), x, lambda, second_half_.data()); });
-  }
-  HessianOfBlocks(0, half, x, lambda, values);
-  if (other.joinable()) {
-    other.join();
+    helper_->RunBoth([&] { HessianOfBlocks(split_, blocks_.size(), x, lambda, second_half_.data()); },
+                     [&] { HessianOfBlocks(0, split_, x, lambda, values); });
     for (int e = 0; e < hessian_.size(); ++e) values[e] += second_half_[At(e)];
+  } else {
+    HessianOfBlocks(0, blocks_.size(), x, lambda, values);
   }
   const int n = static_cast<int>(model_.robots.size());
   for (int k = 0; k <= data_.steps; ++k) {

@@ -37,6 +37,7 @@ constexpr double kKappaEpsilon = 10.0, kKappaMu = 0.2, kThetaMu = 1.5, kTauMin =
 constexpr double kGammaTheta = 1e-5, kGammaPhi = 1e-8, kDelta = 1.0, kSTheta = 1.1, kSPhi = 2.3, kEtaPhi = 1e-8;
 constexpr double kKappaSoc = 0.99, kGammaAlpha = 0.05, kScaleMax = 100.0, kMaxMultiplierInit = 1e3;
 constexpr int kMaxSoc = 4;
+constexpr double kMaxInitialBarrier = 0.1;
 constexpr double kMaxSigma = 100.0, kMaxBarrier = 1e5;        ///< Ipopt's sigma_max, mu_max
 constexpr double kAdaptiveProgress = 0.9999;                   ///< Ipopt's adaptive_mu_kkterror_red_fact
 constexpr int kAdaptiveMemory = 4;                             ///< Ipopt's adaptive_mu_kkterror_red_iters
@@ -64,7 +65,8 @@ struct Step {
 
 class InteriorPointRun {
  public:
-  InteriorPointRun(const Nlp& nlp, const SolverOptions& options) : nlp_(nlp), options_(options) {}
+  InteriorPointRun(const Nlp& nlp, const SolverOptions& options, const Multipliers* warm)
+      : nlp_(nlp), options_(options), warm_(warm && !warm->empty() ? warm : nullptr) {}
   SolveResult Run();
 
  private:
@@ -84,12 +86,15 @@ class InteriorPointRun {
   bool FactorizeWithCorrection(double mu);
   Step Direction(const VectorXd& row_residual, double mu);
   void InitialiseMultipliers();
+  void WarmMultipliers(double mu);
+  void ReportMultipliers();
   double AverageComplementarity() const;
   double ProbedBarrier(double mu_min);
   bool LineSearch(double mu, const Step& d, Filter& filter, double theta_max, double theta_min);
 
   const Nlp& nlp_;
   const SolverOptions& options_;
+  const Multipliers* warm_;
   SolveResult result_;
   Clock::time_point start_;
   int n_ = 0, m_ = 0, nf_ = 0;
@@ -323,6 +328,39 @@ double InteriorPointRun::ProbedBarrier(double mu_min) {
   return std::clamp(sigma * mu_now, mu_min, kMaxBarrier);
 }
 
+// Given multipliers, in the scaled program: y~ = y sf / sg, z~ = sf z, and
+// the slack bounds' multipliers from y (dL/ds = 0). Each bound multiplier is
+// kept at least centred for mu, so that no complementarity starts at zero.
+void InteriorPointRun::WarmMultipliers(double mu) {
+  y_ = VectorXd::Zero(m_);
+  for (int r = 0; r < m_; ++r)
+    if (At(r) < warm_->constraints.size()) y_[r] = warm_->constraints[At(r)] * scale_f_ / scale_g_[r];
+  for (int j = 0; j < nf_; ++j) {
+    const std::size_t i = At(free_[At(j)]);
+    if (box_x_.has_lo[At(j)] && i < warm_->lower.size()) zx_.lo[j] = std::max(zx_.lo[j], scale_f_ * warm_->lower[i]);
+    if (box_x_.has_hi[At(j)] && i < warm_->upper.size()) zx_.hi[j] = std::max(zx_.hi[j], scale_f_ * warm_->upper[i]);
+  }
+  for (std::size_t k = 0; k < ineq_.size(); ++k) {
+    const auto kk = static_cast<Eigen::Index>(k);
+    const double y = y_[ineq_[k]];
+    if (box_s_.has_hi[k] && y > 0) zs_.hi[kk] = std::max(zs_.hi[kk], y);
+    if (box_s_.has_lo[k] && y < 0) zs_.lo[kk] = std::max(zs_.lo[kk], -y);
+  }
+  (void)mu;
+}
+
+void InteriorPointRun::ReportMultipliers() {
+  Multipliers& out = result_.multipliers;
+  out.constraints.assign(At(m_), 0.0);
+  for (int r = 0; r < m_; ++r) out.constraints[At(r)] = y_[r] * scale_g_[r] / scale_f_;
+  out.lower.assign(At(n_), 0.0);
+  out.upper.assign(At(n_), 0.0);
+  for (int j = 0; j < nf_; ++j) {
+    out.lower[At(free_[At(j)])] = zx_.lo[j] / scale_f_;
+    out.upper[At(free_[At(j)])] = zx_.hi[j] / scale_f_;
+  }
+}
+
 // Least-squares equality multipliers (Ipopt's constr_mult_init), discarded
 // when large.
 void InteriorPointRun::InitialiseMultipliers() {
@@ -480,11 +518,19 @@ SolveResult InteriorPointRun::Run() {
   }
   detail::PushInside(box_s_, options_.bound_push, s_);
 
-  double mu = options_.initial_barrier;
+  // A low starting barrier suits a start near the solution; one that breaks
+  // constraints (a warm start entering a new region) crawled along the
+  // boundary with steps of 1e-3 at mu = 1e-5: start the barrier at the
+  // violation then (at most 0.1).
+  const double violation0 = m_ ? RowResidual(g_, s_).lpNorm<Eigen::Infinity>() : 0.0;
+  double mu = std::max(options_.initial_barrier, std::min(kMaxInitialBarrier, violation0));
   zx_ = detail::CentredDuals(box_x_, x_, mu);
   zs_ = detail::CentredDuals(box_s_, s_, mu);
   hess_.assign(At(nlp_.HessianPattern().size()), 0.0);
-  InitialiseMultipliers();
+  if (warm_)
+    WarmMultipliers(mu);
+  else
+    InitialiseMultipliers();
 
   Filter filter;
   const double theta0 = Theta(g_, s_);
@@ -564,6 +610,7 @@ SolveResult InteriorPointRun::Run() {
     }
   }
   result_.x.assign(full_x_.data(), full_x_.data() + n_);
+  ReportMultipliers();
   result_.cost = f_;
   result_.max_violation = MaxViolation(nlp_, result_.x);
   result_.timing.total = Seconds(start_);
@@ -573,8 +620,8 @@ SolveResult InteriorPointRun::Run() {
 class InteriorPointSolver final : public NlpSolver {
  public:
   std::string name() const override { return "interior_point"; }
-  SolveResult Solve(const Nlp& nlp, const SolverOptions& options) override {
-    return InteriorPointRun(nlp, options).Run();
+  SolveResult Solve(const Nlp& nlp, const SolverOptions& options, const Multipliers* warm) override {
+    return InteriorPointRun(nlp, options, warm).Run();
   }
 };
 

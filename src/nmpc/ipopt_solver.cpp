@@ -118,7 +118,7 @@ class IpoptSolver final : public NlpSolver {
 
   std::string name() const override { return "ipopt"; }
 
-  SolveResult Solve(const Nlp& nlp, const SolverOptions& options) override {
+  SolveResult Solve(const Nlp& nlp, const SolverOptions& options, const Multipliers* /*warm*/) override {
     SolveResult result;
     auto& o = *app_->Options();
     o.SetIntegerValue("print_level", options.print_level);

@@ -15,8 +15,8 @@ class FallbackSolver final : public NlpSolver {
   FallbackSolver(std::unique_ptr<NlpSolver> primary, std::unique_ptr<NlpSolver> fallback)
       : primary_(std::move(primary)), fallback_(std::move(fallback)) {}
   std::string name() const override { return primary_->name(); }
-  SolveResult Solve(const Nlp& nlp, const SolverOptions& options) override {
-    SolveResult first = primary_->Solve(nlp, options);
+  SolveResult Solve(const Nlp& nlp, const SolverOptions& options, const Multipliers* warm) override {
+    SolveResult first = primary_->Solve(nlp, options, warm);
     if (first.converged()) return first;
     SolverOptions rest = options;
     rest.max_cpu_time = std::max(0.05 * options.max_cpu_time, options.max_cpu_time - first.timing.total);

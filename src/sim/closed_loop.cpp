@@ -88,6 +88,7 @@ RunResult RunClosedLoop(const scenario::Scenario& s, nmpc::NmpcController& contr
     h.eval_time = plan.solve.timing.evaluation;
     h.linear_solver_time = plan.solve.timing.linear_solver;
     h.iterations = plan.solve.iterations;
+    h.fell_back = plan.solve.fell_back;
     h.solver_status = plan.solve.status;
     h.executed = plan.executable;
     h.max_violation = plan.solve.max_violation;

@@ -91,7 +91,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"no robots", R"(robots:[\s\S]*?(?=\nplanner:))", "robots: []\n", "robots", "non-empty"},
         BadCase{"grasp not 3 numbers", R"(position: \[0\.25, 0\.0, 0\.0\])", "position: [0.25, 0.0]",
                 "robots[0].grasp.position", "3 numbers"},
-        BadCase{"unknown solver", R"(terminal: 1\.0e5)", "terminal: 1.0e5\n  solver: magic", "planner.solver",
+        BadCase{"unknown solver", R"(solver: ipopt)", "solver: magic", "planner.solver",
                 "unknown solver"}),
     [](const ::testing::TestParamInfo<BadCase>& param) {
       return std::regex_replace(param.param.name, std::regex("[^A-Za-z0-9]"), "_");

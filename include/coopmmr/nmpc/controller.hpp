@@ -28,10 +28,16 @@ struct ControllerOptions {
   /// Starting barrier parameter of a warm-started solve (the cold start
   /// keeps solver.initial_barrier): the shifted plan is close to optimal,
   /// so its multipliers need not be pushed far from the boundary. Ipopt's
-  /// adaptive rule ignores it. Default 1e-3.
-  double warm_start_barrier = 1e-2;
+  /// adaptive rule ignores it. Default 1e-5 (measured on compare.yaml with
+  /// shifted multipliers: 1e-2: 17.1 iterations per horizon, 1e-4: 14.3,
+  /// 1e-5: 11.2, 1e-6: 10.4 but slower).
+  double warm_start_barrier = 1e-5;
   /// Threads evaluating the NLP's derivatives (HorizonData). Default 2.
   int evaluation_threads = 2;
+  /// Start a warm solve from the last plan's multipliers shifted by T_e
+  /// (rows matched by HorizonNlp::RowKeys) rather than from least-squares
+  /// estimates. Backends that cannot take them ignore this. Default true.
+  bool warm_start_multipliers = true;
   /// Inequalities (region faces, wedges, dynamic obstacles) with at least
   /// this slack at the warm start are left out of its NLP; the solution is
   /// then checked against all of them and solved again in full if it breaks
@@ -73,6 +79,7 @@ struct HorizonPlan {
   double setup_seconds = 0.0;          ///< building the NLP and its patterns
   double full_region_violation = 0.0;  ///< of the plan against every row, pruned ones included
   bool resolved_with_all_faces = false;  ///< the pruned NLP's plan broke a pruned row
+  std::vector<std::uint64_t> row_keys;   ///< of the NLP solved (HorizonNlp::RowKeys)
 };
 
 class NmpcController {
@@ -100,6 +107,7 @@ class NmpcController {
                     const std::vector<FormationState>& states, const std::vector<std::vector<Eigen::VectorXd>>& inputs,
                     const std::vector<int>& region_of_step, double prune_distance);
   std::vector<int> RegionsPerStep(int lambda, const std::vector<FormationState>& guess) const;
+  Multipliers ShiftedMultipliers(const HorizonNlp& nlp) const;
   /// The cold-start guess: the formation held still at x0 for the whole
   /// horizon. It satisfies every dynamics, grasp, limit and static row, so
   /// the solver starts feasible; measured on compare.yaml it converges in
@@ -116,6 +124,8 @@ class NmpcController {
     std::vector<FormationState> states;
     std::vector<std::vector<Eigen::VectorXd>> inputs;
     std::vector<int> regions;  ///< per step
+    std::vector<std::uint64_t> row_keys;
+    Multipliers multipliers;
   };
   std::unique_ptr<LastPlan> last_;
 };

@@ -15,10 +15,12 @@
 // The grasp rows at k = 0 are left out: with the state fixed they would be
 // constant rows of a rank-deficient Jacobian.
 
+#include <cstdint>
 #include <memory>
 #include <vector>
 
 #include "coopmmr/nmpc/formation_model.hpp"
+#include "coopmmr/nmpc/helper_thread.hpp"
 #include "coopmmr/nmpc/nlp.hpp"
 #include "coopmmr/nmpc/stage_block.hpp"
 #include "coopmmr/nmpc/stage_functions.hpp"
@@ -49,6 +51,9 @@ struct HorizonData {
   /// program; FullViolation still checks them.
   std::vector<double> prune_at;
   double prune_distance = 0.5;
+  /// The route region of each step (k = 0..N), when known: it tells rows
+  /// of different regions apart in RowKeys (for warm-starting multipliers).
+  std::vector<int> region_of_step;
   /// Threads sharing the Jacobian and Hessian evaluations (blocks split in
   /// fixed halves, so results do not depend on timing). Default 1.
   int evaluation_threads = 1;
@@ -104,6 +109,12 @@ class HorizonNlp final : public Nlp {
   /// Largest violation at x of every inequality row, those pruned included
   /// (<= 0 when all hold).
   double FullViolation(const std::vector<double>& x) const;
+  /// What each row means, independent of the horizon it is in: kind, step,
+  /// robot, region and the row's index among its block's unpruned rows
+  /// (ShiftKey moves a key by steps). Rows of two horizons with equal keys
+  /// (after the shift) are the same constraint.
+  const std::vector<std::uint64_t>& RowKeys() const { return row_keys_; }
+  static std::uint64_t ShiftKey(std::uint64_t key, int steps);
   int num_pruned_rows() const { return pruned_rows_; }
 
   // Nlp.
@@ -120,9 +131,13 @@ class HorizonNlp final : public Nlp {
   void HessianValues(const double* x, double sigma, const double* lambda, double* values) const override;
 
  private:
-  void AddBlock(std::unique_ptr<StageBlock> block, bool equality);
+  struct RowTag {
+    int kind = 0, step = 0, robot = 0;
+  };
+  /// `full_rows`: the block's rows among its unpruned ones (nullptr: all).
+  void AddBlock(std::unique_ptr<StageBlock> block, bool equality, RowTag tag, const std::vector<int>* full_rows = nullptr);
   template <class F>
-  void AddInequalities(std::vector<int> vars, F f);
+  void AddInequalities(std::vector<int> vars, F f, RowTag tag);
   void BuildBlocks();
   void BuildPatterns();
 
@@ -132,6 +147,7 @@ class HorizonNlp final : public Nlp {
   int num_variables_ = 0, num_rows_ = 0;
   std::vector<std::unique_ptr<StageBlock>> blocks_;
   std::vector<char> row_is_equality_;
+  std::vector<std::uint64_t> row_keys_;
   std::vector<std::unique_ptr<StageBlock>> all_inequalities_;  ///< unpruned, for FullViolation
   int pruned_rows_ = 0;
   std::vector<double> initial_point_;
@@ -148,6 +164,7 @@ class HorizonNlp final : public Nlp {
   void HessianOfBlocks(std::size_t first, std::size_t last, const double* x, const double* lambda, double* values) const;
   mutable std::vector<double> second_half_;  ///< the other thread's Hessian sum
   std::size_t split_ = 0;                    ///< first block of the second thread
+  std::unique_ptr<HelperThread> helper_;     ///< runs the second half (evaluation_threads > 1)
   SparsityPattern jacobian_, hessian_;
 };
 

@@ -27,7 +27,7 @@ enum class BarrierStrategy {
 };
 
 struct SolverOptions {
-  int max_iterations = 150;            ///< Default 150.
+  int max_iterations = 300;            ///< Default 300 (the time cap binds first in the NMPC).
   double tolerance = 1e-6;             ///< optimality (scaled KKT error). Default 1e-6.
   double constraint_tolerance = 1e-8;  ///< absolute constraint violation at convergence. Default 1e-8.
   double max_cpu_time = 2.5;           ///< s per solve; keep below T_e. Default 2.5.
@@ -55,9 +55,19 @@ struct SolveTiming {
   int second_order_corrections = 0;  ///< accepted ones (own solver only)
 };
 
+/// Multipliers of the Lagrangian L = f + y . g - z_lo . (x - x_lo) + z_hi . (x - x_hi),
+/// in the program's own (unscaled) units; z are >= 0 and 0 where a bound
+/// is absent or the variable fixed.
+struct Multipliers {
+  std::vector<double> constraints;   ///< y, one per row of g
+  std::vector<double> lower, upper;  ///< z_lo, z_hi, one per variable
+  bool empty() const { return constraints.empty(); }
+};
+
 struct SolveResult {
   SolveStatus status = SolveStatus::kFailed;
   std::vector<double> x;     ///< last iterate
+  Multipliers multipliers;   ///< at x (own solver; empty from Ipopt)
   double cost = 0.0;
   double max_violation = 0.0;  ///< of x, as measured by MaxViolation
   int iterations = 0;
@@ -69,7 +79,9 @@ struct SolveResult {
 class NlpSolver {
  public:
   virtual ~NlpSolver() = default;
-  virtual SolveResult Solve(const Nlp& nlp, const SolverOptions& options) = 0;
+  /// `warm`: multipliers to start from (sized to `nlp`); a backend may
+  /// ignore them (Ipopt here does).
+  virtual SolveResult Solve(const Nlp& nlp, const SolverOptions& options, const Multipliers* warm = nullptr) = 0;
   virtual std::string name() const = 0;
 };
 

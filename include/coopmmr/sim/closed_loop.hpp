@@ -33,6 +33,7 @@ struct HorizonRecord {
   int iterations = 0;
   nmpc::SolveStatus solver_status = nmpc::SolveStatus::kFailed;
   bool executed = false;       ///< false: the robots stopped instead
+  bool fell_back = false;      ///< the default backend handed this horizon to Ipopt
   double max_violation = 0.0;
   int num_variables = 0, num_constraints = 0;
   std::string status() const;  ///< "solved", "feasible" (limit hit, plan safe) or "failed"
