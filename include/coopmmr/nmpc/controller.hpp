@@ -26,18 +26,21 @@ struct ControllerOptions {
   /// Iteration cap for such a plan. Default 500.
   int cold_start_max_iterations = 500;
   /// Starting barrier parameter of a warm-started solve (the cold start
-  /// keeps solver.initial_barrier): the shifted plan is close to optimal,
-  /// so its multipliers need not be pushed far from the boundary. Ipopt's
-  /// adaptive rule ignores it. Default 1e-5 (measured on compare.yaml with
-  /// shifted multipliers: 1e-2: 17.1 iterations per horizon, 1e-4: 14.3,
-  /// 1e-5: 11.2, 1e-6: 10.4 but slower).
-  double warm_start_barrier = 1e-5;
+  /// keeps solver.initial_barrier); our solver raises it to the start's
+  /// constraint violation (at most 0.1). Ipopt's adaptive rule ignores it.
+  /// Default 1e-2. Lower is faster and worse: with shifted multipliers,
+  /// compare.yaml took 17.1 iterations per horizon at 1e-2, 14.3 at 1e-4,
+  /// 11.2 at 1e-5, but at 1e-5 maze's and paper_sim's formations stood still
+  /// for good (a standing plan, shifted, is a local optimum a low barrier
+  /// never leaves).
+  double warm_start_barrier = 1e-2;
   /// Threads evaluating the NLP's derivatives (HorizonData). Default 2.
   int evaluation_threads = 2;
   /// Start a warm solve from the last plan's multipliers shifted by T_e
   /// (rows matched by HorizonNlp::RowKeys) rather than from least-squares
-  /// estimates. Backends that cannot take them ignore this. Default true.
-  bool warm_start_multipliers = true;
+  /// estimates. Backends that cannot take them ignore this. Default false:
+  /// it pays only with a low warm_start_barrier (see there).
+  bool warm_start_multipliers = false;
   /// Inequalities (region faces, wedges, dynamic obstacles) with at least
   /// this slack at the warm start are left out of its NLP; the solution is
   /// then checked against all of them and solved again in full if it breaks
