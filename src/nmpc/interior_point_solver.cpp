@@ -86,7 +86,7 @@ class InteriorPointRun {
   bool FactorizeWithCorrection(double mu);
   Step Direction(const VectorXd& row_residual, double mu);
   void InitialiseMultipliers();
-  void WarmMultipliers(double mu);
+  void WarmMultipliers();
   void ReportMultipliers();
   double AverageComplementarity() const;
   double ProbedBarrier(double mu_min);
@@ -330,8 +330,9 @@ double InteriorPointRun::ProbedBarrier(double mu_min) {
 
 // Given multipliers, in the scaled program: y~ = y sf / sg, z~ = sf z, and
 // the slack bounds' multipliers from y (dL/ds = 0). Each bound multiplier is
-// kept at least centred for mu, so that no complementarity starts at zero.
-void InteriorPointRun::WarmMultipliers(double mu) {
+// kept at least at its centred value (set before), so that no
+// complementarity starts at zero.
+void InteriorPointRun::WarmMultipliers() {
   y_ = VectorXd::Zero(m_);
   for (int r = 0; r < m_; ++r)
     if (At(r) < warm_->constraints.size()) y_[r] = warm_->constraints[At(r)] * scale_f_ / scale_g_[r];
@@ -346,7 +347,6 @@ void InteriorPointRun::WarmMultipliers(double mu) {
     if (box_s_.has_hi[k] && y > 0) zs_.hi[kk] = std::max(zs_.hi[kk], y);
     if (box_s_.has_lo[k] && y < 0) zs_.lo[kk] = std::max(zs_.lo[kk], -y);
   }
-  (void)mu;
 }
 
 void InteriorPointRun::ReportMultipliers() {
@@ -528,7 +528,7 @@ SolveResult InteriorPointRun::Run() {
   zs_ = detail::CentredDuals(box_s_, s_, mu);
   hess_.assign(At(nlp_.HessianPattern().size()), 0.0);
   if (warm_)
-    WarmMultipliers(mu);
+    WarmMultipliers();
   else
     InitialiseMultipliers();
 

@@ -5,6 +5,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 
 #include "coopmmr/global/from_scenario.hpp"
@@ -29,7 +30,7 @@ struct LoopRun {
   verify::TrajectoryTable table;
 };
 
-LoopRun RunScenario(const scenario::Scenario& s) {
+LoopRun RunScenario(const scenario::Scenario& s, const std::function<void(nmpc::ControllerOptions&)>& tweak = {}) {
   const auto formation = robot::NominalFormation(s, s.object.start);
   EXPECT_EQ(formation.status, robot::FormationStatus::kOk);
   const auto plan = global::PlanGlobal(global::MakeGlobalProblem(s, formation.radius));
@@ -38,6 +39,7 @@ LoopRun RunScenario(const scenario::Scenario& s) {
   // Lifted time caps: what a test sees must not depend on the machine's speed.
   nmpc::ControllerOptions options = sim::MakeControllerOptions(s);
   options.solver.max_cpu_time = options.cold_start_max_cpu_time = 1000.0;
+  if (tweak) tweak(options);
   nmpc::NmpcController controller(model, sim::MakeRoute(plan), options, nmpc::MakeSolver(s.planner.solver));
   LoopRun run;
   run.result = sim::RunClosedLoop(s, controller, sim::StartState(s, formation.robots));
@@ -129,6 +131,16 @@ TEST(ClosedLoop, IpoptStaysSelectableAndReachesTheGoal) {
   scenario::Scenario s = ShortHop();
   s.planner.solver = "ipopt";
   const LoopRun run = RunScenario(s);
+  ASSERT_TRUE(run.result.reached()) << run.result.reason;
+  EXPECT_TRUE(verify::VerifyRun(s, run.table).ok());
+}
+
+TEST(ClosedLoop, ShiftedMultipliersWithALowBarrierReachTheGoal) {
+  const scenario::Scenario s = ShortHop();
+  const LoopRun run = RunScenario(s, [](nmpc::ControllerOptions& o) {
+    o.warm_start_multipliers = true;
+    o.warm_start_barrier = 1e-5;
+  });
   ASSERT_TRUE(run.result.reached()) << run.result.reason;
   EXPECT_TRUE(verify::VerifyRun(s, run.table).ok());
 }
