@@ -22,6 +22,13 @@ void Box::Resize(int n) {
   has_hi.assign(At(n), 0);
 }
 
+void Box::Set(int i, double l, double h, double scale) {
+  has_lo[At(i)] = l > -0.1 * kInfinity;
+  has_hi[At(i)] = h < 0.1 * kInfinity;
+  lo[i] = scale * l;
+  hi[i] = scale * h;
+}
+
 void PushInside(const Box& box, double push, Eigen::VectorXd& v) {
   for (int i = 0; i < box.size(); ++i) {
     const bool l = box.has_lo[At(i)], h = box.has_hi[At(i)];

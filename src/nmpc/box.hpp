@@ -6,6 +6,8 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "coopmmr/nmpc/nlp.hpp"
+
 namespace coopmmr::nmpc::detail {
 
 struct Box {
@@ -14,6 +16,9 @@ struct Box {
   int size() const { return static_cast<int>(lo.size()); }
   int num_bounds() const;
   void Resize(int n);
+  /// Component i: bounds lo, hi (each absent beyond +-kInfinity / 10),
+  /// stored multiplied by scale.
+  void Set(int i, double lo, double hi, double scale = 1.0);
 };
 
 /// Bound multipliers z_L, z_U (zero where the side is absent).

@@ -220,7 +220,7 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
   }
   const Multipliers warm = last_ && options_.warm_start_multipliers ? ShiftedMultipliers(nlp) : Multipliers{};
   plan.solve = solver_->Solve(nlp, solver_options, warm.empty() ? nullptr : &warm);
-  plan.row_keys = nlp.RowKeys();
+  if (options_.warm_start_multipliers) plan.row_keys = nlp.RowKeys();  // only the next warm start reads them
   if (plan.solve.x.size() != At(nlp.num_variables())) return plan;
   for (int k = 0; k <= n; ++k) plan.states.push_back(nlp.StateAt(plan.solve.x, k));
   plan.inputs.resize(At(n));
@@ -271,8 +271,9 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
   // same warm start first (with the cold-start caps) was tried: at
   // paper_sim's corridor mouth it settled into a plan that never moved.
   if (plan.executable)
-    last_ = std::make_unique<LastPlan>(LastPlan{plan.states, plan.inputs, region_of_step, plan.row_keys,
-                                                plan.solve.multipliers});
+    last_ = std::make_unique<LastPlan>(
+        LastPlan{plan.states, plan.inputs, region_of_step, plan.row_keys,
+                 options_.warm_start_multipliers ? plan.solve.multipliers : Multipliers{}});
   else
     last_.reset();
   return plan;

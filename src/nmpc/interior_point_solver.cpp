@@ -78,7 +78,6 @@ class InteriorPointRun {
   VectorXd DualResidualX() const;
   double OptimalityError(double mu, double* dual, double* primal, double* compl_err) const;
   double UnscaledViolation(const VectorXd& g) const;
-  double Theta(const VectorXd& g, const VectorXd& s) const { return RowResidual(g, s).lpNorm<1>(); }
   double Phi(double f, const VectorXd& x, const VectorXd& s, double mu) const {
     return scale_f_ * f + mu * (detail::LogBarrier(box_x_, x) + detail::LogBarrier(box_s_, s));
   }
@@ -90,6 +89,16 @@ class InteriorPointRun {
   void ReportMultipliers();
   double AverageComplementarity() const;
   double ProbedBarrier(double mu_min);
+  void Refresh() {
+    dual_x_ = DualResidualX();
+    row_residual_ = RowResidual(g_, s_);
+  }
+  double PrimalStepLimit(const VectorXd& dx, const VectorXd& ds, double tau) const {
+    return std::min(detail::MaxPrimalStep(box_x_, x_, dx, tau), detail::MaxPrimalStep(box_s_, s_, ds, tau));
+  }
+  double DualStepLimit(const Step& d, double tau) const {
+    return std::min(detail::MaxDualStep(zx_, d.zx, tau), detail::MaxDualStep(zs_, d.zs, tau));
+  }
   bool LineSearch(double mu, const Step& d, Filter& filter, double theta_max, double theta_min);
 
   const Nlp& nlp_;
@@ -116,7 +125,9 @@ class InteriorPointRun {
   VectorXd row_d_, exact_row_d_;
   double delta_w_last_ = 0.0, delta_w_ = 0.0;
   double last_alpha_ = 0.0, last_alpha_z_ = 0.0;
-  int last_trials_ = 0;
+  // Of the current point and multipliers (Refresh): every direction, the
+  // line search and each barrier test of an iteration read them.
+  VectorXd dual_x_, row_residual_;
 };
 
 void InteriorPointRun::Classify() {
@@ -135,13 +146,7 @@ void InteriorPointRun::Classify() {
     }
   nf_ = static_cast<int>(free_.size());
   box_x_.Resize(nf_);
-  for (int j = 0; j < nf_; ++j) {
-    const int i = free_[At(j)];
-    box_x_.has_lo[At(j)] = x_lo_[i] > -0.1 * kInfinity;
-    box_x_.has_hi[At(j)] = x_hi_[i] < 0.1 * kInfinity;
-    box_x_.lo[j] = x_lo_[i];
-    box_x_.hi[j] = x_hi_[i];
-  }
+  for (int j = 0; j < nf_; ++j) box_x_.Set(j, x_lo_[free_[At(j)]], x_hi_[free_[At(j)]]);
   slack_of_.assign(At(m_), -1);
   for (int r = 0; r < m_; ++r)
     if (g_lo_[r] != g_hi_[r]) {
@@ -211,8 +216,8 @@ double InteriorPointRun::OptimalityError(double mu, double* dual, double* primal
   VectorXd rs(static_cast<Eigen::Index>(ineq_.size()));
   for (std::size_t k = 0; k < ineq_.size(); ++k)
     rs[static_cast<Eigen::Index>(k)] = -y_[ineq_[k]] - zs_.lo[static_cast<Eigen::Index>(k)] + zs_.hi[static_cast<Eigen::Index>(k)];
-  const double d = std::max(DualResidualX().lpNorm<Eigen::Infinity>(), rs.size() ? rs.lpNorm<Eigen::Infinity>() : 0.0);
-  const double p = m_ ? RowResidual(g_, s_).lpNorm<Eigen::Infinity>() : 0.0;
+  const double d = std::max(dual_x_.lpNorm<Eigen::Infinity>(), rs.size() ? rs.lpNorm<Eigen::Infinity>() : 0.0);
+  const double p = m_ ? row_residual_.lpNorm<Eigen::Infinity>() : 0.0;
   const double c = std::max(detail::ComplementarityError(box_x_, x_, zx_, mu), detail::ComplementarityError(box_s_, s_, zs_, mu));
   const int bounds = box_x_.num_bounds() + box_s_.num_bounds();
   const double z1 = zx_.L1() + zs_.L1();
@@ -282,7 +287,7 @@ bool InteriorPointRun::FactorizeWithCorrection(double mu) {
 Step InteriorPointRun::Direction(const VectorXd& row_residual, double mu) {
   const int mi = static_cast<int>(ineq_.size());
   VectorXd rhs(nf_ + m_);
-  rhs.head(nf_) = -(DualResidualX() + zx_.lo - zx_.hi + detail::BarrierGradient(box_x_, x_, mu));
+  rhs.head(nf_) = -(dual_x_ + zx_.lo - zx_.hi + detail::BarrierGradient(box_x_, x_, mu));
   const VectorXd barrier_s = detail::BarrierGradient(box_s_, s_, mu);
   VectorXd rs(mi);
   for (int k = 0; k < mi; ++k) rs[k] = barrier_s[k] - y_[ineq_[At(k)]];
@@ -318,9 +323,8 @@ double InteriorPointRun::ProbedBarrier(double mu_min) {
   const int bounds = box_x_.num_bounds() + box_s_.num_bounds();
   const double mu_now = AverageComplementarity();
   if (bounds == 0 || mu_now <= 0.0) return mu_min;
-  const Step affine = Direction(RowResidual(g_, s_), 0.0);
-  const double a = std::min(detail::MaxPrimalStep(box_x_, x_, affine.x, 1.0), detail::MaxPrimalStep(box_s_, s_, affine.s, 1.0));
-  const double az = std::min(detail::MaxDualStep(zx_, affine.zx, 1.0), detail::MaxDualStep(zs_, affine.zs, 1.0));
+  const Step affine = Direction(row_residual_, 0.0);
+  const double a = PrimalStepLimit(affine.x, affine.s, 1.0), az = DualStepLimit(affine, 1.0);
   const double mu_affine = (detail::ComplementaritySum(box_x_, x_, affine.x, a, zx_, affine.zx, az) +
                             detail::ComplementaritySum(box_s_, s_, affine.s, a, zs_, affine.zs, az)) /
                            bounds;
@@ -390,14 +394,14 @@ void InteriorPointRun::InitialiseMultipliers() {
 
 bool InteriorPointRun::LineSearch(double mu, const Step& d, Filter& filter, double theta_max, double theta_min) {
   const double tau = std::max(kTauMin, 1.0 - mu);
-  const VectorXd c = RowResidual(g_, s_);
+  const VectorXd& c = row_residual_;
   const double theta = c.lpNorm<1>();
   const double phi = Phi(f_, x_, s_, mu);
   VectorXd grad_free(nf_);
   for (int j = 0; j < nf_; ++j) grad_free[j] = scale_f_ * grad_[free_[At(j)]];
   const double slope = (grad_free + detail::BarrierGradient(box_x_, x_, mu)).dot(d.x) +
                        detail::BarrierGradient(box_s_, s_, mu).dot(d.s);
-  const double alpha_max = std::min(detail::MaxPrimalStep(box_x_, x_, d.x, tau), detail::MaxPrimalStep(box_s_, s_, d.s, tau));
+  const double alpha_max = PrimalStepLimit(d.x, d.s, tau);
   double alpha_min = kGammaTheta;
   if (slope < 0) {
     alpha_min = std::min(kGammaTheta, kGammaPhi * theta / -slope);
@@ -435,21 +439,23 @@ bool InteriorPointRun::LineSearch(double mu, const Step& d, Filter& filter, doub
     x_new = x_ + alpha * d.x;
     s_new = s_ + alpha * d.s;
     evaluate(x_new);
-    const double theta_t = Theta(g_trial, s_new), phi_t = Phi(f_trial, x_new, s_new, mu);
+    const VectorXd c_trial = RowResidual(g_trial, s_new);
+    const double theta_t = c_trial.lpNorm<1>(), phi_t = Phi(f_trial, x_new, s_new, mu);
     if (tiny_step || acceptable(alpha, theta_t, phi_t)) {
       alpha_accepted = alpha;
       break;
     }
     if (!first || theta_t < theta) continue;
     // Second-order corrections of the full step (Waechter & Biegler ).
-    VectorXd c_soc = alpha * c + RowResidual(g_trial, s_new);
+    VectorXd c_soc = alpha * c + c_trial;
     double theta_old = theta;
     for (int p = 0; p < kMaxSoc; ++p) {
       const Step soc = Direction(c_soc, mu);
-      const double a_soc = std::min(detail::MaxPrimalStep(box_x_, x_, soc.x, tau), detail::MaxPrimalStep(box_s_, s_, soc.s, tau));
+      const double a_soc = PrimalStepLimit(soc.x, soc.s, tau);
       VectorXd xs = x_ + a_soc * soc.x, ss = s_ + a_soc * soc.s;
       evaluate(xs);
-      const double theta_soc = Theta(g_trial, ss), phi_soc = Phi(f_trial, xs, ss, mu);
+      const VectorXd c_soc_trial = RowResidual(g_trial, ss);
+      const double theta_soc = c_soc_trial.lpNorm<1>(), phi_soc = Phi(f_trial, xs, ss, mu);
       if (acceptable(alpha, theta_soc, phi_soc)) {
         x_new = std::move(xs);
         s_new = std::move(ss);
@@ -459,7 +465,7 @@ bool InteriorPointRun::LineSearch(double mu, const Step& d, Filter& filter, doub
       }
       if (theta_soc > kKappaSoc * theta_old) break;
       theta_old = theta_soc;
-      c_soc = a_soc * c_soc + RowResidual(g_trial, ss);
+      c_soc = a_soc * c_soc + c_soc_trial;
     }
     if (alpha_accepted > 0) break;
   }
@@ -469,7 +475,7 @@ bool InteriorPointRun::LineSearch(double mu, const Step& d, Filter& filter, doub
 
   // Accept: primal, equality multipliers with alpha, bound multipliers with
   // their own fraction-to-boundary step.
-  const double alpha_z = std::min(detail::MaxDualStep(zx_, d.zx, tau), detail::MaxDualStep(zs_, d.zs, tau));
+  const double alpha_z = DualStepLimit(d, tau);
   last_alpha_z_ = alpha_z;
   x_ = std::move(x_new);
   s_ = std::move(s_new);
@@ -482,6 +488,7 @@ bool InteriorPointRun::LineSearch(double mu, const Step& d, Filter& filter, doub
   detail::SafeguardDuals(box_s_, s_, mu, kKappaSigma, zs_);
   full_x_ = Full(x_);
   EvaluateAll(full_x_, true);
+  Refresh();
   return true;
 }
 
@@ -510,10 +517,7 @@ SolveResult InteriorPointRun::Run() {
   s_.resize(mi);
   for (int k = 0; k < mi; ++k) {
     const int r = ineq_[At(k)];
-    box_s_.has_lo[At(k)] = g_lo_[r] > -0.1 * kInfinity;
-    box_s_.has_hi[At(k)] = g_hi_[r] < 0.1 * kInfinity;
-    box_s_.lo[k] = scale_g_[r] * g_lo_[r];
-    box_s_.hi[k] = scale_g_[r] * g_hi_[r];
+    box_s_.Set(k, g_lo_[r], g_hi_[r], scale_g_[r]);
     s_[k] = scale_g_[r] * g_[r];
   }
   detail::PushInside(box_s_, options_.bound_push, s_);
@@ -531,9 +535,10 @@ SolveResult InteriorPointRun::Run() {
     WarmMultipliers();
   else
     InitialiseMultipliers();
+  Refresh();
 
   Filter filter;
-  const double theta0 = Theta(g_, s_);
+  const double theta0 = row_residual_.lpNorm<1>();
   const double theta_max = 1e4 * std::max(1.0, theta0), theta_min = 1e-4 * std::max(1.0, theta0);
   const double mu_min = options_.tolerance / 10.0;
   int acceptable_count = 0;
@@ -588,24 +593,22 @@ SolveResult InteriorPointRun::Run() {
       nlp_.HessianValues(full_x_.data(), scale_f_, weights.data(), hess_.data());
       result_.timing.evaluation += Seconds(t);
     }
+    // Where the iteration cannot go on, an acceptable point still counts.
+    const SolveStatus stopped = acceptable_point ? SolveStatus::kAcceptable : SolveStatus::kFailed;
     if (!FactorizeWithCorrection(mu)) {
-      result_.status = acceptable_point ? SolveStatus::kAcceptable : SolveStatus::kFailed;
+      result_.status = stopped;
       break;
     }
     if (free_mode) {
       mu = ProbedBarrier(mu_min);
       filter.entries.clear();  // each iteration is its own barrier problem
     }
-    const Step d = Direction(RowResidual(g_, s_), mu);
+    const Step d = Direction(row_residual_, mu);
     if (options_.print_level > 0)
       std::fprintf(stderr, "ip %3d  mu %.1e  err %.2e  dual %.2e  primal %.2e  compl %.2e  f %.6e  dw %.1e  a %.1e az %.1e\n", it,
                    mu, error, dual, primal, compl_err, f_, delta_w_, last_alpha_, last_alpha_z_);
-    if (!d.x.allFinite() || !d.y.allFinite()) {
-      result_.status = acceptable_point ? SolveStatus::kAcceptable : SolveStatus::kFailed;
-      break;
-    }
-    if (!LineSearch(mu, d, filter, theta_max, theta_min)) {
-      result_.status = acceptable_point ? SolveStatus::kAcceptable : SolveStatus::kFailed;
+    if (!d.x.allFinite() || !d.y.allFinite() || !LineSearch(mu, d, filter, theta_max, theta_min)) {
+      result_.status = stopped;
       break;
     }
   }

@@ -22,10 +22,7 @@ class FallbackSolver final : public NlpSolver {
     rest.max_cpu_time = std::max(0.05 * options.max_cpu_time, options.max_cpu_time - first.timing.total);
     SolveResult second = fallback_->Solve(nlp, rest);
     second.fell_back = true;
-    second.timing.total += first.timing.total;
-    second.timing.evaluation += first.timing.evaluation;
-    second.timing.linear_solver += first.timing.linear_solver;
-    second.timing.factorizations += first.timing.factorizations;
+    second.timing += first.timing;
     second.iterations += first.iterations;
     return second;
   }

@@ -88,12 +88,13 @@ template <int M, int O>
 robot::ArmPose<Jet<M, O>> ClosedFormArmPose(const robot::RobotType& type, const std::array<double, M>& w) {
   Eigen::Matrix<double, M - 1, 1> q;
   for (int i = 0; i < M - 1; ++i) q[i] = w[static_cast<std::size_t>(i + 1)];
-  const robot::ArmPose<double> arm = robot::ForwardKinematics<double>(type, 0.0, 0.0, w[0], q);
+  std::vector<Eigen::Vector3d> joint_axes;
+  const robot::ArmPose<double> arm = robot::ForwardKinematics<double>(type, 0.0, 0.0, w[0], q, &joint_axes);
   std::array<Eigen::Vector3d, M> axis, centre;
   axis[0] = Eigen::Vector3d::UnitZ();
   centre[0] = Eigen::Vector3d::Zero();
   for (int a = 1; a < M; ++a) {
-    axis[static_cast<std::size_t>(a)] = arm.axes[static_cast<std::size_t>(a - 1)];
+    axis[static_cast<std::size_t>(a)] = joint_axes[static_cast<std::size_t>(a - 1)];
     centre[static_cast<std::size_t>(a)] = arm.points[static_cast<std::size_t>(a - 1)];
   }
   // Jets of p (or of direction d) moved by the first `count` variables.

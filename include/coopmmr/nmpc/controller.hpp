@@ -82,7 +82,7 @@ struct HorizonPlan {
   double setup_seconds = 0.0;          ///< building the NLP and its patterns
   double full_region_violation = 0.0;  ///< of the plan against every row, pruned ones included
   bool resolved_with_all_faces = false;  ///< the pruned NLP's plan broke a pruned row
-  std::vector<std::uint64_t> row_keys;   ///< of the NLP solved (HorizonNlp::RowKeys)
+  std::vector<std::uint64_t> row_keys;   ///< of the NLP solved (HorizonNlp::RowKeys), with warm_start_multipliers
 };
 
 class NmpcController {

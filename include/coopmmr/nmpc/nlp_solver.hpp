@@ -53,6 +53,14 @@ struct SolveTiming {
   double linear_solver = 0.0;  ///< s, factorisations and back solves
   int factorizations = 0;      ///< numeric KKT factorisations (own solver only)
   int second_order_corrections = 0;  ///< accepted ones (own solver only)
+  SolveTiming& operator+=(const SolveTiming& o) {
+    total += o.total;
+    evaluation += o.evaluation;
+    linear_solver += o.linear_solver;
+    factorizations += o.factorizations;
+    second_order_corrections += o.second_order_corrections;
+    return *this;
+  }
 };
 
 /// Multipliers of the Lagrangian L = f + y . g - z_lo . (x - x_lo) + z_hi . (x - x_hi),

@@ -151,7 +151,6 @@ struct RobotClearanceRows {
   T Weighted(const T* z, const double* w) const {
     using std::cos, std::sin;
     const int m = robot->num_joints();
-    const RobotCollisionModel& cm = robot->collision;
     Eigen::Map<const VecXT<T>> q(z + 3, m);
     const robot::ArmPose<T> arm = ArmPoseOf(robot->type, z[0], z[1], z[2], q);
     const Vec2T<T> centre(z[3 + m], z[4 + m]);
@@ -185,7 +184,7 @@ struct RobotClearanceRows {
     for (int j = 0; j < num_dynamic_discs(); ++j) {
       double total = 0.0;
       Vec2 b = Vec2::Zero();
-      double r = j == 0 ? cm.base_radius : cm.link_discs[static_cast<std::size_t>(j - 1)].radius;
+      const double r = DynamicDiscRadius(j);
       for (const ObstacleDisc& o : obstacles) {
         const double reach = r + o.radius;
         total += w[row];
@@ -211,15 +210,14 @@ struct RobotClearanceRows {
     return robot->collision.arm_radius;
   }
   // Disc j of the dynamic list (base, then links).
+  double DynamicDiscRadius(int j) const {
+    return j == 0 ? robot->collision.base_radius : robot->collision.link_discs[static_cast<std::size_t>(j - 1)].radius;
+  }
   template <typename T>
   double DynamicDisc(const robot::ArmPose<T>& arm, const T* z, int j, Vec2T<T>& p) const {
-    if (j == 0) {
-      p = Vec2T<T>(z[0], z[1]);
-      return robot->collision.base_radius;
-    }
-    const LinkDisc& d = robot->collision.link_discs[static_cast<std::size_t>(j - 1)];
-    p = DiscCentre(arm, z[0], z[1], d);
-    return d.radius;
+    p = j == 0 ? Vec2T<T>(z[0], z[1])
+               : DiscCentre(arm, z[0], z[1], robot->collision.link_discs[static_cast<std::size_t>(j - 1)]);
+    return DynamicDiscRadius(j);
   }
 };
 

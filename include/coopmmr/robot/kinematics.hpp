@@ -25,8 +25,6 @@ struct ArmPose {
   std::vector<Vec3T<T>> points;
   Vec3T<T> end_effector;
   Vec3T<T> approach;  ///< the last frame's z axis (unit)
-  /// Joint i turns about the unit axis axes[i] through points[i].
-  std::vector<Vec3T<T>> axes;
 };
 
 namespace detail {
@@ -59,18 +57,21 @@ void TurnAboutZ(Mat3T<T>& rot, const T& t) {
 /// World pose of the arm of a robot whose base frame is at (x, y, 0) with
 /// yaw phi and whose joints are q (q.size() == type.num_joints()):
 ///   T = Tr(x, y, 0) Rz(phi) Tr(mount) prod_i [Rz(q_i + off_i) Tz(d_i) Tx(a_i) Rx(alpha_i)] Tr(tool).
+/// `axes`, when given, receives each joint's unit axis: joint i turns about
+/// axes[i] through pose.points[i].
 template <typename T, typename Joints>
-ArmPose<T> ForwardKinematics(const RobotType& type, const T& x, const T& y, const T& phi, const Joints& q) {
+ArmPose<T> ForwardKinematics(const RobotType& type, const T& x, const T& y, const T& phi, const Joints& q,
+                             std::vector<Vec3T<T>>* axes = nullptr) {
   ArmPose<T> pose;
   Mat3T<T> rot = detail::RotZ<T>(phi);
   Vec3T<T> pos(x, y, T(0));
   pos += rot * type.arm_mount;
   pose.points.reserve(type.dh.size() + 2);
   pose.points.push_back(pos);
-  pose.axes.reserve(type.dh.size());
+  if (axes) axes->clear();
   for (std::size_t i = 0; i < type.dh.size(); ++i) {
     const auto& row = type.dh[i];
-    pose.axes.push_back(rot.col(2));
+    if (axes) axes->push_back(rot.col(2));
     const T theta = q[static_cast<Eigen::Index>(i)] + T(row.theta_offset);
     detail::TurnAboutZ<T>(rot, theta);
     // Constant factors stay doubles: differentiating scalars then skip them.
