@@ -11,7 +11,8 @@ jobs=$(nproc)
 
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j "$jobs"
-ctest --test-dir build --output-on-failure -j "$jobs"
+# In CI a missing browser is a failure, not a skipped test.
+COOPMMR_REQUIRE_BROWSER=1 ctest --test-dir build --output-on-failure -j "$jobs"
 
 if [ "${COOPMMR_SKIP_SANITIZE:-0}" != 1 ]; then
   cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCOOPMMR_SANITIZE=ON -DCOOPMMR_BUILD_BENCH=OFF

@@ -1,3 +1,14 @@
+# The report page is compiled in, so a run writes it from anywhere.
+set(EMBEDDED_REPORT ${CMAKE_CURRENT_BINARY_DIR}/embedded_report.cpp)
+add_custom_command(
+  OUTPUT ${EMBEDDED_REPORT}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${EMBEDDED_REPORT} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/io/report/report.html
+          -DHEADER=${CMAKE_CURRENT_SOURCE_DIR}/io/embedded_report.hpp -DNAMESPACE=coopmmr::io -DFUNCTION=ReportTemplate
+          -P ${PROJECT_SOURCE_DIR}/cmake/EmbedText.cmake
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/report/report.html ${PROJECT_SOURCE_DIR}/cmake/EmbedText.cmake
+  COMMENT "Embedding the report template"
+  VERBATIM)
+
 add_library(coopmmr
   geometry/polygon.cpp
   geometry/hpolygon.cpp
@@ -30,13 +41,19 @@ add_library(coopmmr
   sim/closed_loop.cpp
   verify/verify.cpp
   io/run_outputs.cpp
+  io/scene.cpp
+  io/report_html.cpp
+  io/snapshot_png.cpp
+  sim/pipeline.cpp
+  ${EMBEDDED_REPORT}
 )
 add_library(coopmmr::coopmmr ALIAS coopmmr)
 target_include_directories(coopmmr PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(coopmmr PUBLIC Eigen3::Eigen Boost::boost fmt::fmt Threads::Threads
-                      PRIVATE yaml-cpp nlohmann_json::nlohmann_json PkgConfig::IPOPT)
+                      PRIVATE yaml-cpp nlohmann_json::nlohmann_json PkgConfig::IPOPT PkgConfig::CAIRO)
+target_include_directories(coopmmr PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/io)
 # Boost.Geometry default-constructs points; Eigen would leave them
 # uninitialised. Zeroing costs nothing measurable here and removes that UB.
 target_compile_definitions(coopmmr PUBLIC BOOST_ALLOW_DEPRECATED_HEADERS EIGEN_INITIALIZE_MATRICES_BY_ZERO

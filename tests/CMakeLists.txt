@@ -15,9 +15,10 @@ file(GLOB_RECURSE COOPMMR_TEST_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/global/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/nmpc/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/sim/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(coopmmr_tests ${COOPMMR_TEST_SOURCES})
-target_link_libraries(coopmmr_tests PRIVATE coopmmr_test_support nlohmann_json::nlohmann_json GTest::gtest_main)
+target_link_libraries(coopmmr_tests PRIVATE coopmmr_test_support nlohmann_json::nlohmann_json PkgConfig::CAIRO GTest::gtest_main)
 add_dependencies(coopmmr_tests coopmmr_cli)
 coopmmr_warnings(coopmmr_tests)
 gtest_discover_tests(coopmmr_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

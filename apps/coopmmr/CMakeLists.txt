@@ -10,7 +10,7 @@ add_custom_command(
   COMMENT "Embedding built-in scenarios"
   VERBATIM)
 
-add_library(coopmmr_app STATIC ${EMBEDDED} commands.cpp)
+add_library(coopmmr_app STATIC ${EMBEDDED} commands.cpp progress.cpp)
 target_include_directories(coopmmr_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(coopmmr_app PUBLIC coopmmr CLI11::CLI11)
 coopmmr_warnings(coopmmr_app)

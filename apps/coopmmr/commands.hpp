@@ -3,6 +3,7 @@
 // (contract: 0 success, 1 no solution, 2 invalid input).
 
 #include <string>
+#include <vector>
 
 namespace coopmmr::app {
 
@@ -16,10 +17,20 @@ struct Verbosity {
 /// `coopmmr plan SCENARIO --out DIR`.
 int PlanCommand(const std::string& scenario, const std::string& out_dir, const Verbosity& v);
 
+struct RunFlags {
+  /// > 0 replaces both per-horizon CPU caps (warm 0.9 T_e, from rest 30 s). Default 0.
+  double solve_time_cap = 0.0;
+  /// Times (s) of PNG top views to write (`--snapshots 0,32.5`). Default none.
+  std::vector<double> snapshots;
+};
+
 /// `coopmmr run [SCENARIO] --out DIR`: offline stage, then the closed loop;
-/// writes plan.json, plan.svg, trajectory.csv and summary.json.
-/// solve_time_cap > 0 replaces both per-horizon CPU caps (warm 0.9 T_e, from rest 30 s).
-int RunCommand(const std::string& scenario, const std::string& out_dir, const Verbosity& v, double solve_time_cap = 0.0);
+/// writes plan.json, plan.svg, trajectory.csv, summary.json, report.html
+/// and one PNG per snapshot time.
+int RunCommand(const std::string& scenario, const std::string& out_dir, const Verbosity& v, const RunFlags& flags = {});
+
+/// The file name of the snapshot at t: snapshot_t0032.50.png.
+std::string SnapshotName(double t);
 
 /// `coopmmr verify SCENARIO DIR`: exit 0 when every check holds.
 int VerifyCommand(const std::string& scenario, const std::string& dir, const Verbosity& v);

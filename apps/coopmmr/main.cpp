@@ -32,16 +32,23 @@ int main(int argc, char** argv) {
   auto* run = app.add_subcommand(
       "run",
       "Offline stage, then the closed-loop receding-horizon NMPC run to the goal.\n"
-      "Writes DIR/plan.json, plan.svg, trajectory.csv (one row per dt) and summary.json\n"
-      "(margins measured exactly on the executed motion, solve time per horizon).\n"
-      "Progress goes to stderr. Without SCENARIO it runs the built-in paper_sim.\n"
-      "Example: coopmmr run scenarios/compare.yaml --out out/compare");
+      "Writes DIR/plan.json, plan.svg, trajectory.csv (one row per dt), summary.json\n"
+      "(margins measured exactly on the executed motion, solve time per horizon) and\n"
+      "report.html (open it in a browser: animated top view, margins, timings, inputs).\n"
+      "Progress goes to stderr: a bar with ETA on a terminal, one line per horizon otherwise.\n"
+      "Without SCENARIO it runs the built-in paper_sim.\n"
+      "Example: coopmmr run scenarios/compare.yaml --out out/compare --snapshots 0,20,40");
   run->add_option("scenario", run_scenario, "Scenario YAML file or built-in name (default: paper_sim)");
   run->add_option("--out", run_dir, "Directory for the result files (created if missing)")->required();
   run->add_flag("-q,--quiet", verbosity.quiet, "Print nothing but errors");
   run->add_flag("-v,--verbose", verbosity.verbose, "Print the verification table too");
-  double solve_time_cap = 0.0;
-  run->add_option("--solve-time-cap", solve_time_cap,
+  RunFlags run_flags;
+  run->add_option("--snapshots", run_flags.snapshots,
+                  "Comma-separated times (s) of PNG top views to write, e.g. 0,32.5,40.5,79\n"
+                  "(DIR/snapshot_t0032.50.png; a time after arrival shows the last row)")
+      ->delimiter(',')
+      ->check(CLI::NonNegativeNumber);
+  run->add_option("--solve-time-cap", run_flags.solve_time_cap,
                   "CPU seconds each horizon's solve may take (default: 0.9 T_e, or 30 s when planning from rest).\n"
                   "A larger cap is not real time; it is for slow machines and instrumented builds.")
       ->check(CLI::PositiveNumber);
@@ -67,7 +74,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (*plan) return PlanCommand(scenario, out_dir, verbosity);
-    if (*run) return RunCommand(run_scenario, run_dir, verbosity, solve_time_cap);
+    if (*run) return RunCommand(run_scenario, run_dir, verbosity, run_flags);
     if (*verify) return VerifyCommand(verify_scenario, verify_dir, verbosity);
     if (*list) return ListScenariosCommand();
   } catch (const std::exception& e) {

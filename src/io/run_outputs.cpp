@@ -40,16 +40,27 @@ Stats Of(const std::vector<double>& v) {
 
 }  // namespace
 
-std::string TrajectoryToCsv(const scenario::Scenario& s, const sim::RunResult& run) {
-  std::string out = Join(verify::ExpectedColumns(s));
-  auto num = [](double v) { return fmt::format("{:.17g}", v); };
+verify::TrajectoryTable TrajectoryTableOf(const scenario::Scenario& s, const sim::RunResult& run) {
+  verify::TrajectoryTable table;
+  table.header = verify::ExpectedColumns(s);
   for (const auto& r : run.rows) {
-    std::vector<std::string> cells = {num(r.t), num(r.state.object.x), num(r.state.object.y), num(r.state.object.z),
-                                      num(r.state.object.yaw)};
+    std::vector<double> cells = {r.t, r.state.object.x, r.state.object.y, r.state.object.z, r.state.object.yaw};
     for (std::size_t i = 0; i < r.state.robots.size(); ++i) {
-      for (double v : r.state.robots[i]) cells.push_back(num(v));
-      for (double v : r.inputs[i]) cells.push_back(num(v));
+      cells.insert(cells.end(), r.state.robots[i].begin(), r.state.robots[i].end());
+      cells.insert(cells.end(), r.inputs[i].begin(), r.inputs[i].end());
     }
+    table.rows.push_back(std::move(cells));
+  }
+  return table;
+}
+
+std::string TrajectoryToCsv(const scenario::Scenario& s, const sim::RunResult& run) {
+  const verify::TrajectoryTable table = TrajectoryTableOf(s, run);
+  std::string out = Join(table.header);
+  std::vector<std::string> cells;
+  for (const auto& row : table.rows) {
+    cells.clear();
+    for (double v : row) cells.push_back(fmt::format("{:.17g}", v));
     out += Join(cells);
   }
   return out;
@@ -107,6 +118,14 @@ std::string SummaryToJson(const sim::RunResult& run, const verify::VerifyReport&
   j["control_effort"] = {{"sum_norm", e.sum}, {"mean_norm", e.mean}, {"sd_norm", e.sd}};
   j["horizons"] = horizons;
   return j.dump(2) + "\n";
+}
+
+MeasuredRun MeasureRun(const scenario::Scenario& s, const sim::RunResult& run, double planned_path_length) {
+  MeasuredRun out;
+  out.table = TrajectoryTableOf(s, run);
+  out.measured = verify::VerifyRun(s, out.table);
+  out.summary_json = SummaryToJson(run, out.measured, planned_path_length);
+  return out;
 }
 
 }  // namespace coopmmr::io

@@ -274,6 +274,7 @@ VerifyReport VerifyRun(const Scenario& s, const TrajectoryTable& table, const Ve
 
   for (std::size_t k = 0; k < rows.size(); ++k) {
     const Sample& m = rows[k];
+    RowMeasure measure{m.t, kInf, kInf, 0.0};
     const std::string at = fmt::format("t = {:.2f} s", m.t);
     time.Update(-std::abs(m.t - static_cast<double>(k) * dt), at);
     for (std::size_t i = 0; i < s.robots.size(); ++i) {
@@ -298,6 +299,7 @@ VerifyReport VerifyRun(const Scenario& s, const TrajectoryTable& table, const Ve
       const double dir = m.oyaw + s.robots[i].grasp_yaw;
       const Eigen::Vector3d gd(std::cos(dir), std::sin(dir), 0.0);
       grasp.Update(-(chain.points.back() - gp).norm(), who);
+      measure.grasp_error = std::max(measure.grasp_error, (chain.points.back() - gp).norm());
       approach.Update(-std::acos(std::clamp(chain.approach.dot(gd), -1.0, 1.0)), who);
       // RK4 image of the previous row.
       if (k > 0) {
@@ -314,26 +316,35 @@ VerifyReport VerifyRun(const Scenario& s, const TrajectoryTable& table, const Ve
       auto body_name = [&](std::size_t p) {
         return p < s.robots.size() ? fmt::format("base {}", p + 1) : std::string("object");
       };
+      auto static_at = [&](double v, const std::string& where) {
+        statics.Update(v, where);
+        measure.static_margin = std::min(measure.static_margin, v);
+      };
+      auto dynamic_at = [&](double v, const std::string& where) {
+        dynamics.Update(v, where);
+        measure.dynamic_margin = std::min(measure.dynamic_margin, v);
+      };
       for (std::size_t p = 0; p < b.polygons.size(); ++p) {
-        statics.Update(BorderMargin(s.workspace, b.polygons[p].outer()), body_name(p) + " to border, " + when);
+        static_at(BorderMargin(s.workspace, b.polygons[p].outer()), body_name(p) + " to border, " + when);
         for (std::size_t o = 0; o < obstacles.size(); ++o)
-          statics.Update(Gap(b.polygons[p], obstacles[o]), fmt::format("{} to obstacle {}, {}", body_name(p), o + 1, when));
+          static_at(Gap(b.polygons[p], obstacles[o]), fmt::format("{} to obstacle {}, {}", body_name(p), o + 1, when));
         for (const auto& d : s.dynamic_obstacles)
-          dynamics.Update(bg::distance(d.PositionAt(here.t), b.polygons[p]) - d.radius,
+          dynamic_at(bg::distance(d.PositionAt(here.t), b.polygons[p]) - d.radius,
                           fmt::format("{} to {}, {}", body_name(p), d.name, when));
       }
       for (std::size_t a = 0; a < b.arms.size(); ++a) {
         const std::string arm = fmt::format("arm {}", a + 1);
-        statics.Update(BorderMargin(s.workspace, b.arms[a]), arm + " to border, " + when);
+        static_at(BorderMargin(s.workspace, b.arms[a]), arm + " to border, " + when);
         for (std::size_t o = 0; o < obstacles.size(); ++o)
-          statics.Update(Gap(b.arms[a], obstacles[o]), fmt::format("{} to obstacle {}, {}", arm, o + 1, when));
+          static_at(Gap(b.arms[a], obstacles[o]), fmt::format("{} to obstacle {}, {}", arm, o + 1, when));
         for (const auto& d : s.dynamic_obstacles)
-          dynamics.Update(bg::distance(d.PositionAt(here.t), b.arms[a]) - d.radius, fmt::format("{} to {}, {}", arm, d.name, when));
+          dynamic_at(bg::distance(d.PositionAt(here.t), b.arms[a]) - d.radius, fmt::format("{} to {}, {}", arm, d.name, when));
       }
       for (std::size_t i = 0; i < s.robots.size(); ++i)
         for (std::size_t j = i + 1; j < s.robots.size(); ++j)
           bases.Update(Gap(b.polygons[i], b.polygons[j]), fmt::format("bases {} and {}, {}", i + 1, j + 1, when));
     }
+    rep.rows.push_back(measure);
   }
   const Sample& last = rows.back();
   const double to_goal = std::hypot(last.ox - s.object.goal.x, last.oy - s.object.goal.y);

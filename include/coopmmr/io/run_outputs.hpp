@@ -13,9 +13,26 @@ namespace coopmmr::io {
 /// dt; numbers printed round-trip exact (%.17g).
 std::string TrajectoryToCsv(const scenario::Scenario& s, const sim::RunResult& run);
 
+/// The same table as numbers (header = verify::ExpectedColumns), for the
+/// verifier and the Python module without a round trip through text.
+verify::TrajectoryTable TrajectoryTableOf(const scenario::Scenario& s, const sim::RunResult& run);
+
 /// The contract's fields with margins and grasp error from the verifier's
 /// exact measurement of the written trajectory, plus the solver breakdown
 /// per horizon and the planned path length.
 std::string SummaryToJson(const sim::RunResult& run, const verify::VerifyReport& measured, double planned_path_length);
+
+/// A run's measured outputs: the trajectory table, the verifier's report
+/// on it and summary.json built from that report.
+struct MeasuredRun {
+  verify::TrajectoryTable table;
+  verify::VerifyReport measured;
+  std::string summary_json;
+};
+
+/// Verifies the run's own rows (the numbers trajectory.csv holds exactly)
+/// and builds the summary, so the summary, the report and `coopmmr verify`
+/// cannot disagree.
+MeasuredRun MeasureRun(const scenario::Scenario& s, const sim::RunResult& run, double planned_path_length);
 
 }  // namespace coopmmr::io

@@ -40,8 +40,18 @@ struct Check {
   std::string where;    ///< where the worst value was found
 };
 
+/// What the verifier measured at one row (the smallest over the row and
+/// its sub-steps), for plots against time.
+struct RowMeasure {
+  double t = 0.0;
+  double static_margin = 0.0;   ///< m, bodies to obstacles and border
+  double dynamic_margin = 0.0;  ///< m, bodies to dynamic obstacles (infinite without any)
+  double grasp_error = 0.0;     ///< m, the worst end effector to its grasp point
+};
+
 struct VerifyReport {
   std::vector<Check> checks;
+  std::vector<RowMeasure> rows;     ///< one per trajectory row
   double min_static_margin = 0.0;   ///< m, bodies to obstacles and border (< 0: never, = 0: touching)
   double min_dynamic_margin = 0.0;  ///< m, bodies to dynamic obstacles
   double min_base_separation = 0.0; ///< m, between any two bases
