@@ -12,6 +12,10 @@ endif()
 option(COOPMMR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(COOPMMR_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(COOPMMR_BUILD_BENCH "Build the Google Benchmark programs (needs OMPL)" ON)
+option(COOPMMR_BUILD_PYTHON "Build the Python module (needs pybind11-dev, python3-dev)" ON)
+
+# The Python module links the library into a shared object.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 # Where the program lands: the contract fixes build/coopmmr.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
@@ -30,11 +34,24 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
-add_subdirectory(src)
-add_subdirectory(apps/coopmmr)
-
 if(COOPMMR_BUILD_TESTS)
   enable_testing()
+endif()
+add_subdirectory(src)
+add_subdirectory(apps/coopmmr)
+if(COOPMMR_BUILD_PYTHON)
+  # Debian's interpreter, whose numpy and pytest the setup installs (not a
+  # pyenv or virtualenv python that may be first on PATH).
+  if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 CONFIG REQUIRED)
+  add_subdirectory(python)
+endif()
+
+include(cmake/Install.cmake)
+if(COOPMMR_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 if(COOPMMR_BUILD_BENCH)

@@ -15,7 +15,7 @@ cmake --build build -j "$jobs"
 COOPMMR_REQUIRE_BROWSER=1 ctest --test-dir build --output-on-failure -j "$jobs"
 
 if [ "${COOPMMR_SKIP_SANITIZE:-0}" != 1 ]; then
-  cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCOOPMMR_SANITIZE=ON -DCOOPMMR_BUILD_BENCH=OFF
+  cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCOOPMMR_SANITIZE=ON -DCOOPMMR_BUILD_BENCH=OFF -DCOOPMMR_BUILD_PYTHON=OFF
   cmake --build build-sanitize -j "$jobs"
   COOPMMR_TEST_MAPS=300 COOPMMR_TEST_SCENARIO_RUNS=none ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
     ctest --test-dir build-sanitize --output-on-failure -j "$jobs"

@@ -22,3 +22,13 @@ target_link_libraries(coopmmr_tests PRIVATE coopmmr_test_support nlohmann_json::
 add_dependencies(coopmmr_tests coopmmr_cli)
 coopmmr_warnings(coopmmr_tests)
 gtest_discover_tests(coopmmr_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# The installed package, as a user's CMake project finds it (the Release
+# build only: an instrumented library needs instrumented consumers).
+if(COOPMMR_BUILD_PYTHON AND NOT COOPMMR_SANITIZE)
+add_test(NAME install.find_package_consumer
+         COMMAND ${CMAKE_COMMAND} -DBUILD=${CMAKE_BINARY_DIR} -DSOURCE=${PROJECT_SOURCE_DIR}
+                 -DWORK=${CMAKE_BINARY_DIR}/install_test -DPYTHON=${Python3_EXECUTABLE}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/install_and_consume.cmake)
+set_tests_properties(install.find_package_consumer PROPERTIES TIMEOUT 600)
+endif()
