@@ -45,11 +45,15 @@ bool LoadAndPlan(const std::string& what, scenario::Scenario& s, sim::PlannedSce
   try {
     s = Load(what);
     planned = sim::PlanScenario(s);
-    return true;
   } catch (const scenario::ScenarioError& e) {
     std::cerr << "coopmmr: invalid scenario: " << e.what() << "\n";
     return false;
   }
+  if (planned.plan.status == global::GlobalPlanStatus::kInvalidProblem) {
+    std::cerr << "coopmmr: invalid scenario: " << s.source << ": planner: " << planned.plan.reason << "\n";
+    return false;
+  }
+  return true;
 }
 
 // plan.json and plan.svg; false (and the message printed) if they cannot be written.

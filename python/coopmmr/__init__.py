@@ -130,9 +130,17 @@ def _native(scenario):
     return scenario._native
 
 
+def _planned(native):
+    p = _coopmmr.plan(native)
+    if p.status == "invalid_problem":  # sizes the planner refuses: invalid input, as on the command line
+        raise ScenarioError(f"invalid scenario: {native.source}: planner: {p.reason}")
+    return Plan(p)
+
+
 def plan(scenario):
-    """Runs the offline stage. Raises ScenarioError when a grasp cannot be held."""
-    return Plan(_coopmmr.plan(_native(scenario)))
+    """Runs the offline stage. Raises ScenarioError for a grasp no arm posture holds
+    or a problem too large to plan; a problem without solution returns with ok False."""
+    return _planned(_native(scenario))
 
 
 def run(scenario, progress=None, solve_time_cap=0.0, plan=None):
@@ -142,5 +150,5 @@ def run(scenario, progress=None, solve_time_cap=0.0, plan=None):
     solve_time_cap: CPU seconds per solve; 0 keeps the scenario's (0.9 T_e, 30 s from rest).
     A run that does not reach the goal returns with reached False and the reason."""
     native = _native(scenario)
-    planned = plan if plan is not None else Plan(_coopmmr.plan(native))
+    planned = plan if plan is not None else _planned(native)
     return RunResult(_coopmmr.run(native, planned._native, progress, solve_time_cap), planned)

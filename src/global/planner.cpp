@@ -277,6 +277,16 @@ GlobalPlan PlanGlobal(const GlobalProblem& p, const GlobalPlannerOptions& o) {
   const auto t2 = Clock::now();
   plan.timing.regions = Seconds(t1, t2);
 
+  // One reference sample per dt: a crawl (tiny v_op * dt) over a long path
+  // would fill memory. The reference is never longer than the path.
+  constexpr double kMaxReferenceSamples = 1e6;
+  if (plan.path_length / (p.v_op * p.dt) > kMaxReferenceSamples) {
+    plan.status = GlobalPlanStatus::kInvalidProblem;
+    plan.reason = fmt::format("the reference would take {:.3g} samples of dt (path {:.1f} m at v_op {} m/s); at most {:.0e}: "
+                              "raise planner.v_op or planner.dt",
+                              plan.path_length / (p.v_op * p.dt), plan.path_length, p.v_op, kMaxReferenceSamples);
+    return plan;
+  }
   std::vector<geometry::HPolygon> hpolys;
   for (const ConvexRegion& r : plan.regions) hpolys.push_back(r.polygon);
   plan.reference = BuildReference(plan.path, hpolys, p.v_op, p.dt);

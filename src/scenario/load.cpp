@@ -26,6 +26,8 @@ namespace {
 using geometry::Vec2;
 
 constexpr int kMaxJoints = 13;  // the kinematics' derivatives have a fixed capacity
+constexpr int kMaxHorizonSteps = 1000;  // N_h: one NLP has about N_h * robots * 20 variables
+constexpr double kMaxRunSteps = 1e6;    // trajectory rows
 
 int LineOf(const YAML::Node& node) { return node.IsDefined() ? node.Mark().line + 1 : 0; }
 
@@ -46,8 +48,12 @@ class Reader {
   void AllowOnly(const YAML::Node& n, const std::string& path, std::initializer_list<const char*> keys) const {
     ExpectMap(n, path);
     const std::set<std::string> allowed(keys.begin(), keys.end());
+    std::set<std::string> seen;
     for (const auto& kv : n) {
-      const std::string key = kv.first.as<std::string>();
+      if (!kv.first.IsScalar()) Fail(path, kv.first, "keys must be plain names");
+      const std::string key = kv.first.Scalar();
+      // yaml-cpp keeps the first of two equal keys; a user editing the second would be ignored.
+      if (!seen.insert(key).second) Fail(Join(path, key), kv.first, fmt::format("duplicate key '{}'", key));
       if (!allowed.count(key)) {
         std::string list;
         for (const auto& k : allowed) list += (list.empty() ? "" : ", ") + k;
@@ -252,12 +258,19 @@ PlannerSpec ParsePlanner(const Reader& r, const YAML::Node& n, const std::vector
   };
   multiple_of_dt(s.horizon, "horizon");
   multiple_of_dt(s.execute, "execute");
+  // Sizes that would take the planner hours or all memory are input errors, not work.
+  if (s.horizon / s.dt > kMaxHorizonSteps + 0.5)
+    r.Fail("planner.horizon", n["horizon"],
+           fmt::format("T_h / dt = {:.0f} steps; at most {} (raise dt or shorten the horizon)", s.horizon / s.dt, kMaxHorizonSteps));
   if (s.execute > s.horizon + 1e-12)
     r.Fail("planner.execute", n["execute"], fmt::format("must not exceed horizon ({} > {})", s.execute, s.horizon));
   s.d_safe = r.NonNegative(r.Require(n, p, "d_safe"), "planner.d_safe");
   s.d_safe_dyn = r.NonNegative(r.Require(n, p, "d_safe_dyn"), "planner.d_safe_dyn");
   s.goal_tolerance = r.Positive(r.Require(n, p, "goal_tolerance"), "planner.goal_tolerance");
   s.max_time = r.Positive(r.Require(n, p, "max_time"), "planner.max_time");
+  if (s.max_time / s.dt > kMaxRunSteps)
+    r.Fail("planner.max_time", n["max_time"],
+           fmt::format("max_time / dt = {:.3g} steps; at most {:.0e} (raise dt or lower max_time)", s.max_time / s.dt, kMaxRunSteps));
   const YAML::Node w = r.Require(n, p, "weights");
   r.AllowOnly(w, "planner.weights", {"control", "tracking", "terminal"});
   const YAML::Node control = r.Require(w, "planner.weights", "control");
@@ -311,7 +324,10 @@ Scenario Parse(const Reader& r, const YAML::Node& root, const std::string& file)
                          "planner"});
   Scenario s;
   s.source = file;
-  if (const auto name = root["name"]; name.IsDefined()) s.name = name.IsScalar() ? name.Scalar() : "";
+  if (const auto name = root["name"]; name.IsDefined()) {
+    if (!name.IsScalar()) r.Fail("name", name, "must be text");
+    s.name = name.Scalar();
+  }
   s.workspace = ParseWorkspace(r, r.Require(root, "", "workspace"));
 
   if (const auto obs = root["static_obstacles"]; obs.IsDefined() && !obs.IsNull()) {

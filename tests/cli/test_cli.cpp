@@ -139,6 +139,33 @@ TEST(Cli, NoPathExitsOneAndStillWritesThePlanWithTheReason) {
   fs::remove_all(out);
 }
 
+TEST(Cli, NarrowGapExitsOneNamingTheWidestFormationThatWouldPass) {
+  std::string text = ReadAll(Scenario("compare"));
+  // A doorway 0.6 m wide: far narrower than the formation (r_f ~ 0.7 m).
+  text.replace(text.find("[[3.0, 0.0], [3.6, 0.0], [3.6, 1.6], [3.0, 1.6]]"), 48,
+               "[[3.0, 0.0], [3.6, 0.0], [3.6, 2.2], [3.0, 2.2]]\n  - [[3.0, 2.8], [3.6, 2.8], [3.6, 5.0], [3.0, 5.0]]");
+  const fs::path bad = WriteTemp("narrow", text);
+  const fs::path out = FreshDir("narrow");
+  const Result r = RunCli("plan " + bad.string() + " --out " + out.string());
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("no plan"), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::exists(out / "plan.json"));
+  fs::remove(bad);
+  fs::remove_all(out);
+}
+
+TEST(Cli, AReferenceTooFineToSampleIsInvalidInputAndWritesNothing) {
+  std::string text = ReadAll(Scenario("compare"));
+  text.replace(text.find("v_op: 0.15"), 10, "v_op: 1e-9");
+  const fs::path bad = WriteTemp("crawl", text);
+  const fs::path out = FreshDir("crawl");
+  const Result r = RunCli("run " + bad.string() + " --out " + out.string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("planner.v_op"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+  fs::remove(bad);
+}
+
 std::string Fixture(const std::string& name) { return std::string(COOPMMR_SOURCE_DIR) + "/tests/data/" + name + ".yaml"; }
 
 TEST(Cli, RunWritesTheContractsFilesAndVerifyAgrees) {

@@ -91,6 +91,10 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"no robots", R"(robots:[\s\S]*?(?=\nplanner:))", "robots: []\n", "robots", "non-empty"},
         BadCase{"grasp not 3 numbers", R"(position: \[0\.25, 0\.0, 0\.0\])", "position: [0.25, 0.0]",
                 "robots[0].grasp.position", "3 numbers"},
+        BadCase{"duplicate key", R"(v_op: 0\.15)", "v_op: 0.15\n  v_op: 0.2", "planner.v_op", "duplicate key"},
+        BadCase{"name not text", R"(name: paper_sim)", "name: [a, b]", "name", "must be text"},
+        BadCase{"too many horizon steps", R"(dt: 0\.25)", "dt: 0.0001", "planner.horizon", "at most 1000"},
+        BadCase{"too many run steps", R"(max_time: [0-9.]+)", "max_time: 1.0e7", "planner.max_time", "at most"},
         BadCase{"unknown solver", R"(solver: ipopt)", "solver: magic", "planner.solver",
                 "unknown solver"}),
     [](const ::testing::TestParamInfo<BadCase>& param) {
