@@ -9,7 +9,8 @@ add_custom_command(
   COMMENT "Embedding the report template"
   VERBATIM)
 
-add_library(coopmmr
+# Geometry, scenarios, kinematics and the offline planner: all the fuzz build needs.
+set(COOPMMR_CORE_SOURCES
   geometry/polygon.cpp
   geometry/hpolygon.cpp
   geometry/ellipse.cpp
@@ -20,11 +21,15 @@ add_library(coopmmr
   scenario/dynamic_obstacle.cpp
   scenario/load.cpp
   scenario/random_map.cpp
+  scenario/random_scenario.cpp
   robot/kinematics.cpp
   robot/formation.cpp
   global/reference.cpp
   global/planner.cpp
   global/from_scenario.cpp
+)
+# The NMPC, the closed loop, the verifier and the output files.
+set(COOPMMR_RUN_SOURCES
   io/atomic_file.cpp
   io/plan_json.cpp
   io/plan_svg.cpp
@@ -47,6 +52,11 @@ add_library(coopmmr
   sim/pipeline.cpp
   ${EMBEDDED_REPORT}
 )
+if(COOPMMR_FUZZ)
+  add_library(coopmmr ${COOPMMR_CORE_SOURCES})
+else()
+  add_library(coopmmr ${COOPMMR_CORE_SOURCES} ${COOPMMR_RUN_SOURCES})
+endif()
 add_library(coopmmr::coopmmr ALIAS coopmmr)
 target_include_directories(coopmmr PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>

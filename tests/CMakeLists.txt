@@ -23,6 +23,19 @@ add_dependencies(coopmmr_tests coopmmr_cli)
 coopmmr_warnings(coopmmr_tests)
 gtest_discover_tests(coopmmr_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
+# The fuzz targets' bodies, replayed on their corpora and past crashes.
+include(${PROJECT_SOURCE_DIR}/cmake/FuzzedDataProvider.cmake)
+if(COOPMMR_FDP_HEADER)
+  add_executable(coopmmr_fuzz_replay fuzz/test_fuzz_replay.cpp ${PROJECT_SOURCE_DIR}/fuzz/targets.cpp)
+  target_include_directories(coopmmr_fuzz_replay PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
+  target_compile_definitions(coopmmr_fuzz_replay PRIVATE "COOPMMR_FDP_HEADER=\"${COOPMMR_FDP_HEADER}\"")
+  target_link_libraries(coopmmr_fuzz_replay PRIVATE coopmmr_test_support GTest::gtest_main)
+  coopmmr_warnings(coopmmr_fuzz_replay)
+  gtest_discover_tests(coopmmr_fuzz_replay DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+else()
+  message(WARNING "clang's FuzzedDataProvider.h not found (libclang-rt-14-dev): the fuzz replay test is not built")
+endif()
+
 # The installed package, as a user's CMake project finds it (the Release
 # build only: an instrumented library needs instrumented consumers).
 if(COOPMMR_BUILD_PYTHON AND NOT COOPMMR_SANITIZE)

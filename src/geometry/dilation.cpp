@@ -11,6 +11,55 @@ double CircumscribedBufferDistance(double radius, int points_per_circle) {
   return radius / std::cos(std::numbers::pi / points_per_circle);
 }
 
+namespace {
+
+// The points at distance d from segment ab, as a polygon: two half circles
+// of `points_per_circle / 2` chords joined by straight sides, CCW.
+Polygon Capsule(const Vec2& a, const Vec2& b, double d, int points_per_circle) {
+  const Vec2 along = (b - a).norm() > 0 ? Vec2((b - a).normalized()) : Vec2(1, 0);
+  const double heading = std::atan2(along.y(), along.x());
+  const int half = std::max(2, points_per_circle / 2);
+  VertexList v;
+  for (int k = 0; k <= half; ++k) {
+    const double t = heading - std::numbers::pi / 2 + std::numbers::pi * k / half;
+    v.push_back(b + d * Vec2(std::cos(t), std::sin(t)));
+  }
+  for (int k = 0; k <= half; ++k) {
+    const double t = heading + std::numbers::pi / 2 + std::numbers::pi * k / half;
+    v.push_back(a + d * Vec2(std::cos(t), std::sin(t)));
+  }
+  return ToPolygon(v);
+}
+
+// Distance from p, inside `poly`, to its boundary.
+double Depth(const Polygon& poly, const Vec2& p) {
+  double depth = bg::distance(p, bg::model::linestring<Vec2>(poly.outer().begin(), poly.outer().end()));
+  for (const auto& hole : poly.inners())
+    depth = std::min(depth, bg::distance(p, bg::model::linestring<Vec2>(hole.begin(), hole.end())));
+  return depth;
+}
+
+// Whether `dilated` holds the disc of `radius` about every vertex and edge
+// midpoint of obstacle `o` (the chords of the round joins lie outside the
+// radius, so the true dilation is at least this deep).
+bool HoldsEdges(const MultiPolygon& dilated, const Polygon& o, double radius) {
+  const auto& ring = o.outer();
+  for (std::size_t i = 0; i + 1 < ring.size(); ++i) {
+    for (const Vec2& p : {Vec2(ring[i]), Vec2(0.5 * (ring[i] + ring[i + 1]))}) {
+      bool held = false;
+      for (const Polygon& part : dilated)
+        if (bg::covered_by(p, part)) {
+          held = Depth(part, p) >= radius * (1 - 1e-9) - 1e-9;
+          break;
+        }
+      if (!held) return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
 MultiPolygon UniteObstacles(const std::vector<Polygon>& obstacles) {
   // Most obstacles touch no other: only those that do go through an overlay.
   MultiPolygon united;
@@ -61,6 +110,22 @@ MultiPolygon DilateObstacles(const std::vector<Polygon>& obstacles, double radiu
   input.assign(obstacles.begin(), obstacles.end());
   MultiPolygon out;
   bg::buffer(input, out, distance, side, join, end, circle);
+  // Boost 1.74's polygon buffer can lose most of a sliver (a triangle 1e-6 m
+  // thin kept only one vertex's disc; found by the geometry fuzzer), and its
+  // line buffer is wrong without the robustness policy we turn off. So the
+  // result is checked at every obstacle vertex and edge midpoint, and an
+  // obstacle it does not hold gets its edges' capsules, built here.
+  for (const Polygon& o : obstacles) {
+    if (HoldsEdges(out, o, radius)) continue;
+    MultiPolygon patched = out;
+    const auto& ring = o.outer();
+    for (std::size_t i = 0; i + 1 < ring.size(); ++i) {
+      MultiPolygon next;
+      bg::union_(patched, Capsule(ring[i], ring[i + 1], d, options.points_per_circle), next);
+      patched = std::move(next);
+    }
+    out = std::move(patched);
+  }
   return out;
 }
 

@@ -1,5 +1,7 @@
 #include "coopmmr/scenario/random_map.hpp"
 
+#include "rng.hpp"
+
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -12,21 +14,6 @@ using geometry::Vec2;
 using geometry::VertexList;
 
 namespace {
-
-// A tiny deterministic generator: std::uniform_real_distribution is not
-// specified bit-for-bit across standard libraries, this is.
-class Rng {
- public:
-  explicit Rng(std::uint64_t seed) : engine_(seed) {}
-  double Uniform(double lo, double hi) {
-    const double u = static_cast<double>(engine_() >> 11) * 0x1.0p-53;
-    return lo + (hi - lo) * u;
-  }
-  int Int(int lo, int hi) { return lo + static_cast<int>(engine_() % static_cast<std::uint64_t>(hi - lo + 1)); }
-
- private:
-  std::mt19937_64 engine_;
-};
 
 VertexList Place(const std::vector<Vec2>& local, const Vec2& c, double angle, bool flip) {
   const double co = std::cos(angle), si = std::sin(angle);

@@ -8,10 +8,14 @@
 #include <Eigen/Core>
 // Boost 1.74's rescale policy trips a GCC 12 false positive (a factor set on
 // every path that reaches its use); it is Boost's code, not ours.
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <boost/geometry.hpp>
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic pop
+#endif
 #include <vector>
 
 namespace coopmmr::geometry {

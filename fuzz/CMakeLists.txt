@@ -1,0 +1,11 @@
+# libFuzzer targets (configured with -DCOOPMMR_FUZZ=ON and clang++).
+include(${PROJECT_SOURCE_DIR}/cmake/FuzzedDataProvider.cmake)
+add_library(coopmmr_fuzz_targets STATIC targets.cpp ${PROJECT_SOURCE_DIR}/tests/support/plan_checks.cpp)
+target_include_directories(coopmmr_fuzz_targets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
+target_compile_definitions(coopmmr_fuzz_targets PRIVATE "COOPMMR_FDP_HEADER=\"${COOPMMR_FDP_HEADER}\"")
+target_link_libraries(coopmmr_fuzz_targets PUBLIC coopmmr)
+foreach(name scenario_loader geometry_pipeline)
+  add_executable(fuzz_${name} fuzz_${name}.cpp)
+  target_link_libraries(fuzz_${name} PRIVATE coopmmr_fuzz_targets)
+  target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+endforeach()
