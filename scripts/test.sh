@@ -4,6 +4,7 @@
 # generated maps, as sanitized code runs ~5x slower).
 #   bash scripts/test.sh            both
 #   COOPMMR_SKIP_SANITIZE=1 bash scripts/test.sh   Release only
+#   COOPMMR_SKIP_FUZZ=1 ...                        without the fuzz runs
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -14,9 +15,14 @@ cmake --build build -j "$jobs"
 # In CI a missing browser is a failure, not a skipped test.
 COOPMMR_REQUIRE_BROWSER=1 ctest --test-dir build --output-on-failure -j "$jobs"
 
+# libFuzzer on the scenario loader and the geometry pipeline, a minute each.
+if [ "${COOPMMR_SKIP_FUZZ:-0}" != 1 ]; then
+  bash scripts/fuzz.sh "${COOPMMR_FUZZ_SECONDS:-60}"
+fi
+
 if [ "${COOPMMR_SKIP_SANITIZE:-0}" != 1 ]; then
   cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCOOPMMR_SANITIZE=ON -DCOOPMMR_BUILD_BENCH=OFF -DCOOPMMR_BUILD_PYTHON=OFF
   cmake --build build-sanitize -j "$jobs"
-  COOPMMR_TEST_MAPS=300 COOPMMR_TEST_SCENARIO_RUNS=none ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+  COOPMMR_TEST_MAPS=300 COOPMMR_TEST_SCENARIO_RUNS=none COOPMMR_STRESS_PLANS=60 COOPMMR_STRESS_RUNS=8 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
     ctest --test-dir build-sanitize --output-on-failure -j "$jobs"
 fi

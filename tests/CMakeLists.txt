@@ -1,10 +1,15 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-add_library(coopmmr_test_support STATIC support/plan_checks.cpp)
-target_include_directories(coopmmr_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(coopmmr_test_support PUBLIC coopmmr GTest::gtest)
-target_compile_definitions(coopmmr_test_support PUBLIC
+# Checks and the stress harness without GoogleTest, for tests and bench/.
+add_library(coopmmr_checks STATIC support/plan_checks.cpp support/stress.cpp)
+target_include_directories(coopmmr_checks PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(coopmmr_checks PUBLIC coopmmr fmt::fmt)
+coopmmr_warnings(coopmmr_checks)
+
+add_library(coopmmr_test_support INTERFACE)
+target_link_libraries(coopmmr_test_support INTERFACE coopmmr_checks GTest::gtest)
+target_compile_definitions(coopmmr_test_support INTERFACE
   COOPMMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   COOPMMR_CLI="$<TARGET_FILE:coopmmr_cli>")
 
@@ -16,6 +21,7 @@ file(GLOB_RECURSE COOPMMR_TEST_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/nmpc/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/sim/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/stress/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(coopmmr_tests ${COOPMMR_TEST_SOURCES})
 target_link_libraries(coopmmr_tests PRIVATE coopmmr_test_support nlohmann_json::nlohmann_json PkgConfig::CAIRO GTest::gtest_main)

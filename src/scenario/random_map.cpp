@@ -91,9 +91,12 @@ RandomMap GenerateRandomMap(std::uint64_t seed, const RandomMapOptions& o) {
     VertexList v = Place(local, c, rng.Uniform(0, 2 * std::numbers::pi), rng.Uniform(0, 1) < 0.5);
     if (geometry::IsSimplePolygon(v)) m.obstacles.push_back(std::move(v));
   }
-  // Start in the left fifth, goal in the right fifth, so paths cross the map.
-  m.start = FreePoint(rng, m, o.start_clearance, Vec2(0, 0), Vec2(0.2 * side, side));
-  m.goal = FreePoint(rng, m, o.start_clearance, Vec2(0.8 * side, 0), Vec2(side, side));
+  // Start in the left fifth, goal in the right fifth, so paths cross the map
+  // (bands widened to hold the clearance in a small room).
+  const double c = o.start_clearance, band = std::max(0.2 * side, c + 1e-3);
+  m.start = FreePoint(rng, m, c, Vec2(0, 0), Vec2(band, side));
+  m.goal = FreePoint(rng, m, c, Vec2(side - band, 0), Vec2(side, side));
+  m.start_and_goal_clear = Clear(m.start, m, c) && Clear(m.goal, m, c);
   return m;
 }
 

@@ -104,7 +104,10 @@ std::string RandomScenarioYaml(std::uint64_t seed, const RandomScenarioOptions& 
   map_options.workspace_size = o.workspace_size;
   map_options.start_clearance = formation + 0.15;
   map_options.obstacle_size = rng.Uniform(0.6, 1.2);
-  const RandomMap map = GenerateRandomMap(seed, map_options);
+  // Another map of the same seed until the start and goal are clear.
+  RandomMap map = GenerateRandomMap(seed, map_options);
+  for (std::uint64_t retry = 1; !map.start_and_goal_clear && retry < 100; ++retry)
+    map = GenerateRandomMap(seed + (retry << 32), map_options);
   const double side = map.workspace.max_corner().x();
   const double v_op = 0.15, start_yaw = rng.Uniform(-kPi, kPi), goal_yaw = rng.Uniform(-kPi, kPi);
   const double max_time = 60.0 + 3.0 * (map.goal - map.start).norm() / v_op;

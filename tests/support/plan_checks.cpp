@@ -119,9 +119,9 @@ PlanCheck CheckPlan(const global::GlobalProblem& p, const global::GlobalPlan& pl
   }
   for (std::size_t k = 0; k < plan.reference.samples.size(); ++k) {
     const Vec2& x = plan.reference.samples[k];
-    bool inside = false;
-    for (const auto& r : plan.regions) inside = inside || r.polygon.MaxViolation(x) <= tol;
-    if (!inside) fail(fmt::format("reference sample {} ({}, {}) is outside every region", k, x.x(), x.y()));
+    bool in_some_region = false;
+    for (const auto& r : plan.regions) in_some_region = in_some_region || r.polygon.MaxViolation(x) <= tol;
+    if (!in_some_region) fail(fmt::format("reference sample {} ({}, {}) is outside every region", k, x.x(), x.y()));
   }
   return c;
 }

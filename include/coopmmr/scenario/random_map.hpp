@@ -23,6 +23,8 @@ struct RandomMap {
   geometry::Box workspace;
   std::vector<geometry::VertexList> obstacles;  ///< simple polygons, mixed orientation
   geometry::Vec2 start, goal;
+  /// False when no point of the start or goal band kept start_clearance.
+  bool start_and_goal_clear = true;
 };
 
 /// The same seed and options give the same map on every platform run.

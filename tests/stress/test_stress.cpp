@@ -1,0 +1,70 @@
+// Randomized stress (issue: reliability): seeded scenarios with concave
+// clutter, 2 to 6 robots, objects of several shapes and 0 to 3 dynamic
+// obstacles. Hundreds through the offline plan, dozens through the whole
+// closed loop and the verifier. A run may fail to arrive; no trajectory may
+// ever break what the verifier checks. bench/stress runs larger batches.
+//   COOPMMR_STRESS_PLANS (default 300), COOPMMR_STRESS_RUNS (default 24)
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <iostream>
+
+#include "support/stress.hpp"
+
+namespace coopmmr::testing {
+namespace {
+
+int FromEnv(const char* name, int fallback) {
+  const char* v = std::getenv(name);
+  return v ? std::atoi(v) : fallback;
+}
+
+// The CI's short runs: small rooms, so a run takes seconds.
+scenario::RandomScenarioOptions ShortRuns() {
+  scenario::RandomScenarioOptions o;
+  o.workspace_size = 5.5;
+  o.min_obstacles = 2;
+  o.max_obstacles = 4;
+  return o;
+}
+
+TEST(StressPlan, HundredsOfRandomScenariosPlanWithEveryRegionGuarantee) {
+  const int n = FromEnv("COOPMMR_STRESS_PLANS", 300);
+  std::vector<StressCase> cases;
+  int solved = 0, invalid = 0;
+  for (int seed = 1; seed <= n; ++seed) {
+    cases.push_back(StressPlan(static_cast<std::uint64_t>(seed), {}));
+    const StressCase& c = cases.back();
+    EXPECT_FALSE(c.unsafe) << "seed " << seed << ": " << c.detail;
+    solved += c.outcome == "plan solved";
+    invalid += c.outcome.rfind("invalid", 0) == 0;
+    if (c.outcome != "plan solved") {
+      EXPECT_FALSE(c.detail.empty()) << "seed " << seed << " failed without a reason";
+    }
+  }
+  std::cout << StressReport(cases);
+  // The generator promises valid files and clear starts; most maps connect.
+  EXPECT_EQ(invalid, 0);
+  EXPECT_GE(solved, n * 8 / 10);
+}
+
+class StressRunShard : public ::testing::TestWithParam<int> {};
+
+TEST_P(StressRunShard, NoTrajectoryBreaksAVerifiedConstraint) {
+  constexpr int kShards = 4;
+  const int n = FromEnv("COOPMMR_STRESS_RUNS", 24);
+  std::vector<StressCase> cases;
+  for (int seed = 1001 + GetParam(); seed <= 1000 + n; seed += kShards) {
+    cases.push_back(StressRun(static_cast<std::uint64_t>(seed), ShortRuns(), 60.0));
+    const StressCase& c = cases.back();
+    EXPECT_FALSE(c.unsafe) << "seed " << seed << ": " << c.detail;
+    EXPECT_EQ(c.outcome.rfind("invalid", 0), std::string::npos) << "seed " << seed << ": " << c.detail;
+  }
+  std::cout << StressReport(cases);
+}
+
+INSTANTIATE_TEST_SUITE_P(Shards, StressRunShard, ::testing::Range(0, 4));
+
+}  // namespace
+}  // namespace coopmmr::testing

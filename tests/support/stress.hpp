@@ -1,0 +1,39 @@
+#pragma once
+// The randomized stress harness (tests/stress and bench/stress): seeded
+// scenarios through the offline plan or the whole run, each case's outcome
+// classified, and the one property that may never break checked: no
+// trajectory written breaks a constraint the verifier checks.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "coopmmr/scenario/random_scenario.hpp"
+
+namespace coopmmr::testing {
+
+struct StressCase {
+  std::uint64_t seed = 0;
+  int robots = 0, dynamic_obstacles = 0;
+  /// "reached", "plan solved", "invalid: ...", "no plan: <status>",
+  /// "not reached: <run status>": the failure modes counted in reports.
+  std::string outcome;
+  bool unsafe = false;     ///< a guarantee broke: the plan's regions or the trajectory's safety
+  std::string detail;      ///< what broke, or the reason of a failure
+  double seconds = 0.0;    ///< wall time of the case
+  int horizons = 0, failed_horizons = 0;
+};
+
+/// Generates seed's scenario and plans it; a solved plan must meet every
+/// region guarantee (CheckPlan).
+StressCase StressPlan(std::uint64_t seed, const scenario::RandomScenarioOptions& options);
+
+/// Plans and runs seed's scenario, then verifies the trajectory: every
+/// check but arrival must hold and no number may be NaN. `solve_time_cap`
+/// as `coopmmr run --solve-time-cap` (<= 0: the scenario's).
+StressCase StressRun(std::uint64_t seed, const scenario::RandomScenarioOptions& options, double solve_time_cap = 0.0);
+
+/// Counts per outcome, unsafe cases listed with their seeds (Markdown).
+std::string StressReport(const std::vector<StressCase>& cases);
+
+}  // namespace coopmmr::testing
