@@ -29,3 +29,11 @@ target_link_libraries(bench_nlp_eval PRIVATE coopmmr benchmark::benchmark)
 target_compile_definitions(bench_nlp_eval PRIVATE COOPMMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(bench_nlp_eval PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 coopmmr_warnings(bench_nlp_eval)
+
+# The larger randomized stress batch (the harness lives with the tests).
+if(TARGET coopmmr_checks)
+  add_executable(stress stress.cpp)
+  target_link_libraries(stress PRIVATE coopmmr_checks)
+  set_target_properties(stress PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+  coopmmr_warnings(stress)
+endif()

@@ -221,7 +221,10 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
   const Multipliers warm = last_ && options_.warm_start_multipliers ? ShiftedMultipliers(nlp) : Multipliers{};
   plan.solve = solver_->Solve(nlp, solver_options, warm.empty() ? nullptr : &warm);
   if (options_.warm_start_multipliers) plan.row_keys = nlp.RowKeys();  // only the next warm start reads them
-  if (plan.solve.x.size() != At(nlp.num_variables())) return plan;
+  // A broken iterate (wrong size, NaN or infinity) is no plan: the robots stop.
+  if (plan.solve.x.size() != At(nlp.num_variables()) ||
+      !std::all_of(plan.solve.x.begin(), plan.solve.x.end(), [](double v) { return std::isfinite(v); }))
+    return plan;
   for (int k = 0; k <= n; ++k) plan.states.push_back(nlp.StateAt(plan.solve.x, k));
   plan.inputs.resize(At(n));
   for (int k = 0; k < n; ++k)

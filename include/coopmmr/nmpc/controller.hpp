@@ -91,6 +91,8 @@ class NmpcController {
   /// @throws std::invalid_argument for invalid options or an empty route.
   NmpcController(const FormationModel& model, Route route, ControllerOptions options,
                  std::unique_ptr<NlpSolver> solver);
+  /// A temporary model would dangle (the controller keeps a reference).
+  NmpcController(FormationModel&& model, Route route, ControllerOptions options, std::unique_ptr<NlpSolver> solver) = delete;
 
   /// Plans from `x0`, with obstacles as measured at this instant.
   HorizonPlan Plan(const FormationState& x0, const std::vector<PredictedObstacle>& obstacles);

@@ -1,0 +1,51 @@
+// The randomized stress batch (larger than CI's): seeded scenarios through
+// the offline plan and through the whole run + verifier, with the success
+// rate and every failure mode counted (tests/support/stress.hpp).
+//   ./build/bench/stress [PLANS] [RUNS] [ROOM_SIDE_M]
+// defaults 2000 plans, 100 runs in 5.5 m rooms with 2-4 obstacles (0: rooms
+// scaled with 3-10 obstacles, as the plan batch).
+
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "support/stress.hpp"
+
+int main(int argc, char** argv) {
+  using namespace coopmmr;
+  const int plans = argc > 1 ? std::atoi(argv[1]) : 2000;
+  const int runs = argc > 2 ? std::atoi(argv[2]) : 100;
+  const double room = argc > 3 ? std::atof(argv[3]) : 5.5;
+  std::vector<testing::StressCase> planned;
+  for (int seed = 1; seed <= plans; ++seed) planned.push_back(testing::StressPlan(static_cast<std::uint64_t>(seed), {}));
+  std::printf("## Offline plan, seeds 1..%d (3-10 obstacles, 2-6 robots)\n\n%s\n", plans,
+              testing::StressReport(planned).c_str());
+  std::fflush(stdout);
+
+  scenario::RandomScenarioOptions o;
+  o.workspace_size = room;
+  if (room > 0) {
+    o.min_obstacles = 2;
+    o.max_obstacles = 4;
+  }
+  std::vector<testing::StressCase> ran;
+  std::vector<int> by_robots(7, 0), reached_by_robots(7, 0);
+  for (int seed = 100001; seed <= 100000 + runs; ++seed) {
+    ran.push_back(testing::StressRun(static_cast<std::uint64_t>(seed), o));
+    const auto& c = ran.back();
+    std::fprintf(stderr, "seed %d: %d robots, %d dynamic, %s in %.1f s%s%s\n", seed, c.robots, c.dynamic_obstacles,
+                 c.outcome.c_str(), c.seconds, c.unsafe ? " UNSAFE: " : "", c.unsafe ? c.detail.c_str() : "");
+    if (c.robots >= 0 && c.robots < 7) {
+      ++by_robots[static_cast<std::size_t>(c.robots)];
+      reached_by_robots[static_cast<std::size_t>(c.robots)] += c.outcome == "reached";
+    }
+  }
+  std::printf("## Closed-loop run + verify, seeds 100001..%d (room %.1f m, default solve caps)\n\n%s\n", 100000 + runs, room,
+              testing::StressReport(ran).c_str());
+  std::printf("| robots | runs | reached |\n|---|---|---|\n");
+  for (int r = 2; r <= 6; ++r) std::printf("| %d | %d | %d |\n", r, by_robots[static_cast<std::size_t>(r)], reached_by_robots[static_cast<std::size_t>(r)]);
+  for (const auto& c : ran)
+    if (c.outcome != "reached") std::printf("\nseed %llu (%d robots, %d dynamic): %s: %s\n", static_cast<unsigned long long>(c.seed), c.robots, c.dynamic_obstacles, c.outcome.c_str(), c.detail.c_str());
+  return 0;
+}

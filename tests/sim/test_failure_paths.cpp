@@ -1,0 +1,179 @@
+// The closed loop's failure paths: a failing solver, an obstacle appearing
+// inside the safety distance, a dynamic obstacle faster than the robots,
+// and a start from which the first horizon is infeasible. Each must stop
+// the robots (zero inputs for a dt), re-plan, never execute an unsafe plan
+// and never write a NaN.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "coopmmr/global/from_scenario.hpp"
+#include "coopmmr/io/run_outputs.hpp"
+#include "coopmmr/nmpc/nlp_solver.hpp"
+#include "coopmmr/scenario/load.hpp"
+#include "coopmmr/sim/closed_loop.hpp"
+#include "coopmmr/sim/from_scenario.hpp"
+
+namespace coopmmr {
+namespace {
+
+scenario::Scenario Load(const std::string& relative) {
+  return scenario::LoadScenario(std::string(COOPMMR_SOURCE_DIR) + "/" + relative);
+}
+
+// A backend that fails the horizons it is told to (returning a NaN-filled
+// iterate, as a broken solver might) and hands the others to the default.
+class FailingSolver : public nmpc::NlpSolver {
+ public:
+  explicit FailingSolver(std::function<bool(int)> fails) : fails_(std::move(fails)), inner_(nmpc::MakeSolver("")) {}
+  nmpc::SolveResult Solve(const nmpc::Nlp& nlp, const nmpc::SolverOptions& options, const nmpc::Multipliers* warm) override {
+    if (!fails_(++calls_)) return inner_->Solve(nlp, options, warm);
+    nmpc::SolveResult r;
+    r.status = nmpc::SolveStatus::kFailed;
+    r.x.assign(static_cast<std::size_t>(nlp.num_variables()), std::nan(""));
+    r.max_violation = std::nan("");
+    return r;
+  }
+  std::string name() const override { return "failing"; }
+
+ private:
+  std::function<bool(int)> fails_;
+  std::unique_ptr<nmpc::NlpSolver> inner_;
+  int calls_ = 0;
+};
+
+struct Outcome {
+  sim::RunResult run;
+  io::MeasuredRun measured;
+};
+
+Outcome RunLoop(const scenario::Scenario& s, std::unique_ptr<nmpc::NlpSolver> solver, double cold_cap = 1000.0) {
+  const auto formation = robot::NominalFormation(s, s.object.start);
+  EXPECT_EQ(formation.status, robot::FormationStatus::kOk);
+  const auto plan = global::PlanGlobal(global::MakeGlobalProblem(s, formation.radius));
+  EXPECT_TRUE(plan.ok()) << plan.reason;
+  nmpc::ControllerOptions options = sim::MakeControllerOptions(s);
+  options.solver.max_cpu_time = 1000.0;  // what a test sees must not depend on the machine's speed
+  options.cold_start_max_cpu_time = cold_cap;
+  const nmpc::FormationModel model = sim::MakeFormationModel(s, formation.robots);
+  nmpc::NmpcController controller(model, sim::MakeRoute(plan), options,
+                                  solver ? std::move(solver) : nmpc::MakeSolver(s.planner.solver));
+  Outcome o;
+  o.run = sim::RunClosedLoop(s, controller, sim::StartState(s, formation.robots));
+  o.measured = io::MeasureRun(s, o.run, plan.path_length);
+  return o;
+}
+
+// What holds on every path, failing or not.
+void ExpectSafe(const Outcome& o) {
+  for (const auto& row : o.measured.table.rows)
+    for (double v : row) {
+      ASSERT_TRUE(std::isfinite(v)) << "a NaN or infinity in the trajectory";
+    }
+  for (const auto& c : o.measured.measured.checks) {
+    if (c.name.rfind("object at the goal", 0) == 0) continue;
+    EXPECT_TRUE(c.ok) << c.name << " " << c.value << " at " << c.where;
+  }
+  for (const auto& h : o.run.horizons)
+    if (h.executed) {
+      EXPECT_LE(h.max_violation, 1e-6) << "an executed plan broke a constraint at t0 = " << h.t0;
+    }
+  EXPECT_EQ(o.measured.summary_json.find("NaN"), std::string::npos);
+  EXPECT_EQ(o.measured.summary_json.find("nan"), std::string::npos);
+}
+
+// Each horizon not executed leaves the robots still for its row.
+void ExpectStopsWhereNotExecuted(const Outcome& o) {
+  int stops = 0;
+  for (const auto& h : o.run.horizons) {
+    if (h.executed) continue;
+    for (const auto& row : o.run.rows)
+      if (std::abs(row.t - h.t0) < 1e-9) {
+        for (const auto& u : row.inputs) EXPECT_EQ(u.norm(), 0.0) << "moving after a failed plan at t = " << row.t;
+        ++stops;
+      }
+  }
+  EXPECT_GT(stops, 0);
+}
+
+TEST(FailurePaths, FailedSolvesStopTheRobotsAndTheRunRecovers) {
+  const scenario::Scenario s = Load("tests/data/short_hop.yaml");
+  const Outcome o = RunLoop(s, std::make_unique<FailingSolver>([](int call) { return call == 2 || call == 3; }));
+  ExpectSafe(o);
+  ExpectStopsWhereNotExecuted(o);
+  EXPECT_EQ(o.run.failures, 2);
+  EXPECT_TRUE(o.run.reached()) << o.run.reason;
+}
+
+TEST(FailurePaths, ASolverThatAlwaysFailsEndsTheRunStandingStill) {
+  const scenario::Scenario s = Load("tests/data/short_hop.yaml");
+  const Outcome o = RunLoop(s, std::make_unique<FailingSolver>([](int) { return true; }));
+  ExpectSafe(o);
+  ExpectStopsWhereNotExecuted(o);
+  EXPECT_EQ(o.run.status, sim::RunStatus::kSolverFailures);
+  EXPECT_NE(o.run.reason.find("in a row"), std::string::npos) << o.run.reason;
+  for (const auto& row : o.run.rows)
+    for (const auto& u : row.inputs) EXPECT_EQ(u.norm(), 0.0);
+}
+
+// The point just outside robot i's base disc, `gap` beyond it, on the far
+// side from the object's centre.
+Eigen::Vector2d BesideBase(const scenario::Scenario& s, int i, double obstacle_radius, double gap) {
+  const auto f = robot::NominalFormation(s, s.object.start);
+  const Eigen::Vector2d base(f.robots[static_cast<std::size_t>(i)].x, f.robots[static_cast<std::size_t>(i)].y);
+  const Eigen::Vector2d out = (base - s.object.start.xy()).normalized();
+  const auto& t = s.robots[static_cast<std::size_t>(i)].type;
+  const double disc = std::max(t.base_radius, 0.5 * std::hypot(t.base_length, t.base_width));
+  return base + (disc + obstacle_radius + gap) * out;
+}
+
+TEST(FailurePaths, AnObstacleInsideTheSafetyDistanceAtTheStartStopsThenTheRunGoesOn) {
+  scenario::Scenario s = Load("tests/data/short_hop.yaml");
+  // 1 cm outside base 1 (d_safe_dyn is 10 cm) for 2 s, then away to a corner.
+  const Eigen::Vector2d p = BesideBase(s, 0, 0.15, 0.01);
+  s.dynamic_obstacles = {{"intruder", 0.15, {{0.0, p}, {2.0, p}, {2.01, {3.8, 2.8}}}}};
+  const Outcome o = RunLoop(s, nullptr, 5.0);
+  ExpectSafe(o);
+  ExpectStopsWhereNotExecuted(o);
+  EXPECT_FALSE(o.run.horizons.front().executed) << "the first horizon cannot keep the safety distance";
+  EXPECT_TRUE(o.run.reached()) << o.run.reason;
+}
+
+TEST(FailurePaths, AnObstacleAppearingInsideTheSafetyDistanceMidRunStopsTheRobots) {
+  scenario::Scenario s = Load("tests/data/short_hop.yaml");
+  // Where base 1 is at t = 3 s of the undisturbed run, 1 cm beyond its disc
+  // ahead of it, from t = 3 s to t = 5 s.
+  s.dynamic_obstacles = {};
+  const Outcome calm = RunLoop(s, nullptr);
+  ASSERT_TRUE(calm.run.reached());
+  std::size_t k = 0;
+  while (calm.run.rows[k].t < 3.0 - 1e-9) ++k;
+  const Eigen::VectorXd& x = calm.run.rows[k].state.robots[0];
+  const Eigen::Vector2d heading(std::cos(x[2]), std::sin(x[2]));
+  const auto& t = s.robots[0].type;
+  const double disc = std::max(t.base_radius, 0.5 * std::hypot(t.base_length, t.base_width));
+  const Eigen::Vector2d p = Eigen::Vector2d(x[0], x[1]) + (disc + 0.15 + 0.01) * heading;
+  s.dynamic_obstacles = {{"intruder", 0.15, {{0.0, {3.8, 2.8}}, {2.99, {3.8, 2.8}}, {3.0, p}, {5.0, p}, {5.01, {3.8, 2.8}}}}};
+  const Outcome o = RunLoop(s, nullptr, 5.0);
+  ExpectSafe(o);
+  EXPECT_GT(o.run.failures, 0) << "a plan kept the robots moving into the safety distance";
+}
+
+TEST(FailurePaths, ADynamicObstacleFasterThanTheRobotsIsWaitedFor) {
+  scenario::Scenario s = Load("scenarios/compare.yaml");
+  // Sweeps the doorway above the static obstacle at 1 m/s (bases: 0.3 m/s)
+  // for 30 s, then stays at the top wall.
+  std::vector<scenario::Waypoint> sweep;
+  for (int i = 0; i <= 10; ++i) sweep.push_back({3.0 * i, {3.3, i % 2 ? 4.7 : 1.9}});
+  sweep.push_back({32.0, {6.7, 4.7}});
+  s.dynamic_obstacles = {{"sprinter", 0.2, sweep}};
+  ASSERT_GT((sweep[1].p - sweep[0].p).norm() / 3.0, 3 * s.robots[0].type.v.hi);
+  const Outcome o = RunLoop(s, nullptr, 5.0);
+  ExpectSafe(o);
+  EXPECT_TRUE(o.run.reached()) << o.run.reason;
+  EXPECT_GT(o.run.time_to_goal, 32.0) << "it crossed the sprinter's sweep while it swept";
+}
+
+}  // namespace
+}  // namespace coopmmr
