@@ -57,11 +57,16 @@ bool LoadAndPlan(const std::string& what, scenario::Scenario& s, sim::PlannedSce
 }
 
 // plan.json and plan.svg; false (and the message printed) if they cannot be written.
-bool WritePlanFiles(const std::string& dir, const scenario::Scenario& s, const sim::PlannedScenario& planned) {
+// `reproducible` writes timing_s as zeros: the one part of plan.json that
+// differs between runs of the same scenario.
+bool WritePlanFiles(const std::string& dir, const scenario::Scenario& s, const sim::PlannedScenario& planned,
+                    bool reproducible) {
   try {
     PrepareOutDir(dir);
     const auto& robots = planned.formation.robots;
-    io::WriteFileAtomically((fs::path(dir) / "plan.json").string(), io::PlanToJson(planned.plan, robots));
+    global::GlobalPlan written = planned.plan;
+    if (reproducible) written.timing = {};
+    io::WriteFileAtomically((fs::path(dir) / "plan.json").string(), io::PlanToJson(written, robots));
     io::WriteFileAtomically((fs::path(dir) / "plan.svg").string(), io::PlanToSvg(s, planned.plan, robots));
     return true;
   } catch (const std::exception& e) {
@@ -72,14 +77,14 @@ bool WritePlanFiles(const std::string& dir, const scenario::Scenario& s, const s
 
 }  // namespace
 
-int PlanCommand(const std::string& scenario_arg, const std::string& out_dir, const Verbosity& v) {
+int PlanCommand(const std::string& scenario_arg, const std::string& out_dir, const Verbosity& v, bool reproducible) {
   scenario::Scenario s;
   sim::PlannedScenario planned;
   if (!LoadAndPlan(scenario_arg, s, planned)) return kExitInvalid;
   if (v.verbose)
     std::cerr << fmt::format("coopmmr: {} robots, formation radius {:.3f} m{}\n", s.robots.size(), planned.formation_radius,
                              s.planner.has_formation_radius() ? " (from planner.formation_radius)" : "");
-  if (!WritePlanFiles(out_dir, s, planned)) return kExitInvalid;
+  if (!WritePlanFiles(out_dir, s, planned, reproducible)) return kExitInvalid;
   const global::GlobalPlan& plan = planned.plan;
   if (!v.quiet) std::cerr << (v.verbose ? plan.FullReport() : plan.BriefReport() + "\n");
   if (!plan.ok()) {
@@ -111,6 +116,10 @@ bool WriteRunFiles(const std::string& dir, const scenario::Scenario& s, const si
 
 }  // namespace
 
+namespace {
+constexpr double kUnlimitedSeconds = 1e9;  // "no cap" for the solver
+}  // namespace
+
 std::string SnapshotName(double t) { return fmt::format("snapshot_t{:07.2f}.png", t); }
 
 int RunCommand(const std::string& scenario_arg, const std::string& out_dir, const Verbosity& v, const RunFlags& flags) {
@@ -118,13 +127,15 @@ int RunCommand(const std::string& scenario_arg, const std::string& out_dir, cons
   sim::PlannedScenario planned;
   if (!LoadAndPlan(scenario_arg.empty() ? std::string("paper_sim") : scenario_arg, s, planned)) return kExitInvalid;
   if (!v.quiet && scenario_arg.empty()) std::cerr << "coopmmr: no scenario given: running the built-in paper_sim\n";
-  if (!WritePlanFiles(out_dir, s, planned)) return kExitInvalid;
+  if (!WritePlanFiles(out_dir, s, planned, flags.reproducible)) return kExitInvalid;
   const global::GlobalPlan& plan = planned.plan;
   if (!v.quiet) std::cerr << plan.BriefReport() << "\n";
 
   Progress progress(plan.ok() ? sim::ExpectedHorizons(s, plan) : 1, !v.verbose && Progress::StderrIsTerminal());
   sim::RunScenarioOptions options;
-  options.solve_time_cap = flags.solve_time_cap;
+  // Reproducible: only iteration limits end a solve, so the machine's speed
+  // cannot change the trajectory.
+  options.solve_time_cap = flags.reproducible ? kUnlimitedSeconds : flags.solve_time_cap;
   options.on_horizon = [&](const sim::HorizonRecord& h, double t, int k) {
     if (!v.quiet) progress.Update(k, t, h.solve_time, h.iterations, h.status());
   };

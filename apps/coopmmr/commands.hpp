@@ -15,13 +15,18 @@ struct Verbosity {
 };
 
 /// `coopmmr plan SCENARIO --out DIR`.
-int PlanCommand(const std::string& scenario, const std::string& out_dir, const Verbosity& v);
+/// reproducible: timing_s written as zeros, so plan.json is byte-identical on every run.
+int PlanCommand(const std::string& scenario, const std::string& out_dir, const Verbosity& v, bool reproducible = false);
 
 struct RunFlags {
   /// > 0 replaces both per-horizon CPU caps (warm 0.9 T_e, from rest 30 s). Default 0.
   double solve_time_cap = 0.0;
   /// Times (s) of PNG top views to write (`--snapshots 0,32.5`). Default none.
   std::vector<double> snapshots;
+  /// No CPU-time caps (iteration limits only) and plan.json timing_s as
+  /// zeros: plan.json and trajectory.csv byte-identical on every run and
+  /// machine. Not real time. Default false.
+  bool reproducible = false;
 };
 
 /// `coopmmr run [SCENARIO] --out DIR`: offline stage, then the closed loop;

@@ -27,6 +27,9 @@ int main(int argc, char** argv) {
   plan->add_option("--out", out_dir, "Directory for the result files (created if missing)")->required();
   plan->add_flag("-q,--quiet", verbosity.quiet, "Print nothing but errors");
   plan->add_flag("-v,--verbose", verbosity.verbose, "Print every stage's details");
+  bool plan_reproducible = false;
+  plan->add_flag("--reproducible", plan_reproducible,
+                 "Write timing_s as zeros, so plan.json is byte-identical on every run");
 
   std::string run_scenario, run_dir;
   auto* run = app.add_subcommand(
@@ -48,6 +51,9 @@ int main(int argc, char** argv) {
                   "(DIR/snapshot_t0032.50.png; a time after arrival shows the last row)")
       ->delimiter(',')
       ->check(CLI::NonNegativeNumber);
+  run->add_flag("--reproducible", run_flags.reproducible,
+                "Byte-identical plan.json and trajectory.csv on every run and machine: solves end on\n"
+                "iteration limits only (no CPU-time caps; not real time), timing_s written as zeros");
   run->add_option("--solve-time-cap", run_flags.solve_time_cap,
                   "CPU seconds each horizon's solve may take (default: 0.9 T_e, or 30 s when planning from rest).\n"
                   "A larger cap is not real time; it is for slow machines and instrumented builds.")
@@ -73,7 +79,7 @@ int main(int argc, char** argv) {
     return code == 0 ? kExitOk : kExitInvalid;
   }
   try {
-    if (*plan) return PlanCommand(scenario, out_dir, verbosity);
+    if (*plan) return PlanCommand(scenario, out_dir, verbosity, plan_reproducible);
     if (*run) return RunCommand(run_scenario, run_dir, verbosity, run_flags);
     if (*verify) return VerifyCommand(verify_scenario, verify_dir, verbosity);
     if (*list) return ListScenariosCommand();

@@ -168,6 +168,39 @@ TEST(Cli, AReferenceTooFineToSampleIsInvalidInputAndWritesNothing) {
 
 std::string Fixture(const std::string& name) { return std::string(COOPMMR_SOURCE_DIR) + "/tests/data/" + name + ".yaml"; }
 
+TEST(Cli, ReproducibleRunsAreByteIdentical) {
+  std::string files[2][2];
+  for (int i = 0; i < 2; ++i) {
+    const fs::path out = FreshDir("repro" + std::to_string(i));
+    const Result r = RunCli("run " + Fixture("short_hop") + " --out " + out.string() + " --reproducible -q");
+    ASSERT_EQ(r.status, 0) << r.output;
+    files[i][0] = ReadAll(out / "plan.json");
+    files[i][1] = ReadAll(out / "trajectory.csv");
+    fs::remove_all(out);
+  }
+  EXPECT_FALSE(files[0][1].empty());
+  EXPECT_EQ(files[0][0], files[1][0]) << "plan.json differs";
+  EXPECT_EQ(files[0][1], files[1][1]) << "trajectory.csv differs";
+  EXPECT_EQ(nlohmann::json::parse(files[0][0]).at("timing_s").at("path").get<double>(), 0.0);
+}
+
+TEST(Cli, PlansDifferOnlyInTheirMeasuredTimes) {
+  nlohmann::json plans[2];
+  std::string reproducible[2];
+  for (int i = 0; i < 2; ++i) {
+    const fs::path out = FreshDir("plandet" + std::to_string(i));
+    ASSERT_EQ(RunCli("plan " + Scenario("concave_clutter") + " --out " + out.string() + " -q").status, 0);
+    plans[i] = nlohmann::json::parse(ReadAll(out / "plan.json"));
+    EXPECT_GT(plans[i].at("timing_s").at("total").get<double>(), 0.0);  // measured by default
+    plans[i].erase("timing_s");
+    ASSERT_EQ(RunCli("plan " + Scenario("concave_clutter") + " --out " + out.string() + " -q --reproducible").status, 0);
+    reproducible[i] = ReadAll(out / "plan.json");
+    fs::remove_all(out);
+  }
+  EXPECT_EQ(plans[0], plans[1]);
+  EXPECT_EQ(reproducible[0], reproducible[1]);
+}
+
 TEST(Cli, RunWritesTheContractsFilesAndVerifyAgrees) {
   const fs::path out = FreshDir("run");
   // Lifted time cap: the outcome must not depend on the machine's speed.
