@@ -2,6 +2,7 @@
 // the offline plan and through the whole run + verifier, with the success
 // rate and every failure mode counted (tests/support/stress.hpp).
 //   ./build/bench/stress [PLANS] [RUNS] [ROOM_SIDE_M]
+//   ./build/bench/stress --yaml SEED [ROOM_SIDE_M]   prints one run case's scenario
 // defaults 2000 plans, 100 runs in 5.5 m rooms with 2-4 obstacles (0: rooms
 // scaled with 3-10 obstacles, as the plan batch).
 
@@ -12,8 +13,28 @@
 
 #include "support/stress.hpp"
 
+namespace {
+
+// The options of the run batch: small rooms with 2-4 obstacles, or (room 0)
+// the plan batch's rooms.
+coopmmr::scenario::RandomScenarioOptions RunOptions(double room) {
+  coopmmr::scenario::RandomScenarioOptions o;
+  o.workspace_size = room;
+  if (room > 0) {
+    o.min_obstacles = 2;
+    o.max_obstacles = 4;
+  }
+  return o;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace coopmmr;
+  if (argc > 2 && std::string(argv[1]) == "--yaml") {
+    std::printf("%s", scenario::RandomScenarioYaml(std::strtoull(argv[2], nullptr, 10), RunOptions(argc > 3 ? std::atof(argv[3]) : 5.5)).c_str());
+    return 0;
+  }
   const int plans = argc > 1 ? std::atoi(argv[1]) : 2000;
   const int runs = argc > 2 ? std::atoi(argv[2]) : 100;
   const double room = argc > 3 ? std::atof(argv[3]) : 5.5;
@@ -23,12 +44,7 @@ int main(int argc, char** argv) {
               testing::StressReport(planned).c_str());
   std::fflush(stdout);
 
-  scenario::RandomScenarioOptions o;
-  o.workspace_size = room;
-  if (room > 0) {
-    o.min_obstacles = 2;
-    o.max_obstacles = 4;
-  }
+  const scenario::RandomScenarioOptions o = RunOptions(room);
   std::vector<testing::StressCase> ran;
   std::vector<int> by_robots(7, 0), reached_by_robots(7, 0);
   for (int seed = 100001; seed <= 100000 + runs; ++seed) {

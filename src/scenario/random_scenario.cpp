@@ -66,10 +66,10 @@ std::string DynamicObstacle(Rng& rng, int index, double side, double max_time) {
   const double x = rng.Uniform(0.35, 0.65) * side, radius = rng.Uniform(0.15, 0.3);
   const double y0 = 0.1 * side, y1 = 0.9 * side, speed = rng.Uniform(0.08, 0.25);
   const double leg = (y1 - y0) / speed;
-  double t = rng.Uniform(0.0, leg);  // phase: where on its beat it starts
+  const double t = rng.Uniform(0.0, leg);  // phase: how long it has been on its current leg
   bool up = rng.Uniform(0, 1) < 0.5;
-  std::string w = fmt::format("[[0.0, {:.4f}, {:.4f}]", x, up ? y1 - t * speed : y0 + t * speed);
-  double clock = leg - t;
+  std::string w = fmt::format("[[0.0, {:.4f}, {:.4f}]", x, up ? y0 + t * speed : y1 - t * speed);
+  double clock = leg - t;  // when it reaches the end of that leg
   while (clock < max_time + leg) {
     w += fmt::format(", [{:.4f}, {:.4f}, {:.4f}]", clock, x, up ? y1 : y0);
     up = !up;

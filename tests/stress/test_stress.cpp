@@ -9,6 +9,9 @@
 
 #include <cstdlib>
 #include <iostream>
+#include <set>
+
+#include "coopmmr/scenario/load.hpp"
 
 #include "support/stress.hpp"
 
@@ -65,6 +68,31 @@ TEST_P(StressRunShard, NoTrajectoryBreaksAVerifiedConstraint) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Shards, StressRunShard, ::testing::Range(0, 4));
+
+}  // namespace
+}  // namespace coopmmr::testing
+
+namespace coopmmr::testing {
+namespace {
+
+TEST(RandomScenario, ValidFilesWithTeamsObjectsAndObstaclesSlowerThanTheRobots) {
+  std::set<std::size_t> teams, dynamic_counts;
+  for (std::uint64_t seed = 1; seed <= 200; ++seed) {
+    const std::string yaml = scenario::RandomScenarioYaml(seed);
+    EXPECT_EQ(yaml, scenario::RandomScenarioYaml(seed)) << "not deterministic";
+    const scenario::Scenario s = scenario::ParseScenario(yaml, "random.yaml");
+    teams.insert(s.robots.size());
+    dynamic_counts.insert(s.dynamic_obstacles.size());
+    for (const auto& d : s.dynamic_obstacles)
+      for (std::size_t k = 1; k < d.waypoints.size(); ++k) {
+        const auto& a = d.waypoints[k - 1];
+        const auto& b = d.waypoints[k];
+        EXPECT_LE((b.p - a.p).norm() / (b.t - a.t), 0.25 + 1e-3) << "seed " << seed << " " << d.name << " leg " << k;
+      }
+  }
+  EXPECT_EQ(teams, (std::set<std::size_t>{2, 3, 4, 5, 6}));
+  EXPECT_EQ(dynamic_counts, (std::set<std::size_t>{0, 1, 2, 3}));
+}
 
 }  // namespace
 }  // namespace coopmmr::testing
