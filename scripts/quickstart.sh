@@ -10,5 +10,5 @@ cmake --build build -j "$(nproc)"
 status=0
 ./build/coopmmr run --out out/default || status=$?
 ./build/coopmmr verify paper_sim out/default || status=$?
-echo "quickstart: results in out/default (plan.svg, trajectory.csv, summary.json)"
+echo "quickstart: results in out/default: open out/default/report.html in a browser (also plan.svg, trajectory.csv, summary.json)"
 exit "$status"

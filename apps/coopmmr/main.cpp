@@ -12,6 +12,14 @@ int main(int argc, char** argv) {
       "static and moving obstacles.\n\n"
       "Exit status: 0 success, 1 the problem has no solution (files still written, with the reason),\n"
       "2 invalid input (nothing written; the message names file, field and line).\n"};
+  app.footer(
+      "\nExamples:\n"
+      "  coopmmr run --out out/default                      the built-in paper_sim; open out/default/report.html\n"
+      "  coopmmr plan scenarios/compare.yaml --out out/c    offline stage only\n"
+      "  coopmmr run compare --out out/c --snapshots 0,20   a built-in scenario, with PNG top views\n"
+      "  coopmmr verify compare out/c                       independent check of a run\n"
+      "  coopmmr scenarios                                  the built-in scenarios\n"
+      "Run `coopmmr SUBCOMMAND --help` for each one's options.");
   app.require_subcommand(1);
   Verbosity verbosity;
   app.add_flag("-q,--quiet", verbosity.quiet, "Print nothing but errors");
