@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds and runs the whole test suite: the Release build, then the same
 # tests under AddressSanitizer + UndefinedBehaviorSanitizer (on fewer
-# generated maps, as sanitized code runs ~5x slower).
+# generated maps and stress cases, as sanitized code runs ~5x slower).
 #   bash scripts/test.sh            both
 #   COOPMMR_SKIP_SANITIZE=1 bash scripts/test.sh   Release only
 #   COOPMMR_SKIP_FUZZ=1 ...                        without the fuzz runs
@@ -23,6 +23,6 @@ fi
 if [ "${COOPMMR_SKIP_SANITIZE:-0}" != 1 ]; then
   cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCOOPMMR_SANITIZE=ON -DCOOPMMR_BUILD_BENCH=OFF -DCOOPMMR_BUILD_PYTHON=OFF
   cmake --build build-sanitize -j "$jobs"
-  COOPMMR_TEST_MAPS=300 COOPMMR_TEST_SCENARIO_RUNS=none COOPMMR_STRESS_PLANS=60 COOPMMR_STRESS_RUNS=8 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+  COOPMMR_TEST_MAPS=300 COOPMMR_TEST_SCENARIO_RUNS=fast COOPMMR_STRESS_PLANS=60 COOPMMR_STRESS_RUNS=4 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
     ctest --test-dir build-sanitize --output-on-failure -j "$jobs"
 fi

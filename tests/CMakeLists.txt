@@ -27,7 +27,14 @@ add_executable(coopmmr_tests ${COOPMMR_TEST_SOURCES})
 target_link_libraries(coopmmr_tests PRIVATE coopmmr_test_support nlohmann_json::nlohmann_json PkgConfig::CAIRO GTest::gtest_main)
 add_dependencies(coopmmr_tests coopmmr_cli)
 coopmmr_warnings(coopmmr_tests)
-gtest_discover_tests(coopmmr_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+# Under the sanitizers, the process-lifetime caches of libraries we call
+# are not leaks of ours (tests/lsan.supp says which); the CLI the tests
+# start inherits the setting.
+set(COOPMMR_TEST_ENV "")
+if(COOPMMR_SANITIZE)
+  set(COOPMMR_TEST_ENV "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+endif()
+gtest_discover_tests(coopmmr_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ENVIRONMENT "${COOPMMR_TEST_ENV}")
 
 # The fuzz targets' bodies, replayed on their corpora and past crashes.
 include(${PROJECT_SOURCE_DIR}/cmake/FuzzedDataProvider.cmake)

@@ -2,7 +2,10 @@
 // clutter, 2 to 6 robots, objects of several shapes and 0 to 3 dynamic
 // obstacles. Hundreds through the offline plan, dozens through the whole
 // closed loop and the verifier. A run may fail to arrive; no trajectory may
-// ever break what the verifier checks. bench/stress runs larger batches.
+// ever break what the verifier checks while it moves under an executed plan
+// (a formation standing still after failed plans can be run into by an
+// obstacle that does not yield: counted and printed, see stress.hpp).
+// bench/stress runs larger batches.
 //   COOPMMR_STRESS_PLANS (default 300), COOPMMR_STRESS_RUNS (default 24)
 
 #include <gtest/gtest.h>
@@ -59,10 +62,15 @@ TEST_P(StressRunShard, NoTrajectoryBreaksAVerifiedConstraint) {
   const int n = FromEnv("COOPMMR_STRESS_RUNS", 24);
   std::vector<StressCase> cases;
   for (int seed = 1001 + GetParam(); seed <= 1000 + n; seed += kShards) {
-    cases.push_back(StressRun(static_cast<std::uint64_t>(seed), ShortRuns(), 60.0));
+    // 2 s per solve, warm or from rest: a chain of 20 failed plans then
+    // costs 40 s, not 20 x 30 s. Safety must hold whatever the cap does.
+    cases.push_back(StressRun(static_cast<std::uint64_t>(seed), ShortRuns(), 2.0));
     const StressCase& c = cases.back();
     EXPECT_FALSE(c.unsafe) << "seed " << seed << ": " << c.detail;
     EXPECT_EQ(c.outcome.rfind("invalid", 0), std::string::npos) << "seed " << seed << ": " << c.detail;
+    // Struck while standing (the obstacle ran into the stopped formation) is
+    // reported, not failed: see StressCase::struck_while_standing.
+    if (c.struck_while_standing) std::cout << "seed " << seed << ": " << c.detail << "\n";
   }
   std::cout << StressReport(cases);
 }

@@ -1,5 +1,6 @@
 #include "support/stress.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fmt/format.h>
@@ -54,6 +55,19 @@ bool AllFinite(const verify::TrajectoryTable& t) {
   return true;
 }
 
+// Whether, at the first row whose step touches a dynamic obstacle, every
+// robot's input is zero: the formation was standing still.
+bool StandingWhenFirstStruck(const sim::RunResult& run, const verify::VerifyReport& measured) {
+  for (std::size_t k = 0; k < measured.rows.size() && k < run.rows.size(); ++k) {
+    if (measured.rows[k].dynamic_margin > 0.0) continue;
+    for (const auto& u : run.rows[k].inputs)
+      if (u.norm() != 0.0) return false;
+    return k == 0 || std::all_of(run.rows[k - 1].inputs.begin(), run.rows[k - 1].inputs.end(),
+                                 [](const Eigen::VectorXd& u) { return u.norm() == 0.0; });
+  }
+  return false;
+}
+
 }  // namespace
 
 StressCase StressPlan(std::uint64_t seed, const scenario::RandomScenarioOptions& options) {
@@ -84,11 +98,22 @@ StressCase StressRun(std::uint64_t seed, const scenario::RandomScenarioOptions& 
       c.unsafe = true;
       c.detail = "a NaN or infinite number in the trajectory";
     }
-    for (const auto& check : m.measured.checks)
-      if (!check.ok && check.name.rfind("object at the goal", 0) != 0) {
+    for (const auto& h : run.horizons)
+      if (h.executed && !(h.max_violation <= 1e-6)) {
         c.unsafe = true;
-        c.detail = fmt::format("{}: {} ({}, {})", check.name, check.value, check.limit, check.where);
+        c.detail = fmt::format("the plan executed at t0 = {} breaks a constraint by {}", h.t0, h.max_violation);
       }
+    for (const auto& check : m.measured.checks) {
+      if (check.ok || check.name.rfind("object at the goal", 0) == 0) continue;
+      const std::string what = fmt::format("{}: {} ({}, {})", check.name, check.value, check.limit, check.where);
+      if (check.name.rfind("dynamic margin", 0) == 0 && StandingWhenFirstStruck(run, m.measured)) {
+        c.struck_while_standing = true;
+        c.detail = "struck while standing: " + what;
+      } else {
+        c.unsafe = true;
+        c.detail = what;
+      }
+    }
   }
   c.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   return c;
@@ -96,19 +121,23 @@ StressCase StressRun(std::uint64_t seed, const scenario::RandomScenarioOptions& 
 
 std::string StressReport(const std::vector<StressCase>& cases) {
   std::map<std::string, int> outcomes;
-  int unsafe = 0;
+  int unsafe = 0, struck = 0;
   double seconds = 0.0;
   for (const auto& c : cases) {
     ++outcomes[c.outcome];
     unsafe += c.unsafe;
+    struck += c.struck_while_standing;
     seconds += c.seconds;
   }
-  std::string out = fmt::format("{} cases, {} unsafe, {:.1f} s in all\n\n| outcome | cases | share |\n|---|---|---|\n",
-                                cases.size(), unsafe, seconds);
+  std::string out = fmt::format(
+      "{} cases, {} unsafe, {} struck by a dynamic obstacle while standing, {:.1f} s in all\n\n"
+      "| outcome | cases | share |\n|---|---|---|\n",
+      cases.size(), unsafe, struck, seconds);
   for (const auto& [name, n] : outcomes)
     out += fmt::format("| {} | {} | {:.1f} % |\n", name, n, 100.0 * n / std::max<std::size_t>(1, cases.size()));
   for (const auto& c : cases)
-    if (c.unsafe) out += fmt::format("\nUNSAFE seed {}: {}\n", c.seed, c.detail);
+    if (c.unsafe || c.struck_while_standing)
+      out += fmt::format("\n{} seed {}: {}\n", c.unsafe ? "UNSAFE" : "STRUCK", c.seed, c.detail);
   return out;
 }
 

@@ -18,7 +18,13 @@ struct StressCase {
   /// "reached", "plan solved", "invalid: ...", "no plan: <status>",
   /// "not reached: <run status>": the failure modes counted in reports.
   std::string outcome;
-  bool unsafe = false;     ///< a guarantee broke: the plan's regions or the trajectory's safety
+  /// A guarantee broke: the plan's regions, an executed plan's constraints,
+  /// or a collision while the robots moved.
+  bool unsafe = false;
+  /// A dynamic obstacle ran into the formation while it stood still after
+  /// failed plans (the paper's stop policy; the obstacles do not yield).
+  /// The verifier flags such a trajectory too; counted apart from `unsafe`.
+  bool struck_while_standing = false;
   std::string detail;      ///< what broke, or the reason of a failure
   double seconds = 0.0;    ///< wall time of the case
   int horizons = 0, failed_horizons = 0;
