@@ -10,6 +10,7 @@
 
 #include "coopmmr/global/from_scenario.hpp"
 #include "coopmmr/io/run_outputs.hpp"
+#include "coopmmr/nmpc/collision_model.hpp"
 #include "coopmmr/nmpc/nlp_solver.hpp"
 #include "coopmmr/scenario/load.hpp"
 #include "coopmmr/sim/closed_loop.hpp"
@@ -123,8 +124,7 @@ Eigen::Vector2d BesideBase(const scenario::Scenario& s, int i, double obstacle_r
   const auto f = robot::NominalFormation(s, s.object.start);
   const Eigen::Vector2d base(f.robots[static_cast<std::size_t>(i)].x, f.robots[static_cast<std::size_t>(i)].y);
   const Eigen::Vector2d out = (base - s.object.start.xy()).normalized();
-  const auto& t = s.robots[static_cast<std::size_t>(i)].type;
-  const double disc = std::max(t.base_radius, 0.5 * std::hypot(t.base_length, t.base_width));
+  const double disc = nmpc::MakeRobotCollisionModel(s.robots[static_cast<std::size_t>(i)].type).base_radius;
   return base + (disc + obstacle_radius + gap) * out;
 }
 
@@ -151,8 +151,7 @@ TEST(FailurePaths, AnObstacleAppearingInsideTheSafetyDistanceMidRunStopsTheRobot
   while (calm.run.rows[k].t < 3.0 - 1e-9) ++k;
   const Eigen::VectorXd& x = calm.run.rows[k].state.robots[0];
   const Eigen::Vector2d heading(std::cos(x[2]), std::sin(x[2]));
-  const auto& t = s.robots[0].type;
-  const double disc = std::max(t.base_radius, 0.5 * std::hypot(t.base_length, t.base_width));
+  const double disc = nmpc::MakeRobotCollisionModel(s.robots[0].type).base_radius;
   const Eigen::Vector2d p = Eigen::Vector2d(x[0], x[1]) + (disc + 0.15 + 0.01) * heading;
   s.dynamic_obstacles = {{"intruder", 0.15, {{0.0, {3.8, 2.8}}, {2.99, {3.8, 2.8}}, {3.0, p}, {5.0, p}, {5.01, {3.8, 2.8}}}}};
   const Outcome o = RunLoop(s, nullptr, 5.0);
