@@ -168,7 +168,9 @@ TEST(FailurePaths, ADynamicObstacleFasterThanTheRobotsIsWaitedFor) {
   sweep.push_back({32.0, {6.7, 4.7}});
   s.dynamic_obstacles = {{"sprinter", 0.2, sweep}};
   ASSERT_GT((sweep[1].p - sweep[0].p).norm() / 3.0, 3 * s.robots[0].type.v.hi);
-  const Outcome o = RunLoop(s, nullptr, 5.0);
+  // No time caps at all: under ASan a 5 s cap on cold starts made plans fail
+  // near the sweep, and the standing formation was run into (see stress.hpp).
+  const Outcome o = RunLoop(s, nullptr);
   ExpectSafe(o);
   EXPECT_TRUE(o.run.reached()) << o.run.reason;
   EXPECT_GT(o.run.time_to_goal, 32.0) << "it crossed the sprinter's sweep while it swept";
