@@ -102,7 +102,7 @@ bool WriteRunFiles(const std::string& dir, const scenario::Scenario& s, const si
                    const global::GlobalPlan& plan, const Verbosity& v, const std::vector<double>& snapshots) {
   const fs::path d(dir);
   const io::MeasuredRun m = io::MeasureRun(s, run, plan.ok() ? plan.path_length : 0.0);
-  io::WriteFileAtomically((d / "trajectory.csv").string(), io::TrajectoryToCsv(s, run));
+  io::WriteFileAtomically((d / "trajectory.csv").string(), io::TableToCsv(m.table));
   io::WriteFileAtomically((d / "summary.json").string(), m.summary_json);
   io::WriteFileAtomically((d / "report.html").string(), io::RunReportHtml(s, plan, run, m.measured, m.summary_json));
   for (double t : snapshots) {

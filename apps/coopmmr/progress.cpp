@@ -22,9 +22,8 @@ std::string HumanDuration(double seconds) {
 
 void Progress::Update(int k, double t, double solve_time, int iterations, const std::string& status) {
   if (!terminal_) {
-    std::fprintf(stderr, "%s", fmt::format("horizon {:>3} of ~{}: t = {:6.2f} s, solve {:.3f} s, {} iterations, {}\n", k,
-                                           expected_, t, solve_time, iterations, status)
-                                   .c_str());
+    fmt::print(stderr, "horizon {:>3} of ~{}: t = {:6.2f} s, solve {:.3f} s, {} iterations, {}\n", k, expected_, t,
+               solve_time, iterations, status);
     return;
   }
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
@@ -33,12 +32,10 @@ void Progress::Update(int k, double t, double solve_time, int iterations, const 
   const double shown = k >= expected_ ? 0.99 : done;
   const int width = 30, filled = static_cast<int>(shown * width);
   const double eta = k >= expected_ ? 0.0 : elapsed / done * (1.0 - done);
-  std::fprintf(stderr, "%s",
-               fmt::format("\r[{}{}] {:3.0f}%  horizon {}/~{}  t = {:.1f} s  solve {:.3f} s {:<8}  elapsed {}  ETA {}   ",
-                           std::string(static_cast<std::size_t>(filled), '#'),
-                           std::string(static_cast<std::size_t>(width - filled), '.'), 100 * shown, k, expected_, t,
-                           solve_time, status, HumanDuration(elapsed), k >= expected_ ? "soon" : HumanDuration(eta))
-                   .c_str());
+  fmt::print(stderr, "\r[{}{}] {:3.0f}%  horizon {}/~{}  t = {:.1f} s  solve {:.3f} s {:<8}  elapsed {}  ETA {}   ",
+             std::string(static_cast<std::size_t>(filled), '#'), std::string(static_cast<std::size_t>(width - filled), '.'),
+             100 * shown, k, expected_, t, solve_time, status, HumanDuration(elapsed),
+             k >= expected_ ? "soon" : HumanDuration(eta));
   std::fflush(stderr);
   drawn_ = true;
 }

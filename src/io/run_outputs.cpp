@@ -55,7 +55,10 @@ verify::TrajectoryTable TrajectoryTableOf(const scenario::Scenario& s, const sim
 }
 
 std::string TrajectoryToCsv(const scenario::Scenario& s, const sim::RunResult& run) {
-  const verify::TrajectoryTable table = TrajectoryTableOf(s, run);
+  return TableToCsv(TrajectoryTableOf(s, run));
+}
+
+std::string TableToCsv(const verify::TrajectoryTable& table) {
   std::string out = Join(table.header);
   std::vector<std::string> cells;
   for (const auto& row : table.rows) {

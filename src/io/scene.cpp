@@ -38,10 +38,9 @@ SceneFrame FrameOf(const scenario::Scenario& s, const sim::TrajectoryRow& row) {
 std::vector<geometry::VertexList> PredictedObstacles(const scenario::Scenario& s, double t0) {
   const int steps = static_cast<int>(std::lround(s.planner.horizon / s.planner.dt));
   std::vector<geometry::VertexList> out;
-  for (const auto& d : s.dynamic_obstacles) {
-    const Vec2 p = d.PositionAt(t0), v = d.VelocityAt(t0);
+  for (const nmpc::PredictedObstacle& o : sim::MeasuredObstacles(s, t0)) {
     geometry::VertexList track;
-    for (int k = 0; k <= steps; ++k) track.push_back(p + (k * s.planner.dt) * v);
+    for (int k = 0; k <= steps; ++k) track.push_back(o.At(k * s.planner.dt));
     out.push_back(std::move(track));
   }
   return out;

@@ -8,9 +8,7 @@
 
 namespace coopmmr::sim {
 
-namespace {
-
-std::vector<nmpc::PredictedObstacle> Measure(const scenario::Scenario& s, double t) {
+std::vector<nmpc::PredictedObstacle> MeasuredObstacles(const scenario::Scenario& s, double t) {
   std::vector<nmpc::PredictedObstacle> seen;
   for (const auto& o : s.dynamic_obstacles) seen.push_back({o.PositionAt(t), o.VelocityAt(t), o.radius});
   return seen;
@@ -21,6 +19,8 @@ std::vector<Eigen::VectorXd> ZeroInputs(const scenario::Scenario& s) {
   for (const auto& r : s.robots) u.push_back(Eigen::VectorXd::Zero(r.type.num_inputs()));
   return u;
 }
+
+namespace {
 
 bool AtGoal(const scenario::Scenario& s, const nmpc::FormationState& x) {
   return (x.object.xy() - s.object.goal.xy()).norm() <= s.planner.goal_tolerance;
@@ -80,7 +80,7 @@ RunResult RunClosedLoop(const scenario::Scenario& s, nmpc::NmpcController& contr
                                (x.object.xy() - s.object.goal.xy()).norm());
       break;
     }
-    const nmpc::HorizonPlan plan = controller.Plan(x, Measure(s, t_of(step)));
+    const nmpc::HorizonPlan plan = controller.Plan(x, MeasuredObstacles(s, t_of(step)));
     HorizonRecord h;
     h.t0 = t_of(step);
     h.solve_time = plan.solve.timing.total;

@@ -32,8 +32,7 @@ RunResult RunScenario(const scenario::Scenario& s, const PlannedScenario& planne
     RunResult run;
     run.status = RunStatus::kSolverFailures;
     run.reason = "no global plan: " + planned.plan.reason;
-    run.rows.push_back({0.0, start, {}});
-    for (const auto& r : s.robots) run.rows.back().inputs.push_back(Eigen::VectorXd::Zero(r.type.num_inputs()));
+    run.rows.push_back({0.0, start, ZeroInputs(s)});
     return run;
   }
   const nmpc::FormationModel model = MakeFormationModel(s, planned.formation.robots);

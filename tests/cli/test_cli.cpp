@@ -3,7 +3,8 @@
 
 #include <gtest/gtest.h>
 
-#include <array>
+#include "support/process.hpp"
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -14,20 +15,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int status = -1;
-  std::string output;  // stdout and stderr
-};
+using Result = coopmmr::testing::ProcessResult;
 
 Result RunCli(const std::string& args) {
-  Result r;
-  const std::string cmd = std::string(COOPMMR_CLI) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf{};
-  while (pipe && fgets(buf.data(), buf.size(), pipe)) r.output += buf.data();
-  const int raw = pipe ? pclose(pipe) : -1;
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return r;
+  return coopmmr::testing::RunShell(std::string(COOPMMR_CLI) + " " + args + " 2>&1");
 }
 
 fs::path FreshDir(const std::string& name) {

@@ -4,7 +4,8 @@
 #include <cairo.h>
 #include <gtest/gtest.h>
 
-#include <array>
+#include "support/process.hpp"
+
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -19,13 +20,9 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string Capture(const std::string& cmd, int* status = nullptr) {
-  std::string out;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf{};
-  while (pipe && fgets(buf.data(), buf.size(), pipe)) out += buf.data();
-  const int raw = pipe ? pclose(pipe) : -1;
-  if (status) *status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return out;
+  const coopmmr::testing::ProcessResult r = coopmmr::testing::RunShell(cmd);
+  if (status) *status = r.status;
+  return r.output;
 }
 
 std::string ReadAll(const fs::path& p) {

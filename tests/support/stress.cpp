@@ -58,13 +58,12 @@ bool AllFinite(const verify::TrajectoryTable& t) {
 // Whether, at the first row whose step touches a dynamic obstacle, every
 // robot's input is zero: the formation was standing still.
 bool StandingWhenFirstStruck(const sim::RunResult& run, const verify::VerifyReport& measured) {
-  for (std::size_t k = 0; k < measured.rows.size() && k < run.rows.size(); ++k) {
-    if (measured.rows[k].dynamic_margin > 0.0) continue;
-    for (const auto& u : run.rows[k].inputs)
-      if (u.norm() != 0.0) return false;
-    return k == 0 || std::all_of(run.rows[k - 1].inputs.begin(), run.rows[k - 1].inputs.end(),
-                                 [](const Eigen::VectorXd& u) { return u.norm() == 0.0; });
-  }
+  auto standing = [&](std::size_t k) {
+    return std::all_of(run.rows[k].inputs.begin(), run.rows[k].inputs.end(),
+                       [](const Eigen::VectorXd& u) { return u.norm() == 0.0; });
+  };
+  for (std::size_t k = 0; k < measured.rows.size() && k < run.rows.size(); ++k)
+    if (measured.rows[k].dynamic_margin <= 0.0) return standing(k) && (k == 0 || standing(k - 1));
   return false;
 }
 

@@ -17,6 +17,9 @@ std::string TrajectoryToCsv(const scenario::Scenario& s, const sim::RunResult& r
 /// verifier and the Python module without a round trip through text.
 verify::TrajectoryTable TrajectoryTableOf(const scenario::Scenario& s, const sim::RunResult& run);
 
+/// A table as trajectory.csv text (%.17g: round-trip exact).
+std::string TableToCsv(const verify::TrajectoryTable& table);
+
 /// The contract's fields with margins and grasp error from the verifier's
 /// exact measurement of the written trajectory, plus the solver breakdown
 /// per horizon and the planned path length.

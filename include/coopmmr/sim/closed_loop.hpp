@@ -60,6 +60,13 @@ struct RunResult {
   std::string BriefReport() const;
 };
 
+/// What the planner is given of the dynamic obstacles at time t: each one's
+/// true position and velocity then (it predicts them at constant velocity).
+std::vector<nmpc::PredictedObstacle> MeasuredObstacles(const scenario::Scenario& s, double t);
+
+/// One zero input vector per robot: the robots standing still.
+std::vector<Eigen::VectorXd> ZeroInputs(const scenario::Scenario& s);
+
 /// @pre the controller was built for `s` (same robots, dt).
 RunResult RunClosedLoop(const scenario::Scenario& s, nmpc::NmpcController& controller,
                         const nmpc::FormationState& start, const RunOptions& options = {});
