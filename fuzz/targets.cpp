@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <sstream>
 #include <string>
 
 #include "coopmmr/geometry/polygon.hpp"
@@ -23,6 +24,26 @@ namespace {
 
 void Require(bool holds, const std::string& what) {
   if (!holds) Broken(what);
+}
+
+// The decoded problem, printed beside a broken guarantee so that a crash
+// input can be read (and turned into a unit test) without a debugger.
+std::string Describe(const global::GlobalProblem& p) {
+  std::ostringstream out;
+  out.precision(17);
+  auto put = [&](const geometry::Vec2& v) { out << "{" << v.x() << ", " << v.y() << "}"; };
+  out << "workspace " << p.workspace.max_corner().x() << " x " << p.workspace.max_corner().y()
+      << ", r_f " << p.formation_radius << ", v_op " << p.v_op << ", start ";
+  put(p.start);
+  out << ", goal ";
+  put(p.goal);
+  out << "\n";
+  for (const auto& poly : p.obstacles) {
+    out << "obstacle {";
+    for (const auto& v : poly) put(v), out << ", ";
+    out << "}\n";
+  }
+  return out.str();
 }
 
 }  // namespace
@@ -78,7 +99,7 @@ void GeometryPipeline(const std::uint8_t* data, std::size_t size) {
     return;
   }
   const testing::PlanCheck check = testing::CheckPlan(p, plan);
-  if (!check.ok()) Broken(check.Summary());
+  if (!check.ok()) Broken(check.Summary() + "\n" + Describe(p));
 }
 
 }  // namespace coopmmr::fuzz

@@ -94,9 +94,15 @@ MultiPolygon UniteObstacles(const std::vector<Polygon>& obstacles) {
   return united;
 }
 
-MultiPolygon DilateObstacles(const std::vector<Polygon>& obstacles, double radius,
-                             const DilationOptions& options) {
-  if (radius <= 0.0) return UniteObstacles(obstacles);
+namespace {
+
+// One obstacle's buffer. Boost 1.74's polygon buffer can lose most of a
+// sliver (a triangle 1e-6 m thin kept only one vertex's disc; found by the
+// geometry fuzzer), and its line buffer is wrong without the robustness
+// policy we turn off. So the result is checked at every vertex and edge
+// midpoint, and where it falls short the obstacle itself and its edges'
+// capsules are united in instead.
+MultiPolygon DilateOne(const Polygon& o, double radius, const DilationOptions& options) {
   const double d = CircumscribedBufferDistance(radius, options.points_per_circle);
   namespace sb = bg::strategy::buffer;
   const sb::distance_symmetric<double> distance(d);
@@ -104,29 +110,34 @@ MultiPolygon DilateObstacles(const std::vector<Polygon>& obstacles, double radiu
   const sb::join_round join(static_cast<std::size_t>(options.points_per_circle));
   const sb::end_round end(static_cast<std::size_t>(options.points_per_circle));
   const sb::point_circle circle(static_cast<std::size_t>(options.points_per_circle));
-  // Buffering the multi-polygon at once lets Boost unite overlapping
-  // dilations in the same pass.
-  MultiPolygon input;
-  input.assign(obstacles.begin(), obstacles.end());
   MultiPolygon out;
-  bg::buffer(input, out, distance, side, join, end, circle);
-  // Boost 1.74's polygon buffer can lose most of a sliver (a triangle 1e-6 m
-  // thin kept only one vertex's disc; found by the geometry fuzzer), and its
-  // line buffer is wrong without the robustness policy we turn off. So the
-  // result is checked at every obstacle vertex and edge midpoint, and an
-  // obstacle it does not hold gets its edges' capsules, built here.
-  for (const Polygon& o : obstacles) {
-    if (HoldsEdges(out, o, radius)) continue;
-    MultiPolygon patched = out;
-    const auto& ring = o.outer();
-    for (std::size_t i = 0; i + 1 < ring.size(); ++i) {
-      MultiPolygon next;
-      bg::union_(patched, Capsule(ring[i], ring[i + 1], d, options.points_per_circle), next);
-      patched = std::move(next);
-    }
-    out = std::move(patched);
+  bg::buffer(o, out, distance, side, join, end, circle);
+  if (HoldsEdges(out, o, radius)) return out;
+  MultiPolygon patched;
+  bg::union_(out, o, patched);
+  const auto& ring = o.outer();
+  for (std::size_t i = 0; i + 1 < ring.size(); ++i) {
+    MultiPolygon next;
+    bg::union_(patched, Capsule(ring[i], ring[i + 1], d, options.points_per_circle), next);
+    patched = std::move(next);
   }
-  return out;
+  return patched;
+}
+
+}  // namespace
+
+MultiPolygon DilateObstacles(const std::vector<Polygon>& obstacles, double radius,
+                             const DilationOptions& options) {
+  if (radius <= 0.0) return UniteObstacles(obstacles);
+  // One buffer per obstacle, then the union of those that overlap. Buffering
+  // the whole multi-polygon at once unites in the same pass, but Boost 1.74
+  // then lost two overlapping obstacles almost entirely at r = 4e-8 m (a
+  // 9e-5 m edge beside a vertex 4e-12 m away; found by the fuzzer in CI),
+  // while each one's own buffer was right.
+  std::vector<Polygon> dilated;
+  for (const Polygon& o : obstacles)
+    for (Polygon& part : DilateOne(o, radius, options)) dilated.push_back(std::move(part));
+  return UniteObstacles(dilated);
 }
 
 MultiPolygon FreeSpace(const Box& workspace, const MultiPolygon& dilated, double radius) {

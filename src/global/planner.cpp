@@ -1,5 +1,6 @@
 #include "coopmmr/global/planner.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fmt/format.h>
@@ -24,6 +25,7 @@ const char* ToString(GlobalPlanStatus status) {
     case GlobalPlanStatus::kGoalBlocked: return "goal_blocked";
     case GlobalPlanStatus::kNoPath: return "no_path";
     case GlobalPlanStatus::kRegionFailure: return "region_failure";
+    case GlobalPlanStatus::kGeometryFailure: return "geometry_failure";
   }
   return "unknown";
 }
@@ -33,6 +35,7 @@ bool GlobalPlannerOptions::IsValid(std::string* error) const {
     if (error) *error = m;
     return false;
   };
+  if (!(min_clearance > 0 && std::isfinite(min_clearance))) return fail("min_clearance must be > 0 and finite");
   if (dilation.points_per_circle < 8) return fail("dilation.points_per_circle must be >= 8");
   if (!(convexify.epsilon > 0 && convexify.epsilon < 1)) return fail("convexify.epsilon must be in (0, 1)");
   if (!(convexify.on_segment_tolerance >= 0)) return fail("convexify.on_segment_tolerance must be >= 0");
@@ -64,6 +67,25 @@ PathSearch SearchPath(const GlobalProblem& p, const std::vector<Polygon>& obstac
   s.free = geometry::FreeSpace(p.workspace, s.dilated, radius);
   s.result = geometry::ShortestPath(s.free, p.start, p.goal);
   return s;
+}
+
+// The path's own guarantee, checked against the obstacles as given rather
+// than their dilation: the dilation and free space come out of polygon
+// overlays, which can fail on near-degenerate input, and an unsafe path
+// must never leave the planner. Returns why not, or "".
+std::string PathClearanceFault(const std::vector<Vec2>& path, const std::vector<Polygon>& obstacles, double radius) {
+  constexpr double kTolerance = 1e-9;  // m
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    const geometry::Segment segment(path[i], path[i + 1]);
+    for (std::size_t k = 0; k < obstacles.size(); ++k) {
+      const double d = bg::distance(segment, obstacles[k]);
+      if (d < radius - kTolerance)
+        return fmt::format("internal geometry failure: path segment {} passes {:.3g} m from obstacle {}, below r_f = "
+                           "{:.3g} m (the obstacle dilation lost part of it); no plan is given",
+                           i, d, k, radius);
+    }
+  }
+  return "";
 }
 
 // Distance from x to the nearest obstacle or wall.
@@ -147,33 +169,40 @@ Polygon UnionAroundSegment(const Polygon& a, const Polygon& b, const Vec2& p0, c
 }
 
 // The convexified union of the two views; should that fail on a degenerate
-// overlay, each view alone, and for r_f > 0 the rectangle of half-width
-// 0.99 r_f about the segment (inside the free capsule of radius r_f). Each
-// candidate is free, convex after convexification and holds the segment.
-// A convex region is used only once it is seen to be free: zero-area overlap
-// with every obstacle, computed exactly by clipping each against it. This
-// catches an overlay that silently lost a hole (an obstacle touching the
-// segment at a vertex becomes a hole pinned to the boundary of the union).
-bool IsFree(const geometry::HPolygon& region, const std::vector<geometry::VertexList>& obstacles) {
+// overlay, each view alone, and for r_f > 0 the rectangle reaching 0.7 r_f
+// ahead of, behind and beside the segment (its corners 0.99 r_f from the
+// ends, inside the free capsule of radius r_f). Each candidate is convex
+// after convexification and holds the segment.
+// A convex region is used only once it is seen to be free: inside the
+// workspace, and zero-area overlap with every obstacle, computed exactly by
+// clipping each against it. This catches an overlay that silently lost a
+// hole (an obstacle touching the segment at a vertex becomes a hole pinned to
+// the boundary of the union).
+bool IsFree(const geometry::HPolygon& region, const geometry::Box& workspace,
+            const std::vector<geometry::VertexList>& obstacles) {
+  constexpr double kWallTolerance = 1e-9;  // m
+  for (const Vec2& v : region.vertices())
+    if (v.x() < workspace.min_corner().x() - kWallTolerance || v.x() > workspace.max_corner().x() + kWallTolerance ||
+        v.y() < workspace.min_corner().y() - kWallTolerance || v.y() > workspace.max_corner().y() + kWallTolerance)
+      return false;
   for (const auto& o : obstacles)
     if (region.OverlapArea(o) > kOverlapTolerance) return false;
   return true;
 }
 
 std::optional<geometry::ConvexifyResult> ConvexRegionAround(const Polygon& a, const Polygon& b, const Vec2& p0,
-                                                            const Vec2& p1, double r_f,
-                                                            const std::vector<geometry::VertexList>& obstacles,
+                                                            const Vec2& p1, double r_f, const GlobalProblem& p,
                                                             const geometry::ConvexifyOptions& options) {
   std::vector<Polygon> candidates{UnionAroundSegment(a, b, p0, p1), a, b};
   const Vec2 along = (p1 - p0).norm() > 1e-12 ? Vec2((p1 - p0).normalized()) : Vec2::UnitX();
-  const Vec2 side = 0.99 * r_f * geometry::Perp(along), ahead = 0.99 * r_f * along;
+  const Vec2 side = 0.7 * r_f * geometry::Perp(along), ahead = 0.7 * r_f * along;
   if (r_f > 1e-9)
     candidates.push_back(geometry::ToPolygon(
         geometry::VertexList{p0 - ahead - side, p1 + ahead - side, p1 + ahead + side, p0 - ahead + side}));
   for (const Polygon& candidate : candidates) {
     try {
       geometry::ConvexifyResult c = geometry::ConvexifyAroundSegment(candidate, p0, p1, r_f, options);
-      if (IsFree(c.region, obstacles)) return c;
+      if (IsFree(c.region, p.workspace, p.obstacles)) return c;
     } catch (const std::exception&) {
     }
     // else the next, smaller candidate
@@ -205,7 +234,7 @@ std::vector<ConvexRegion> BuildRegions(const GlobalProblem& p, const std::vector
       continue;
     }
     std::optional<geometry::ConvexifyResult> c =
-        ConvexRegionAround(view(i), view(i + 1), path[i], path[i + 1], p.formation_radius, p.obstacles, o.convexify);
+        ConvexRegionAround(view(i), view(i + 1), path[i], path[i + 1], p.formation_radius, p, o.convexify);
     if (!c) throw std::runtime_error(fmt::format("no convex region could be built around path segment {}", i));
     regions.push_back({static_cast<int>(i), c->region, c->base_ellipse, static_cast<int>(c->cuts.size())});
   }
@@ -214,7 +243,7 @@ std::vector<ConvexRegion> BuildRegions(const GlobalProblem& p, const std::vector
   // leaving no room there for the whole formation (measured on
   // concave_clutter: 0.16 m about the goal with r_f = 0.75 m).
   auto around_point = [&](std::size_t k) -> std::optional<ConvexRegion> {
-    const auto c = ConvexRegionAround(view(k), view(k), path[k], path[k], p.formation_radius, p.obstacles, o.convexify);
+    const auto c = ConvexRegionAround(view(k), view(k), path[k], path[k], p.formation_radius, p, o.convexify);
     if (!c) return std::nullopt;
     return ConvexRegion{-1, c->region, c->base_ellipse, static_cast<int>(c->cuts.size())};
   };
@@ -225,18 +254,24 @@ std::vector<ConvexRegion> BuildRegions(const GlobalProblem& p, const std::vector
 
 }  // namespace
 
-GlobalPlan PlanGlobal(const GlobalProblem& p, const GlobalPlannerOptions& o) {
+GlobalPlan PlanGlobal(const GlobalProblem& given, const GlobalPlannerOptions& o) {
   GlobalPlan plan;
-  plan.dilation_radius = p.formation_radius;
+  plan.dilation_radius = given.formation_radius;
   std::string why;
   if (!o.IsValid(&why)) {
     plan.reason = "invalid options: " + why;
     return plan;
   }
-  if (!(p.formation_radius >= 0) || !(p.v_op > 0) || !(p.dt > 0)) {
+  if (!(given.formation_radius >= 0) || !(given.v_op > 0) || !(given.dt > 0)) {
     plan.reason = "formation_radius must be >= 0 and v_op, dt > 0";
     return plan;
   }
+  // Planned as if the formation were at least min_clearance wide (see the
+  // option): the path then never grazes an obstacle, and the overlays below
+  // see no cracks between near-touching obstacles.
+  GlobalProblem p = given;
+  p.formation_radius = std::max(given.formation_radius, o.min_clearance);
+  plan.dilation_radius = p.formation_radius;
   const std::vector<Polygon> obstacles = ToPolygons(p.obstacles);
 
   const auto t0 = Clock::now();
@@ -264,6 +299,11 @@ GlobalPlan PlanGlobal(const GlobalProblem& p, const GlobalPlannerOptions& o) {
   }
   plan.path = search.result.path;
   plan.path_length = search.result.length;
+  if (std::string fault = PathClearanceFault(plan.path, obstacles, p.formation_radius); !fault.empty()) {
+    plan.status = GlobalPlanStatus::kGeometryFailure;
+    plan.reason = std::move(fault);
+    return plan;
+  }
 
   try {
     plan.regions = BuildRegions(p, obstacles, plan.path, o, &plan.start_region, &plan.goal_region);

@@ -64,6 +64,27 @@ TEST(Dilation, UnitesOverlappingDilations) {
   EXPECT_EQ(DilateObstacles({a, b}, 0.0).size(), 2u);
 }
 
+// Found by the geometry fuzzer in CI: buffering these two at once (a 9e-5 m
+// edge beside the other's vertex, 4e-12 m away, at r = 4e-8 m) left 5e-7 m^2
+// of their 72 m^2, and the path went through them.
+TEST(Dilation, KeepsNearlyTouchingObstaclesAtATinyRadius) {
+  const std::vector<Polygon> obstacles{
+      ToPolygon(VertexList{{1.0919323581638258, 0.71161915162784306},
+                           {16.741498470910532, 4.6740953566643713},
+                           {6.4985687410864932, 7.8028683201441869},
+                           {-1.6418798054415895, -0.83872740923463041},
+                           {-1.6418798054415895, -0.83881860464719937}}),
+      ToPolygon(VertexList{{-1.6418798054372497, -0.83881860464719937},
+                           {-1.6416981772814343, 6.4069244012878803},
+                           {5.814336010792756, -0.83881860464719937}})};
+  const double r = 3.771856427192688e-08;
+  const MultiPolygon dilated = DilateObstacles(obstacles, r);
+  EXPECT_GE(bg::area(dilated), bg::area(UniteObstacles(obstacles)));
+  for (const Polygon& o : obstacles)
+    for (const Vec2& v : o.outer()) EXPECT_TRUE(bg::covered_by(v, dilated)) << v.x() << ", " << v.y();
+  EXPECT_TRUE(bg::covered_by(Vec2(14.40754569138004, 4.2678199732688293), dilated));  // the fuzzer's start
+}
+
 TEST(FreeSpace, ShrinksTheWorkspaceByTheRadius) {
   const MultiPolygon f = FreeSpace(Box(Vec2(0, 0), Vec2(4, 3)), {}, 0.5);
   ASSERT_EQ(f.size(), 1u);

@@ -205,12 +205,34 @@ TEST(GlobalPlanner, StraightShotIsOneSegmentAndOneRegion) {
   EXPECT_EQ(plan.reference.samples.size(), static_cast<std::size_t>(std::ceil(8.0 / (0.15 * 0.25))) + 1);
 }
 
+// A point formation (r_f = 0) and a wall of two blocks with a crack of
+// 1e-14 m between them: the fuzzer's kind of map, on which the overlays gave
+// regions that missed the path. The path keeps min_clearance instead, so the
+// crack is closed; with a door it goes through the door.
+TEST(GlobalPlanner, PointFormationKeepsMinClearanceAndSkipsCracks) {
+  GlobalProblem p = Room(10, 6, {2, 3}, {8, 3}, 0.0);
+  p.obstacles = {{{4.8, 0}, {5.2, 0}, {5.2, 3}, {4.8, 3}}, {{4.8, 3 + 1e-14}, {5.2, 3 + 1e-14}, {5.2, 6}, {4.8, 6}}};
+  const GlobalPlannerOptions o;
+  EXPECT_EQ(PlanGlobal(p, o).status, GlobalPlanStatus::kNoPath);
+  p.obstacles[1] = {{4.8, 3.5}, {5.2, 3.5}, {5.2, 6}, {4.8, 6}};
+  const GlobalPlan plan = PlanGlobal(p, o);
+  ASSERT_TRUE(plan.ok()) << plan.reason;
+  EXPECT_EQ(plan.dilation_radius, o.min_clearance);
+  GlobalProblem with_clearance = p;
+  with_clearance.formation_radius = o.min_clearance;
+  EXPECT_TRUE(testing::CheckPlan(with_clearance, plan).ok()) << testing::CheckPlan(with_clearance, plan).Summary();
+}
+
 TEST(GlobalPlanner, InvalidOptionsAreRefused) {
   GlobalPlannerOptions o;
   o.dilation.points_per_circle = 4;
   std::string why;
   EXPECT_FALSE(o.IsValid(&why));
   EXPECT_NE(why.find("points_per_circle"), std::string::npos);
+  GlobalPlannerOptions no_clearance;
+  no_clearance.min_clearance = 0.0;
+  EXPECT_FALSE(no_clearance.IsValid(&why));
+  EXPECT_NE(why.find("min_clearance"), std::string::npos);
   GlobalProblem p;
   p.workspace = geometry::Box(geometry::Vec2(0, 0), geometry::Vec2(1, 1));
   EXPECT_EQ(PlanGlobal(p, o).status, GlobalPlanStatus::kInvalidProblem);

@@ -91,7 +91,9 @@ PlanCheck CheckPlan(const global::GlobalProblem& p, const global::GlobalPlan& pl
                          hp.MaxViolation(x)));
     const Polygon poly = geometry::ToPolygon(v);
     for (const Vec2& x : v)
-      if (WallDistance(x, p.workspace) < -tol) fail(fmt::format("region {} leaves the workspace", i));
+      if (WallDistance(x, p.workspace) < -tol)
+        fail(fmt::format("region {} leaves the workspace: vertex ({}, {}) is {:.3g} m outside", i, x.x(), x.y(),
+                         -WallDistance(x, p.workspace)));
     for (std::size_t k = 0; k < obstacles.size(); ++k) {
       const double area = hp.OverlapArea(p.obstacles[k]);
       if (area > tol) fail(fmt::format("region {} overlaps obstacle {} by {:.3g} m^2", i, k, area));

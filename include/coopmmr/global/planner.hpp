@@ -36,6 +36,14 @@ struct GlobalPlannerOptions {
   /// On failure, search for the widest formation that would pass and say
   /// where the gap is (costs ~20 extra path searches). Default true.
   bool diagnose_failure = true;
+  /// m: the path keeps at least this far from every obstacle and wall, even
+  /// when formation_radius is smaller (0 plans for a point). Default 1e-4.
+  /// Below about a micrometre Boost.Geometry's overlays of near-degenerate
+  /// maps (vertices 1e-12 m apart, cracks 1e-14 m wide between obstacles;
+  /// found by the geometry fuzzer) give wrong free space; no robot resolves
+  /// a tenth of a millimetre. GlobalPlan::dilation_radius is the radius used.
+  /// Must be > 0.
+  double min_clearance = 1e-4;
 
   /// True when every option is usable; otherwise false with `error` set.
   bool IsValid(std::string* error) const;
@@ -48,6 +56,8 @@ enum class GlobalPlanStatus {
   kGoalBlocked,     ///< ... at the goal
   kNoPath,          ///< start and goal are not connected for this radius
   kRegionFailure,   ///< a path exists but no convex region could be built around a segment
+  kGeometryFailure, ///< the path failed the planner's own clearance check against the raw obstacles
+                    ///< (a polygon operation went wrong); no plan is given rather than an unsafe one
 };
 
 const char* ToString(GlobalPlanStatus status);
