@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
@@ -97,6 +98,7 @@ std::string SummaryToJson(const sim::RunResult& run, const verify::VerifyReport&
                         {"status", h.status()},
                         {"solver_status", nmpc::ToString(h.solver_status)},
                         {"fell_back_to_ipopt", h.fell_back},
+                        {"evasive", h.evasive},
                         {"setup_time_s", h.setup_time},
                         {"evaluation_time_s", h.eval_time},
                         {"linear_solver_time_s", h.linear_solver_time},
@@ -108,6 +110,7 @@ std::string SummaryToJson(const sim::RunResult& run, const verify::VerifyReport&
   j["solve_time_s"] = {{"min", st.min}, {"mean", st.mean}, {"sd", st.sd}, {"max", st.max}};
   j["iterations"] = {{"mean", Of(iterations).mean}, {"max", Of(iterations).max}};
   j["failed_horizons"] = run.failures;
+  j["evasive_horizons"] = std::count_if(run.horizons.begin(), run.horizons.end(), [](const auto& h) { return h.evasive; });
 
   // Table 3's control effort: ||u^k||_2 of the whole team's input at each
   // executed step; its sum, mean and standard deviation.

@@ -31,6 +31,8 @@ bool ControllerOptions::IsValid(std::string* error) const {
   if (cold_start_max_iterations < 1) return fail("cold_start_max_iterations must be >= 1");
   if (!(warm_start_barrier > 0)) return fail("warm_start_barrier must be > 0");
   if (evaluation_threads < 1) return fail("evaluation_threads must be >= 1");
+  if (!(evasive_slack_weight >= 0) || !std::isfinite(evasive_slack_weight))
+    return fail("evasive_slack_weight must be >= 0 and finite");
   return solver.IsValid(error);
 }
 
@@ -185,7 +187,7 @@ Multipliers NmpcController::ShiftedMultipliers(const HorizonNlp& nlp) const {
 HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<PredictedObstacle>& obstacles,
                                   const std::vector<FormationState>& states,
                                   const std::vector<std::vector<Eigen::VectorXd>>& inputs,
-                                  const std::vector<int>& region_of_step, double prune_distance) {
+                                  const std::vector<int>& region_of_step, double prune_distance, double slack_weight) {
   const auto start = std::chrono::steady_clock::now();
   const int n = options_.horizon_steps, robots = static_cast<int>(model_.robots.size());
   const int last = static_cast<int>(route_.samples.size()) - 1;
@@ -201,12 +203,16 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
   data.obstacles = obstacles;
   data.evaluation_threads = options_.evaluation_threads;
   data.region_of_step = region_of_step;
-  const std::vector<double> guess = HorizonLayout(model_, n).Pack(states, inputs);
+  data.dynamic_slack_weight = slack_weight;
+  data.hard_dynamic_steps = options_.execute_steps;
+  std::vector<double> guess = HorizonLayout(model_, n).Pack(states, inputs);
   if (prune_distance < kInfinity) {
     data.prune_at = guess;
     data.prune_distance = prune_distance;
   }
   HorizonNlp nlp(model_, std::move(data));
+  constexpr double kSlackStart = 1.0;  // m^2: room for the guess's intrusions
+  if (nlp.slack_index() >= 0) guess.push_back(kSlackStart);
   nlp.SetInitialPoint(guess);
   plan.num_variables = nlp.num_variables();
   plan.num_constraints = nlp.num_constraints();
@@ -233,6 +239,7 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
   // Pruned rows were far from active at the guess; the plan must hold them too.
   plan.full_region_violation = std::max(0.0, nlp.FullViolation(plan.solve.x));
   if (plan.full_region_violation > options_.feasibility_tolerance) plan.executable = false;
+  if (nlp.slack_index() >= 0) plan.predicted_intrusion = plan.solve.x[At(nlp.slack_index())];
   return plan;
 }
 
@@ -269,6 +276,17 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
     plan = Solve(x0, obstacles, states, inputs, region_of_step, kInfinity);
     plan.resolved_with_all_faces = true;
     plan.solve.timing.total += first_time;
+  }
+  if (!plan.executable && !obstacles.empty() && options_.evasive_slack_weight > 0) {
+    const double spent = plan.solve.timing.total + plan.setup_seconds;
+    HorizonPlan evasive = Solve(x0, obstacles, states, inputs, region_of_step, kInfinity, options_.evasive_slack_weight);
+    evasive.solve.timing.total += spent;
+    evasive.evasive = true;
+    if (evasive.executable) {
+      plan = std::move(evasive);
+    } else {
+      plan.solve.timing.total = evasive.solve.timing.total;  // the time of both, the hard plan's status
+    }
   }
   // After a plan that may not run, the next starts from rest. Retrying the
   // same warm start first (with the cold-start caps) was tried: at

@@ -56,6 +56,10 @@ HorizonNlp::HorizonNlp(const FormationModel& model, HorizonData data)
   num_variables_ = layout_.num_variables();
   if (!data_.prune_at.empty() && data_.prune_at.size() != At(num_variables_))
     throw std::invalid_argument("HorizonNlp: prune_at is not a point of the program");
+  if (data_.dynamic_slack_weight > 0) {
+    if (!data_.prune_at.empty()) throw std::invalid_argument("HorizonNlp: the evasive program is not pruned");
+    slack_index_ = num_variables_++;
+  }
   BuildBlocks();
   BuildPatterns();
   // Halves of about equal work for two threads: a block's jets cost about
@@ -154,14 +158,25 @@ void HorizonNlp::BuildBlocks() {
     for (const PredictedObstacle& o : data_.obstacles)
       obstacles.push_back({o.At(k * dt), o.radius + model_.d_safe_dyn});
     const int o = ObjectIndex(k);
+    const bool soft = slack_index_ >= 0 && k > data_.hard_dynamic_steps && !obstacles.empty();
+    // The dynamic rows, which come last, relaxed by the slack (SoftenedTail).
+    auto add = [&](std::vector<int> vars, auto rows, int dynamic_rows, RowTag tag) {
+      if (!soft) return AddInequalities(std::move(vars), std::move(rows), tag);
+      const int slack_at = static_cast<int>(vars.size());
+      vars.push_back(slack_index_);
+      AddInequalities(std::move(vars), SoftenedTail<decltype(rows)>{std::move(rows), slack_at, dynamic_rows}, tag);
+    };
+    const int num_obstacles = static_cast<int>(obstacles.size());
     for (int i = 0; i < n; ++i) {
       const RobotModel& r = model_.robots[At(i)];
       const std::vector<int> state = Range(StateIndex(i, k), r.num_states());
       AddBlock(MakeBlock(Concat(state, Range(o, 4)), num_rows_, GraspRows{&r}), true, {kGraspRows, k, i});
-      AddInequalities(Concat(state, {o, o + 1, o + 3}), RobotClearanceRows{&r, faces, obstacles, model_.d_safe},
-                      {kRobotClearanceRows, k, i});
+      RobotClearanceRows rows{&r, faces, obstacles, model_.d_safe};
+      const int dynamic_rows = rows.num_dynamic_discs() * num_obstacles;
+      add(Concat(state, {o, o + 1, o + 3}), std::move(rows), dynamic_rows, {kRobotClearanceRows, k, i});
     }
-    AddInequalities({o, o + 1, o + 3}, ObjectClearanceRows{&model_, faces, obstacles}, {kObjectClearanceRows, k, 0});
+    add({o, o + 1, o + 3}, ObjectClearanceRows{&model_, faces, obstacles},
+        static_cast<int>(model_.object_discs.size()) * num_obstacles, {kObjectClearanceRows, k, 0});
   }
 }
 
@@ -265,6 +280,7 @@ void HorizonNlp::Bounds(double* x_lo, double* x_hi, double* g_lo, double* g_hi) 
   for (int i = 0; i < n; ++i)
     for (int c = 0; c < model_.robots[At(i)].num_states(); ++c)
       x_lo[StateIndex(i, 0) + c] = x_hi[StateIndex(i, 0) + c] = data_.initial.robots[At(i)][c];
+  if (slack_index_ >= 0) x_lo[slack_index_] = 0.0;
   for (int r = 0; r < num_rows_; ++r) {
     g_lo[r] = row_is_equality_[At(r)] ? 0.0 : -kInfinity;
     g_hi[r] = 0.0;
@@ -291,6 +307,7 @@ double HorizonNlp::Cost(const double* x) const {
       for (std::size_t u = 0; u < w.size(); ++u) f += w[u] * x[InputIndex(i, k) + static_cast<int>(u)] * x[InputIndex(i, k) + static_cast<int>(u)];
     }
   }
+  if (slack_index_ >= 0) f += data_.dynamic_slack_weight * x[slack_index_];
   return f;
 }
 
@@ -312,6 +329,7 @@ void HorizonNlp::CostGradient(const double* x, double* gradient) const {
       }
     }
   }
+  if (slack_index_ >= 0) gradient[slack_index_] = data_.dynamic_slack_weight;
 }
 
 void HorizonNlp::Constraints(const double* x, double* g) const {

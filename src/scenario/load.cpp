@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <fmt/format.h>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -146,7 +147,8 @@ DynamicObstacle ParseDynamic(const Reader& r, const YAML::Node& n, const std::st
   r.AllowOnly(n, path, {"name", "radius", "waypoints"});
   DynamicObstacle d;
   const YAML::Node name = n["name"];
-  d.name = name.IsDefined() && name.IsScalar() ? name.Scalar() : path;
+  if (name.IsDefined() && !name.IsScalar()) r.Fail(path + ".name", name, "must be text");
+  d.name = name.IsDefined() ? name.Scalar() : path;
   d.radius = r.Positive(r.Require(n, path, "radius"), path + ".radius");
   const std::string wp_path = path + ".waypoints";
   const YAML::Node wps = r.Require(n, path, "waypoints");
@@ -337,8 +339,16 @@ Scenario Parse(const Reader& r, const YAML::Node& root, const std::string& file)
   }
   if (const auto dyn = root["dynamic_obstacles"]; dyn.IsDefined() && !dyn.IsNull()) {
     if (!dyn.IsSequence()) r.Fail("dynamic_obstacles", dyn, "must be a list");
-    for (std::size_t i = 0; i < dyn.size(); ++i)
-      s.dynamic_obstacles.push_back(ParseDynamic(r, dyn[i], Reader::Index("dynamic_obstacles", i)));
+    for (std::size_t i = 0; i < dyn.size(); ++i) {
+      const std::string path = Reader::Index("dynamic_obstacles", i);
+      DynamicObstacle d = ParseDynamic(r, dyn[i], path);
+      // The report and the outputs tell obstacles apart by name.
+      for (std::size_t k = 0; k < s.dynamic_obstacles.size(); ++k)
+        if (s.dynamic_obstacles[k].name == d.name)
+          r.Fail(path + ".name", dyn[i]["name"],
+                 fmt::format("'{}' is already the name of dynamic_obstacles[{}]", d.name, k));
+      s.dynamic_obstacles.push_back(std::move(d));
+    }
   }
 
   const YAML::Node obj = r.Require(root, "", "object");
@@ -395,6 +405,8 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& file_nam
 }
 
 Scenario LoadScenario(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw ScenarioError(path, "", 0, "is a directory, not a scenario file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ScenarioError(path, "", 0, "cannot open the file (missing or unreadable)");
   std::ostringstream text;

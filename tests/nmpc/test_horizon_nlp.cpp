@@ -33,8 +33,10 @@ Fixture Make(const std::string& name) {
 // near the start state (so trigonometric terms are far from special angles).
 // `pruned_threaded`: rows with slack >= 0.3 at x left out (their weighted
 // Hessians then go through SelectedRows), and two evaluation threads.
+// `evasive`: the evasive program (dynamic rows after step 2 softened by a
+// slack, the last variable).
 std::unique_ptr<HorizonNlp> MakeNlp(const Fixture& f, int steps, std::vector<double>& x, unsigned seed,
-                                    bool pruned_threaded = false) {
+                                    bool pruned_threaded = false, bool evasive = false) {
   HorizonData d;
   d.steps = steps;
   d.initial = sim::StartState(f.s, f.formation.robots);
@@ -57,6 +59,11 @@ std::unique_ptr<HorizonNlp> MakeNlp(const Fixture& f, int steps, std::vector<dou
     d.prune_distance = 0.3;
     d.evaluation_threads = 2;
   }
+  if (evasive) {
+    d.dynamic_slack_weight = 1e3;
+    d.hard_dynamic_steps = 2;
+    x.push_back(0.4);
+  }
   auto nlp = std::make_unique<HorizonNlp>(f.model, d);
   if (pruned_threaded) {
     EXPECT_GT(nlp->num_pruned_rows(), 0);
@@ -66,11 +73,11 @@ std::unique_ptr<HorizonNlp> MakeNlp(const Fixture& f, int steps, std::vector<dou
 
 double Scale(double a, double b) { return std::max({1.0, std::abs(a), std::abs(b)}); }
 
-void CheckDerivatives(const std::string& scenario_name, bool pruned_threaded = false) {
+void CheckDerivatives(const std::string& scenario_name, bool pruned_threaded = false, bool evasive = false) {
   const Fixture f = Make(scenario_name);
   ASSERT_TRUE(f.plan.ok());
   std::vector<double> x;
-  const auto nlp = MakeNlp(f, 4, x, 7, pruned_threaded);
+  const auto nlp = MakeNlp(f, 4, x, 7, pruned_threaded, evasive);
   const int n = nlp->num_variables(), m = nlp->num_constraints();
   const SparsityPattern& jp = nlp->JacobianPattern();
   std::vector<double> jac(static_cast<std::size_t>(jp.size()));
@@ -139,6 +146,49 @@ TEST(HorizonNlp, DerivativesMatchFiniteDifferencesHolonomic) { CheckDerivatives(
 // Pruned blocks fold their weights through SelectedRows; two threads split
 // the blocks.
 TEST(HorizonNlp, DerivativesMatchFiniteDifferencesPrunedAndThreaded) { CheckDerivatives("paper_sim", true); }
+// The slack enters the softened rows through SoftenedTail, and the cost.
+TEST(HorizonNlp, DerivativesMatchFiniteDifferencesEvasive) { CheckDerivatives("paper_sim", false, true); }
+
+// Raising the evasive program's slack by 1 lowers exactly the dynamic rows
+// of steps after hard_dynamic_steps by 1, and raises the cost by its weight.
+TEST(HorizonNlp, EvasiveSlackRelaxesOnlyTheLaterDynamicRows) {
+  const Fixture f = Make("compare");
+  std::vector<double> x, x_plain;
+  const auto plain = MakeNlp(f, 4, x_plain, 7);
+  const auto nlp = MakeNlp(f, 4, x, 7, false, true);
+  ASSERT_EQ(nlp->num_variables(), plain->num_variables() + 1);
+  ASSERT_EQ(nlp->slack_index(), plain->num_variables());
+  ASSERT_EQ(plain->slack_index(), -1);
+  ASSERT_EQ(nlp->num_constraints(), plain->num_constraints());
+  const int m = nlp->num_constraints();
+  std::vector<double> g0(static_cast<std::size_t>(m)), g1(static_cast<std::size_t>(m)), g_plain(static_cast<std::size_t>(m));
+  std::vector<double> x1 = x, x_zero = x;
+  x1.back() += 1.0;
+  x_zero.back() = 0.0;
+  nlp->Constraints(x.data(), g0.data());
+  nlp->Constraints(x1.data(), g1.data());
+  int relaxed = 0;
+  for (int r = 0; r < m; ++r) {
+    const double change = g1[static_cast<std::size_t>(r)] - g0[static_cast<std::size_t>(r)];
+    ASSERT_TRUE(std::abs(change) < 1e-12 || std::abs(change + 1.0) < 1e-12) << "row " << r << " moved by " << change;
+    relaxed += change < -0.5 ? 1 : 0;
+  }
+  // compare: 1 obstacle pair in the fixture x 2 obstacles; steps 3 and 4 of
+  // 4; per step each robot's dynamic discs and the object's discs.
+  int per_step = static_cast<int>(f.model.object_discs.size());
+  for (const auto& r : f.model.robots) per_step += 1 + static_cast<int>(r.collision.link_discs.size());
+  EXPECT_EQ(relaxed, 2 * 2 * per_step);
+  // At s = 0 the evasive program's rows are the hard program's.
+  nlp->Constraints(x_zero.data(), g0.data());
+  plain->Constraints(x_plain.data(), g_plain.data());
+  for (int r = 0; r < m; ++r) EXPECT_NEAR(g0[static_cast<std::size_t>(r)], g_plain[static_cast<std::size_t>(r)], 1e-12) << r;
+  EXPECT_NEAR(nlp->Cost(x1.data()) - nlp->Cost(x.data()), 1e3, 1e-6);
+  std::vector<double> lo(static_cast<std::size_t>(nlp->num_variables())), hi(lo.size());
+  std::vector<double> gl(static_cast<std::size_t>(m)), gu(static_cast<std::size_t>(m));
+  nlp->Bounds(lo.data(), hi.data(), gl.data(), gu.data());
+  EXPECT_EQ(lo.back(), 0.0);
+  EXPECT_EQ(hi.back(), kInfinity);
+}
 
 }  // namespace
 }  // namespace coopmmr::nmpc

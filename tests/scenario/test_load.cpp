@@ -96,7 +96,11 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"too many horizon steps", R"(dt: 0\.25)", "dt: 0.0001", "planner.horizon", "at most 1000"},
         BadCase{"too many run steps", R"(max_time: [0-9.]+)", "max_time: 1.0e7", "planner.max_time", "at most"},
         BadCase{"unknown solver", R"(solver: ipopt)", "solver: magic", "planner.solver",
-                "unknown solver"}),
+                "unknown solver"},
+        BadCase{"dynamic obstacle name taken", R"(name: upper_room)", "name: crossing", "dynamic_obstacles[1].name",
+                "already the name of dynamic_obstacles[0]"},
+        BadCase{"dynamic obstacle name not text", R"(name: upper_room)", "name: {a: 1}",
+                "dynamic_obstacles[1].name", "must be text"}),
     [](const ::testing::TestParamInfo<BadCase>& param) {
       return std::regex_replace(param.param.name, std::regex("[^A-Za-z0-9]"), "_");
     });
@@ -144,6 +148,12 @@ TEST(LoadScenario, MalformedYamlAndMissingFile) {
     LoadScenario("/nonexistent/file.yaml");
   } catch (const ScenarioError& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/file.yaml"), std::string::npos);
+  }
+  try {
+    LoadScenario(COOPMMR_SOURCE_DIR);
+    FAIL() << "a directory was read as a scenario";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(e.message().find("is a directory"), std::string::npos) << e.what();
   }
 }
 

@@ -100,7 +100,9 @@ void ExpectStopsWhereNotExecuted(const Outcome& o) {
 
 TEST(FailurePaths, FailedSolvesStopTheRobotsAndTheRunRecovers) {
   const scenario::Scenario s = Load("tests/data/short_hop.yaml");
-  const Outcome o = RunLoop(s, std::make_unique<FailingSolver>([](int call) { return call == 2 || call == 3; }));
+  // Solves 2 to 5: the second and third horizons, each the plan and then the
+  // evasive program tried after it (short_hop has a dynamic obstacle).
+  const Outcome o = RunLoop(s, std::make_unique<FailingSolver>([](int call) { return call >= 2 && call <= 5; }));
   ExpectSafe(o);
   ExpectStopsWhereNotExecuted(o);
   EXPECT_EQ(o.run.failures, 2);
@@ -174,6 +176,64 @@ TEST(FailurePaths, ADynamicObstacleFasterThanTheRobotsIsWaitedFor) {
   ExpectSafe(o);
   EXPECT_TRUE(o.run.reached()) << o.run.reason;
   EXPECT_GT(o.run.time_to_goal, 32.0) << "it crossed the sprinter's sweep while it swept";
+}
+
+// An obstacle as wide as the room coming head-on, faster than the robots: the
+// formation can neither sidestep it (the room is too narrow) nor back far
+// enough (the wall), so within T_h = 9 s it reaches the formation whatever
+// the plan and every hard plan is infeasible. Within T_e = 3 s it does not.
+// The paper's policy stands still and waits to be hit; the evasive program
+// keeps the executed T_e clear and backs away, shrinking the intrusion.
+TEST(FailurePaths, AnIntrusionNoPlanAvoidsIsPutOffByTheEvasiveProgram) {
+  scenario::Scenario s = Load("scenarios/compare.yaml");
+  s.dynamic_obstacles.clear();
+  const auto formation = robot::NominalFormation(s, s.object.start);
+  const auto global_plan = global::PlanGlobal(global::MakeGlobalProblem(s, formation.radius));
+  ASSERT_TRUE(global_plan.ok());
+  const nmpc::FormationModel model = sim::MakeFormationModel(s, formation.robots);
+  const nmpc::FormationState x0 = sim::StartState(s, formation.robots);
+  double front = -1e9;
+  for (const auto& r : formation.robots) front = std::max(front, r.x);
+  const double radius = 2.3, speed = 0.6, gap = 2.0;  // gap: front base disc to obstacle disc, m
+  const double reach = nmpc::MakeRobotCollisionModel(s.robots[0].type).base_radius + radius + s.planner.d_safe_dyn;
+  const std::vector<nmpc::PredictedObstacle> obstacles{{{front + reach + gap, 2.5}, {-speed, 0.0}, radius}};
+  ASSERT_GT(speed * s.planner.horizon, gap) << "it must reach the formation within the horizon";
+  ASSERT_LT(speed * s.planner.execute, gap) << "and not within T_e";
+
+  auto plan_with = [&](double evasive_weight) {
+    nmpc::ControllerOptions options = sim::MakeControllerOptions(s);
+    options.solver.max_cpu_time = 1000.0;
+    options.cold_start_max_cpu_time = 1000.0;
+    options.evasive_slack_weight = evasive_weight;
+    nmpc::NmpcController controller(model, sim::MakeRoute(global_plan), options, nmpc::MakeSolver(s.planner.solver));
+    return controller.Plan(x0, obstacles);
+  };
+  const nmpc::HorizonPlan hard = plan_with(0.0);
+  EXPECT_FALSE(hard.executable) << "a hard plan avoided the obstacle; the test's premise is wrong: "
+                                << nmpc::ToString(hard.solve.status) << " " << hard.solve.iterations << " it, violation "
+                                << hard.solve.max_violation << (hard.solve.fell_back ? " (Ipopt)" : "")
+                                << " front " << front << " reach " << reach;
+  EXPECT_FALSE(hard.evasive);
+  const nmpc::HorizonPlan evasive = plan_with(1e6);
+  ASSERT_TRUE(evasive.executable) << nmpc::ToString(evasive.solve.status);
+  EXPECT_TRUE(evasive.evasive);
+  EXPECT_GT(evasive.predicted_intrusion, 0.0);
+  EXPECT_LE(evasive.solve.max_violation, 1e-6);
+  // The closest any base comes to the predicted obstacle over the horizon:
+  // the evasive plan stays further away than standing still would.
+  auto closest = [&](auto state_at) {
+    double d = 1e9;
+    for (int k = 0; k <= static_cast<int>(evasive.states.size()) - 1; ++k) {
+      const nmpc::FormationState& x = state_at(k);
+      for (const auto& r : x.robots)
+        d = std::min(d, (Eigen::Vector2d(r[0], r[1]) - obstacles[0].At(k * s.planner.dt)).norm() - reach);
+    }
+    return d;
+  };
+  const double standing = closest([&](int) -> const nmpc::FormationState& { return x0; });
+  const double moving = closest([&](int k) -> const nmpc::FormationState& { return evasive.states[static_cast<std::size_t>(k)]; });
+  EXPECT_LT(standing, 0.0);
+  EXPECT_GT(moving, standing + 0.1) << "standing " << standing << " m, evasive " << moving << " m";
 }
 
 }  // namespace

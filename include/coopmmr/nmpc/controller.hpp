@@ -54,6 +54,17 @@ struct ControllerOptions {
   /// for (keeps the index monotone on routes that pass near themselves).
   /// Default 80 samples.
   int reference_search_window = 80;
+  /// When a plan may not run and dynamic obstacles are about, the evasive
+  /// program is tried before the robots stop: the dynamic rows beyond the
+  /// executed T_e are softened by a slack with this weight per m^2 of
+  /// predicted intrusion (HorizonData::dynamic_slack_weight); every static,
+  /// grasp, limit row and the dynamic rows over T_e stay hard, so what is
+  /// executed keeps every guarantee. It serves where every hard plan is
+  /// infeasible because an obstacle (predicted at constant velocity) would
+  /// reach the formation late in the horizon whatever it does: standing
+  /// still there let it walk into the formation. Default 1e6; 0 stops at
+  /// once (the paper's policy). Must be >= 0.
+  double evasive_slack_weight = 1e6;
   bool IsValid(std::string* error) const;
 };
 
@@ -82,6 +93,12 @@ struct HorizonPlan {
   double setup_seconds = 0.0;          ///< building the NLP and its patterns
   double full_region_violation = 0.0;  ///< of the plan against every row, pruned ones included
   bool resolved_with_all_faces = false;  ///< the pruned NLP's plan broke a pruned row
+  /// The hard program's plan could not run; this is the evasive program's
+  /// (ControllerOptions::evasive_slack_weight), with predicted_intrusion
+  /// its slack: the worst predicted intrusion after T_e, m^2 of squared
+  /// distance (0 when it avoided every obstacle after all).
+  bool evasive = false;
+  double predicted_intrusion = 0.0;
   std::vector<std::uint64_t> row_keys;   ///< of the NLP solved (HorizonNlp::RowKeys), with warm_start_multipliers
 };
 
@@ -110,7 +127,7 @@ class NmpcController {
   int NearestReferenceIndex(const Vec2& p);
   HorizonPlan Solve(const FormationState& x0, const std::vector<PredictedObstacle>& obstacles,
                     const std::vector<FormationState>& states, const std::vector<std::vector<Eigen::VectorXd>>& inputs,
-                    const std::vector<int>& region_of_step, double prune_distance);
+                    const std::vector<int>& region_of_step, double prune_distance, double slack_weight = 0.0);
   std::vector<int> RegionsPerStep(int lambda, const std::vector<FormationState>& guess) const;
   Multipliers ShiftedMultipliers(const HorizonNlp& nlp) const;
   /// The cold-start guess: the formation held still at x0 for the whole

@@ -54,6 +54,15 @@ struct HorizonData {
   /// The route region of each step (k = 0..N), when known: it tells rows
   /// of different regions apart in RowKeys (for warm-starting multipliers).
   std::vector<int> region_of_step;
+  /// > 0 makes this the evasive program: the dynamic-obstacle rows of steps
+  /// k > hard_dynamic_steps become g - s <= 0 with one slack s >= 0 shared
+  /// by all of them (the program's last variable), and weight * s joins the
+  /// cost. Its solution keeps the worst predicted intrusion after step
+  /// hard_dynamic_steps smallest while every other row stays hard. 0
+  /// (default): every row hard, the paper's program.
+  /// @pre prune_at empty when > 0 (std::invalid_argument otherwise).
+  double dynamic_slack_weight = 0.0;
+  int hard_dynamic_steps = 0;
   /// Threads sharing the Jacobian and Hessian evaluations (blocks split in
   /// fixed halves, so results do not depend on timing). Default 1.
   int evaluation_threads = 1;
@@ -116,6 +125,8 @@ class HorizonNlp final : public Nlp {
   const std::vector<std::uint64_t>& RowKeys() const { return row_keys_; }
   static std::uint64_t ShiftKey(std::uint64_t key, int steps);
   int num_pruned_rows() const { return pruned_rows_; }
+  /// Index of the evasive program's slack s, or -1 in the hard program.
+  int slack_index() const { return slack_index_; }
 
   // Nlp.
   int num_variables() const override { return num_variables_; }
@@ -150,6 +161,7 @@ class HorizonNlp final : public Nlp {
   std::vector<std::uint64_t> row_keys_;
   std::vector<std::unique_ptr<StageBlock>> all_inequalities_;  ///< unpruned, for FullViolation
   int pruned_rows_ = 0;
+  int slack_index_ = -1;
   std::vector<double> initial_point_;
   // Per block: which local entries are structurally nonzero and where they go.
   struct Scatter {

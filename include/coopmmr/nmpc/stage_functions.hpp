@@ -288,6 +288,30 @@ struct ObjectClearanceRows {
   }
 };
 
+/// Another stage function with its last `soft_rows` rows relaxed by a slack
+/// s >= 0, read from z[slack_index] (after the inner function's variables):
+///   out_r = inner_r(z) - s   for r >= num_rows() - soft_rows.
+/// The evasive program softens the dynamic-obstacle rows this way; they come
+/// last in RobotClearanceRows and ObjectClearanceRows.
+template <class F>
+struct SoftenedTail {
+  F inner;
+  int slack_index = 0;
+  int soft_rows = 0;
+  int num_rows() const { return inner.num_rows(); }
+  template <typename T>
+  void operator()(const T* z, T* out) const {
+    inner(z, out);
+    for (int r = num_rows() - soft_rows; r < num_rows(); ++r) out[r] = out[r] - z[slack_index];
+  }
+  template <typename T>
+  T Weighted(const T* z, const double* w) const {
+    double total = 0.0;
+    for (int r = num_rows() - soft_rows; r < num_rows(); ++r) total += w[r];
+    return inner.Weighted(z, w) - total * z[slack_index];
+  }
+};
+
 /// Some rows of another stage function: those in `kept` (ascending). The
 /// NMPC leaves out inequalities that are far from active at its starting
 /// guess and checks them on the solution (see HorizonNlp).
