@@ -180,19 +180,19 @@ Polygon UnionAroundSegment(const Polygon& a, const Polygon& b, const Vec2& p0, c
 // the boundary of the union).
 bool IsFree(const geometry::HPolygon& region, const geometry::Box& workspace,
             const std::vector<geometry::VertexList>& obstacles) {
-  constexpr double kWallTolerance = 1e-9;  // m
+  const Vec2 tolerance(1e-9, 1e-9);  // m
+  const geometry::Box room(workspace.min_corner() - tolerance, workspace.max_corner() + tolerance);
   for (const Vec2& v : region.vertices())
-    if (v.x() < workspace.min_corner().x() - kWallTolerance || v.x() > workspace.max_corner().x() + kWallTolerance ||
-        v.y() < workspace.min_corner().y() - kWallTolerance || v.y() > workspace.max_corner().y() + kWallTolerance)
-      return false;
+    if (!bg::covered_by(v, room)) return false;
   for (const auto& o : obstacles)
     if (region.OverlapArea(o) > kOverlapTolerance) return false;
   return true;
 }
 
 std::optional<geometry::ConvexifyResult> ConvexRegionAround(const Polygon& a, const Polygon& b, const Vec2& p0,
-                                                            const Vec2& p1, double r_f, const GlobalProblem& p,
+                                                            const Vec2& p1, const GlobalProblem& p,
                                                             const geometry::ConvexifyOptions& options) {
+  const double r_f = p.formation_radius;
   std::vector<Polygon> candidates{UnionAroundSegment(a, b, p0, p1), a, b};
   const Vec2 along = (p1 - p0).norm() > 1e-12 ? Vec2((p1 - p0).normalized()) : Vec2::UnitX();
   const Vec2 side = 0.7 * r_f * geometry::Perp(along), ahead = 0.7 * r_f * along;
@@ -234,7 +234,7 @@ std::vector<ConvexRegion> BuildRegions(const GlobalProblem& p, const std::vector
       continue;
     }
     std::optional<geometry::ConvexifyResult> c =
-        ConvexRegionAround(view(i), view(i + 1), path[i], path[i + 1], p.formation_radius, p, o.convexify);
+        ConvexRegionAround(view(i), view(i + 1), path[i], path[i + 1], p, o.convexify);
     if (!c) throw std::runtime_error(fmt::format("no convex region could be built around path segment {}", i));
     regions.push_back({static_cast<int>(i), c->region, c->base_ellipse, static_cast<int>(c->cuts.size())});
   }
@@ -243,7 +243,7 @@ std::vector<ConvexRegion> BuildRegions(const GlobalProblem& p, const std::vector
   // leaving no room there for the whole formation (measured on
   // concave_clutter: 0.16 m about the goal with r_f = 0.75 m).
   auto around_point = [&](std::size_t k) -> std::optional<ConvexRegion> {
-    const auto c = ConvexRegionAround(view(k), view(k), path[k], path[k], p.formation_radius, p, o.convexify);
+    const auto c = ConvexRegionAround(view(k), view(k), path[k], path[k], p, o.convexify);
     if (!c) return std::nullopt;
     return ConvexRegion{-1, c->region, c->base_ellipse, static_cast<int>(c->cuts.size())};
   };

@@ -281,9 +281,9 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
     const double spent = plan.solve.timing.total + plan.setup_seconds;
     HorizonPlan evasive = Solve(x0, obstacles, states, inputs, region_of_step, kInfinity, options_.evasive_slack_weight);
     evasive.solve.timing.total += spent;
-    evasive.evasive = true;
     if (evasive.executable) {
       plan = std::move(evasive);
+      plan.evasive = true;
     } else {
       plan.solve.timing.total = evasive.solve.timing.total;  // the time of both, the hard plan's status
     }

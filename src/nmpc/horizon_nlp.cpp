@@ -159,24 +159,20 @@ void HorizonNlp::BuildBlocks() {
       obstacles.push_back({o.At(k * dt), o.radius + model_.d_safe_dyn});
     const int o = ObjectIndex(k);
     const bool soft = slack_index_ >= 0 && k > data_.hard_dynamic_steps && !obstacles.empty();
-    // The dynamic rows, which come last, relaxed by the slack (SoftenedTail).
-    auto add = [&](std::vector<int> vars, auto rows, int dynamic_rows, RowTag tag) {
+    auto add = [&](std::vector<int> vars, auto rows, RowTag tag) {
       if (!soft) return AddInequalities(std::move(vars), std::move(rows), tag);
       const int slack_at = static_cast<int>(vars.size());
       vars.push_back(slack_index_);
-      AddInequalities(std::move(vars), SoftenedTail<decltype(rows)>{std::move(rows), slack_at, dynamic_rows}, tag);
+      AddInequalities(std::move(vars), SoftenedDynamicRows<decltype(rows)>{std::move(rows), slack_at}, tag);
     };
-    const int num_obstacles = static_cast<int>(obstacles.size());
     for (int i = 0; i < n; ++i) {
       const RobotModel& r = model_.robots[At(i)];
       const std::vector<int> state = Range(StateIndex(i, k), r.num_states());
       AddBlock(MakeBlock(Concat(state, Range(o, 4)), num_rows_, GraspRows{&r}), true, {kGraspRows, k, i});
-      RobotClearanceRows rows{&r, faces, obstacles, model_.d_safe};
-      const int dynamic_rows = rows.num_dynamic_discs() * num_obstacles;
-      add(Concat(state, {o, o + 1, o + 3}), std::move(rows), dynamic_rows, {kRobotClearanceRows, k, i});
+      add(Concat(state, {o, o + 1, o + 3}), RobotClearanceRows{&r, faces, obstacles, model_.d_safe},
+          {kRobotClearanceRows, k, i});
     }
-    add({o, o + 1, o + 3}, ObjectClearanceRows{&model_, faces, obstacles},
-        static_cast<int>(model_.object_discs.size()) * num_obstacles, {kObjectClearanceRows, k, 0});
+    add({o, o + 1, o + 3}, ObjectClearanceRows{&model_, faces, obstacles}, {kObjectClearanceRows, k, 0});
   }
 }
 

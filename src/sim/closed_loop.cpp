@@ -91,8 +91,7 @@ RunResult RunClosedLoop(const scenario::Scenario& s, nmpc::NmpcController& contr
     h.fell_back = plan.solve.fell_back;
     h.solver_status = plan.solve.status;
     h.executed = plan.executable;
-    h.evasive = plan.evasive && plan.executable;
-    h.predicted_intrusion = h.evasive ? plan.predicted_intrusion : 0.0;
+    h.evasive = plan.evasive;
     h.max_violation = plan.solve.max_violation;
     h.num_variables = plan.num_variables;
     h.num_constraints = plan.num_constraints;

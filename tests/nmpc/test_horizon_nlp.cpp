@@ -146,7 +146,7 @@ TEST(HorizonNlp, DerivativesMatchFiniteDifferencesHolonomic) { CheckDerivatives(
 // Pruned blocks fold their weights through SelectedRows; two threads split
 // the blocks.
 TEST(HorizonNlp, DerivativesMatchFiniteDifferencesPrunedAndThreaded) { CheckDerivatives("paper_sim", true); }
-// The slack enters the softened rows through SoftenedTail, and the cost.
+// The slack enters the softened rows through SoftenedDynamicRows, and the cost.
 TEST(HorizonNlp, DerivativesMatchFiniteDifferencesEvasive) { CheckDerivatives("paper_sim", false, true); }
 
 // Raising the evasive program's slack by 1 lowers exactly the dynamic rows

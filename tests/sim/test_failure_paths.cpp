@@ -49,20 +49,40 @@ struct Outcome {
   io::MeasuredRun measured;
 };
 
-Outcome RunLoop(const scenario::Scenario& s, std::unique_ptr<nmpc::NlpSolver> solver, double cold_cap = 1000.0) {
-  const auto formation = robot::NominalFormation(s, s.object.start);
-  EXPECT_EQ(formation.status, robot::FormationStatus::kOk);
-  const auto plan = global::PlanGlobal(global::MakeGlobalProblem(s, formation.radius));
-  EXPECT_TRUE(plan.ok()) << plan.reason;
+// A scenario's team, global plan and controller model, as the pipeline
+// builds them; the model must outlive a controller made from it.
+struct Team {
+  robot::FormationResult formation;
+  global::GlobalPlan plan;
+  nmpc::FormationModel model;
+};
+
+Team MakeTeam(const scenario::Scenario& s) {
+  Team t;
+  t.formation = robot::NominalFormation(s, s.object.start);
+  EXPECT_EQ(t.formation.status, robot::FormationStatus::kOk);
+  t.plan = global::PlanGlobal(global::MakeGlobalProblem(s, t.formation.radius));
+  EXPECT_TRUE(t.plan.ok()) << t.plan.reason;
+  t.model = sim::MakeFormationModel(s, t.formation.robots);
+  return t;
+}
+
+// The scenario's controller options with solve caps far beyond any solve:
+// what a test sees must not depend on the machine's speed.
+nmpc::ControllerOptions Uncapped(const scenario::Scenario& s, double cold_cap = 1000.0) {
   nmpc::ControllerOptions options = sim::MakeControllerOptions(s);
-  options.solver.max_cpu_time = 1000.0;  // what a test sees must not depend on the machine's speed
+  options.solver.max_cpu_time = 1000.0;
   options.cold_start_max_cpu_time = cold_cap;
-  const nmpc::FormationModel model = sim::MakeFormationModel(s, formation.robots);
-  nmpc::NmpcController controller(model, sim::MakeRoute(plan), options,
+  return options;
+}
+
+Outcome RunLoop(const scenario::Scenario& s, std::unique_ptr<nmpc::NlpSolver> solver, double cold_cap = 1000.0) {
+  const Team team = MakeTeam(s);
+  nmpc::NmpcController controller(team.model, sim::MakeRoute(team.plan), Uncapped(s, cold_cap),
                                   solver ? std::move(solver) : nmpc::MakeSolver(s.planner.solver));
   Outcome o;
-  o.run = sim::RunClosedLoop(s, controller, sim::StartState(s, formation.robots));
-  o.measured = io::MeasureRun(s, o.run, plan.path_length);
+  o.run = sim::RunClosedLoop(s, controller, sim::StartState(s, team.formation.robots));
+  o.measured = io::MeasureRun(s, o.run, team.plan.path_length);
   return o;
 }
 
@@ -187,13 +207,11 @@ TEST(FailurePaths, ADynamicObstacleFasterThanTheRobotsIsWaitedFor) {
 TEST(FailurePaths, AnIntrusionNoPlanAvoidsIsPutOffByTheEvasiveProgram) {
   scenario::Scenario s = Load("scenarios/compare.yaml");
   s.dynamic_obstacles.clear();
-  const auto formation = robot::NominalFormation(s, s.object.start);
-  const auto global_plan = global::PlanGlobal(global::MakeGlobalProblem(s, formation.radius));
-  ASSERT_TRUE(global_plan.ok());
-  const nmpc::FormationModel model = sim::MakeFormationModel(s, formation.robots);
-  const nmpc::FormationState x0 = sim::StartState(s, formation.robots);
+  const Team team = MakeTeam(s);
+  ASSERT_TRUE(team.plan.ok());
+  const nmpc::FormationState x0 = sim::StartState(s, team.formation.robots);
   double front = -1e9;
-  for (const auto& r : formation.robots) front = std::max(front, r.x);
+  for (const auto& r : team.formation.robots) front = std::max(front, r.x);
   const double radius = 2.3, speed = 0.6, gap = 2.0;  // gap: front base disc to obstacle disc, m
   const double reach = nmpc::MakeRobotCollisionModel(s.robots[0].type).base_radius + radius + s.planner.d_safe_dyn;
   const std::vector<nmpc::PredictedObstacle> obstacles{{{front + reach + gap, 2.5}, {-speed, 0.0}, radius}};
@@ -201,11 +219,9 @@ TEST(FailurePaths, AnIntrusionNoPlanAvoidsIsPutOffByTheEvasiveProgram) {
   ASSERT_LT(speed * s.planner.execute, gap) << "and not within T_e";
 
   auto plan_with = [&](double evasive_weight) {
-    nmpc::ControllerOptions options = sim::MakeControllerOptions(s);
-    options.solver.max_cpu_time = 1000.0;
-    options.cold_start_max_cpu_time = 1000.0;
+    nmpc::ControllerOptions options = Uncapped(s);
     options.evasive_slack_weight = evasive_weight;
-    nmpc::NmpcController controller(model, sim::MakeRoute(global_plan), options, nmpc::MakeSolver(s.planner.solver));
+    nmpc::NmpcController controller(team.model, sim::MakeRoute(team.plan), options, nmpc::MakeSolver(s.planner.solver));
     return controller.Plan(x0, obstacles);
   };
   const nmpc::HorizonPlan hard = plan_with(0.0);

@@ -69,8 +69,8 @@ TEST_P(StressRunShard, NoTrajectoryBreaksAVerifiedConstraint) {
     EXPECT_FALSE(c.unsafe) << "seed " << seed << ": " << c.detail;
     EXPECT_EQ(c.outcome.rfind("invalid", 0), std::string::npos) << "seed " << seed << ": " << c.detail;
     // Struck while standing (the obstacle ran into the stopped formation) is
-    // reported, not failed: see StressCase::struck_while_standing.
-    if (c.struck_while_standing) std::cout << "seed " << seed << ": " << c.detail << "\n";
+    // reported, not failed: see StressCase::struck_while_standing. The
+    // report below lists each such case.
   }
   std::cout << StressReport(cases);
 }

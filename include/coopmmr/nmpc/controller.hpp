@@ -93,10 +93,10 @@ struct HorizonPlan {
   double setup_seconds = 0.0;          ///< building the NLP and its patterns
   double full_region_violation = 0.0;  ///< of the plan against every row, pruned ones included
   bool resolved_with_all_faces = false;  ///< the pruned NLP's plan broke a pruned row
-  /// The hard program's plan could not run; this is the evasive program's
-  /// (ControllerOptions::evasive_slack_weight), with predicted_intrusion
-  /// its slack: the worst predicted intrusion after T_e, m^2 of squared
-  /// distance (0 when it avoided every obstacle after all).
+  /// The hard program's plan could not run; this executable plan is the
+  /// evasive program's (ControllerOptions::evasive_slack_weight), with
+  /// predicted_intrusion its slack: the worst predicted intrusion after T_e,
+  /// m^2 of squared distance (0 when it avoided every obstacle after all).
   bool evasive = false;
   double predicted_intrusion = 0.0;
   std::vector<std::uint64_t> row_keys;   ///< of the NLP solved (HorizonNlp::RowKeys), with warm_start_multipliers

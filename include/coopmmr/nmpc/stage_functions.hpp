@@ -101,9 +101,10 @@ struct RobotClearanceRows {
 
   int num_static_discs() const { return 1 + static_cast<int>(robot->collision.arm_points.size()); }
   int num_dynamic_discs() const { return 1 + static_cast<int>(robot->collision.link_discs.size()); }
+  /// The dynamic rows, which come last (SoftenedDynamicRows relies on it).
+  int num_dynamic_rows() const { return num_dynamic_discs() * static_cast<int>(obstacles.size()); }
   int num_rows() const {
-    return num_static_discs() * static_cast<int>(faces.size() + robot->wedge.size()) +
-           num_dynamic_discs() * static_cast<int>(obstacles.size());
+    return num_static_discs() * static_cast<int>(faces.size() + robot->wedge.size()) + num_dynamic_rows();
   }
 
   template <typename T>
@@ -228,10 +229,9 @@ struct ObjectClearanceRows {
   const FormationModel* model;
   std::vector<Face> faces;
   std::vector<ObstacleDisc> obstacles;
-  int num_rows() const {
-    return static_cast<int>(model->object_footprint.size() * faces.size() +
-                            model->object_discs.size() * obstacles.size());
-  }
+  /// The dynamic rows, which come last (SoftenedDynamicRows relies on it).
+  int num_dynamic_rows() const { return static_cast<int>(model->object_discs.size() * obstacles.size()); }
+  int num_rows() const { return static_cast<int>(model->object_footprint.size() * faces.size()) + num_dynamic_rows(); }
   template <typename T>
   void operator()(const T* z, T* out) const {
     using std::cos, std::sin;
@@ -288,28 +288,29 @@ struct ObjectClearanceRows {
   }
 };
 
-/// Another stage function with its last `soft_rows` rows relaxed by a slack
-/// s >= 0, read from z[slack_index] (after the inner function's variables):
-///   out_r = inner_r(z) - s   for r >= num_rows() - soft_rows.
-/// The evasive program softens the dynamic-obstacle rows this way; they come
-/// last in RobotClearanceRows and ObjectClearanceRows.
+/// A clearance function (RobotClearanceRows, ObjectClearanceRows) with its
+/// dynamic-obstacle rows, the last inner.num_dynamic_rows(), relaxed by a
+/// slack s >= 0 read from z[slack_index] (after the inner function's
+/// variables): out_r = inner_r(z) - s there. The evasive program's rows.
 template <class F>
-struct SoftenedTail {
+struct SoftenedDynamicRows {
   F inner;
   int slack_index = 0;
-  int soft_rows = 0;
   int num_rows() const { return inner.num_rows(); }
   template <typename T>
   void operator()(const T* z, T* out) const {
     inner(z, out);
-    for (int r = num_rows() - soft_rows; r < num_rows(); ++r) out[r] = out[r] - z[slack_index];
+    for (int r = FirstSoftRow(); r < num_rows(); ++r) out[r] = out[r] - z[slack_index];
   }
   template <typename T>
   T Weighted(const T* z, const double* w) const {
     double total = 0.0;
-    for (int r = num_rows() - soft_rows; r < num_rows(); ++r) total += w[r];
+    for (int r = FirstSoftRow(); r < num_rows(); ++r) total += w[r];
     return inner.Weighted(z, w) - total * z[slack_index];
   }
+
+ private:
+  int FirstSoftRow() const { return num_rows() - inner.num_dynamic_rows(); }
 };
 
 /// Some rows of another stage function: those in `kept` (ascending). The

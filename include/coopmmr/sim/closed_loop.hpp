@@ -37,7 +37,6 @@ struct HorizonRecord {
   /// The hard plan could not run; the evasive one did (controller option
   /// evasive_slack_weight), keeping every guarantee over what was executed.
   bool evasive = false;
-  double predicted_intrusion = 0.0;  ///< m^2, the evasive plan's slack after T_e
   double max_violation = 0.0;
   int num_variables = 0, num_constraints = 0;
   std::string status() const;  ///< "solved", "feasible" (limit hit, plan safe) or "failed"
