@@ -40,6 +40,7 @@ set(COOPMMR_RUN_SOURCES
   nmpc/nlp_solver.cpp
   nmpc/box.cpp
   nmpc/kkt_system.cpp
+  nmpc/restoration_nlp.cpp
   nmpc/interior_point_solver.cpp
   nmpc/controller.cpp
   sim/from_scenario.cpp

@@ -6,9 +6,8 @@
 // Pieces: gradient-based scaling, centred bound multipliers and
 // least-squares equality multipliers at the start, monotone barrier update,
 // fraction-to-boundary rule, inertia correction by regularisation, filter
-// line search with second-order corrections. There is no restoration phase:
-// a failed line search ends the solve (kFailed) and MakeSolverWithFallback
-// hands the program to Ipopt.
+// line search with second-order corrections, and a feasibility restoration
+// phase (section 3.3) where the line search or the factorisation fails.
 
 #include <chrono>
 #include <cstdio>
@@ -17,6 +16,7 @@
 #include <limits>
 
 #include "box.hpp"
+#include "restoration_nlp.hpp"
 #include "coopmmr/nmpc/kkt_system.hpp"
 #include "coopmmr/nmpc/nlp_solver.hpp"
 
@@ -26,6 +26,7 @@ namespace {
 
 using detail::Box;
 using detail::BoxDuals;
+using detail::RestorationNlp;
 using Eigen::VectorXd;
 using Clock = std::chrono::steady_clock;
 
@@ -65,11 +66,20 @@ struct Step {
 
 class InteriorPointRun {
  public:
-  InteriorPointRun(const Nlp& nlp, const SolverOptions& options, const Multipliers* warm)
-      : nlp_(nlp), options_(options), warm_(warm && !warm->empty() ? warm : nullptr) {}
+  /// `restorations`: how many times a failed line search may call the
+  /// restoration phase (0 inside the restoration problem itself).
+  InteriorPointRun(const Nlp& nlp, const SolverOptions& options, const Multipliers* warm, int restorations = 3)
+      : nlp_(nlp), options_(options), warm_(warm && !warm->empty() ? warm : nullptr), restorations_left_(restorations) {}
   SolveResult Run();
 
  private:
+  /// Sets the iterate to `x` (full) and everything that depends on it:
+  /// scaling, slacks, multipliers; returns the starting barrier parameter
+  /// (at least mu_floor).
+  double Start(const VectorXd& x, double mu_floor);
+  /// The restoration phase from the current point: true when it found a
+  /// point with at most 0.9 of the current violation, now the iterate.
+  bool Restore(double mu);
   void Classify();
   void EvaluateAll(const VectorXd& x, bool derivatives);
   VectorXd Full(const VectorXd& free_x) const;
@@ -104,6 +114,8 @@ class InteriorPointRun {
   const Nlp& nlp_;
   const SolverOptions& options_;
   const Multipliers* warm_;
+  int restorations_left_ = 0;
+  bool restoration_converged_ = false;  ///< the last restoration phase converged
   SolveResult result_;
   Clock::time_point start_;
   int n_ = 0, m_ = 0, nf_ = 0;
@@ -492,11 +504,8 @@ bool InteriorPointRun::LineSearch(double mu, const Step& d, Filter& filter, doub
   return true;
 }
 
-SolveResult InteriorPointRun::Run() {
-  start_ = Clock::now();
-  Classify();
-  full_x_.resize(n_);
-  nlp_.InitialPoint(full_x_.data());
+double InteriorPointRun::Start(const VectorXd& x0, double mu_floor) {
+  full_x_ = x0;
   x_.resize(nf_);
   for (int j = 0; j < nf_; ++j) x_[j] = full_x_[free_[At(j)]];
   detail::PushInside(box_x_, options_.bound_push, x_);
@@ -527,7 +536,7 @@ SolveResult InteriorPointRun::Run() {
   // boundary with steps of 1e-3 at mu = 1e-5: start the barrier at the
   // violation then (at most 0.1).
   const double violation0 = m_ ? RowResidual(g_, s_).lpNorm<Eigen::Infinity>() : 0.0;
-  double mu = std::max(options_.initial_barrier, std::min(kMaxInitialBarrier, violation0));
+  const double mu = std::max(mu_floor, std::min(kMaxInitialBarrier, violation0));
   zx_ = detail::CentredDuals(box_x_, x_, mu);
   zs_ = detail::CentredDuals(box_s_, s_, mu);
   hess_.assign(At(nlp_.HessianPattern().size()), 0.0);
@@ -536,17 +545,63 @@ SolveResult InteriorPointRun::Run() {
   else
     InitialiseMultipliers();
   Refresh();
+  return mu;
+}
+
+bool InteriorPointRun::Restore(double mu) {
+  if (restorations_left_ <= 0) return false;
+  --restorations_left_;
+  const double before = UnscaledViolation(g_);
+  const RestorationNlp restoration(nlp_, std::vector<double>(full_x_.data(), full_x_.data() + n_), mu);
+  SolverOptions options = options_;
+  options.max_cpu_time = std::max(1e-3, options_.max_cpu_time - Seconds(start_));
+  options.max_iterations = std::max(1, options_.max_iterations - result_.iterations);
+  options.initial_barrier = std::max(mu, options_.initial_barrier);
+  const SolveResult r = InteriorPointRun(restoration, options, nullptr, 0).Run();
+  restoration_converged_ = r.converged();
+  result_.timing += r.timing;
+  result_.iterations += r.iterations;
+  ++result_.restorations;
+  if (r.x.size() != At(restoration.num_variables())) return false;
+  const std::vector<double> x = restoration.OriginalPoint(r.x.data());
+  VectorXd full = Eigen::Map<const VectorXd>(x.data(), n_);
+  VectorXd g(m_);
+  nlp_.Constraints(full.data(), g.data());
+  if (!g.allFinite() || UnscaledViolation(g) > 0.9 * before) return false;
+  // The least-squares multipliers of the restored point, not the last ones.
+  warm_ = nullptr;
+  Start(full, mu);
+  return true;
+}
+
+SolveResult InteriorPointRun::Run() {
+  start_ = Clock::now();
+  Classify();
+  VectorXd x0(n_);
+  nlp_.InitialPoint(x0.data());
+  double mu = Start(x0, options_.initial_barrier);
 
   Filter filter;
-  const double theta0 = row_residual_.lpNorm<1>();
-  const double theta_max = 1e4 * std::max(1.0, theta0), theta_min = 1e-4 * std::max(1.0, theta0);
+  double theta0 = row_residual_.lpNorm<1>();
+  double theta_max = 1e4 * std::max(1.0, theta0), theta_min = 1e-4 * std::max(1.0, theta0);
   const double mu_min = options_.tolerance / 10.0;
   int acceptable_count = 0;
   bool free_mode = options_.barrier == BarrierStrategy::kAdaptive;
   std::vector<double> recent_errors;
   result_.status = SolveStatus::kIterationLimit;
-  for (int it = 0;; ++it) {
-    result_.iterations = it;
+  // Where the line search or the factorisation fails: the restoration
+  // phase, then the filter and its bounds start again from the new point.
+  auto restored = [&] {
+    if (!Restore(mu)) return false;
+    filter.entries.clear();
+    theta0 = row_residual_.lpNorm<1>();
+    theta_max = 1e4 * std::max(1.0, theta0);
+    theta_min = 1e-4 * std::max(1.0, theta0);
+    acceptable_count = 0;
+    recent_errors.clear();
+    return true;
+  };
+  for (int it = result_.iterations;; it = ++result_.iterations) {
     double dual = 0, primal = 0, compl_err = 0;
     const double error = OptimalityError(0.0, &dual, &primal, &compl_err);
     const double violation = UnscaledViolation(g_);
@@ -593,10 +648,17 @@ SolveResult InteriorPointRun::Run() {
       nlp_.HessianValues(full_x_.data(), scale_f_, weights.data(), hess_.data());
       result_.timing.evaluation += Seconds(t);
     }
-    // Where the iteration cannot go on, an acceptable point still counts.
-    const SolveStatus stopped = acceptable_point ? SolveStatus::kAcceptable : SolveStatus::kFailed;
+    // Where the iteration cannot go on, an acceptable point still counts; a
+    // point whose violation a converged restoration phase cannot reduce is
+    // locally infeasible.
+    auto stopped = [&] {
+      return acceptable_point         ? SolveStatus::kAcceptable
+             : restoration_converged_ ? SolveStatus::kInfeasible
+                                      : SolveStatus::kFailed;
+    };
     if (!FactorizeWithCorrection(mu)) {
-      result_.status = stopped;
+      if (!acceptable_point && restored()) continue;
+      result_.status = stopped();
       break;
     }
     if (free_mode) {
@@ -608,7 +670,8 @@ SolveResult InteriorPointRun::Run() {
       std::fprintf(stderr, "ip %3d  mu %.1e  err %.2e  dual %.2e  primal %.2e  compl %.2e  f %.6e  dw %.1e  a %.1e az %.1e\n", it,
                    mu, error, dual, primal, compl_err, f_, delta_w_, last_alpha_, last_alpha_z_);
     if (!d.x.allFinite() || !d.y.allFinite() || !LineSearch(mu, d, filter, theta_max, theta_min)) {
-      result_.status = stopped;
+      if (!acceptable_point && restored()) continue;
+      result_.status = stopped();
       break;
     }
   }

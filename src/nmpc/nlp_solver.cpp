@@ -24,6 +24,7 @@ class FallbackSolver final : public NlpSolver {
     second.fell_back = true;
     second.timing += first.timing;
     second.iterations += first.iterations;
+    second.restorations += first.restorations;
     return second;
   }
 
@@ -40,8 +41,7 @@ std::unique_ptr<NlpSolver> MakeSolverWithFallback(std::unique_ptr<NlpSolver> pri
 
 std::unique_ptr<NlpSolver> MakeSolver(const std::string& name) {
   if (name == "ipopt") return MakeIpoptSolver();
-  if (name.empty() || name == "interior_point")
-    return MakeSolverWithFallback(MakeInteriorPointSolver(), MakeIpoptSolver());
+  if (name.empty() || name == "interior_point") return MakeInteriorPointSolver();
   throw std::invalid_argument("unknown NLP solver '" + name + "' (expected ipopt or interior_point)");
 }
 

@@ -330,6 +330,84 @@ TEST(InteriorPoint, AgreesWithIpoptOnAHorizonDifferentialDrive) { CheckHorizonAg
 TEST(InteriorPoint, AgreesWithIpoptOnAHorizonHolonomic) { CheckHorizonAgreement("concave_clutter"); }
 TEST(InteriorPoint, AgreesWithIpoptOnAHorizonFiveRobots) { CheckHorizonAgreement("paper_sim"); }
 
+// Waechter & Biegler's (2000) example where interior-point methods with a
+// line search stall: min x1 s.t. x1^2 - x2 - 1 = 0, x1 - x3 - 0.5 = 0,
+// x2, x3 >= 0, from (-2, 1, 1); the solution is (1, 0, 0.5).
+DenseNlp StallingExample() {
+  DenseNlp p;
+  p.n = 3;
+  p.m = 2;
+  p.x_lo = {-kInfinity, 0.0, 0.0};
+  p.x_hi.assign(3, kInfinity);
+  p.g_lo = {0.0, 0.0};
+  p.g_hi = {0.0, 0.0};
+  p.x0 = {-2.0, 1.0, 1.0};
+  p.f = [](const double* x) { return x[0]; };
+  p.grad = [](const double*, double* o) { o[0] = 1.0, o[1] = 0.0, o[2] = 0.0; };
+  p.g = [](const double* x, double* o) {
+    o[0] = x[0] * x[0] - x[1] - 1.0;
+    o[1] = x[0] - x[2] - 0.5;
+  };
+  p.jac = [](const double* x, double* o) {
+    o[0] = 2 * x[0], o[1] = -1.0, o[2] = 0.0;
+    o[3] = 1.0, o[4] = 0.0, o[5] = -1.0;
+  };
+  p.hess = [](const double*, double, const double* l, double* h) {
+    std::fill(h, h + 9, 0.0);
+    h[0] = 2.0 * l[0];
+  };
+  p.Finish();
+  return p;
+}
+
+TEST(InteriorPoint, RestorationPhaseTakesOverWhereTheLineSearchStalls) {
+  // From (-2, 1, 1) the line search stalls on this example (steps of 1e-5
+  // after 17 iterations; without a restoration phase the solve failed
+  // there). The restoration phase minimises the violation from there and
+  // finds its local minimiser x1 = -1 (violation 1.5): the program is
+  // reported locally infeasible, not failed.
+  DenseNlp p = StallingExample();
+  const SolveResult stalled = MakeInteriorPointSolver()->Solve(p, SolverOptions{});
+  EXPECT_GE(stalled.restorations, 1);
+  EXPECT_EQ(stalled.status, SolveStatus::kInfeasible) << ToString(stalled.status);
+  EXPECT_NEAR(stalled.x[0], -1.0, 1e-4);
+  EXPECT_NEAR(stalled.max_violation, 1.5, 1e-4);
+  // From the other side of the violation's local maximum (x1 = -0.5) the
+  // solve reaches the solution (1, 0, 0.5).
+  for (double x1 : {0.0, 0.5, 3.0}) {
+    p.x0 = {x1, 1.0, 1.0};
+    const SolveResult r = MakeInteriorPointSolver()->Solve(p, SolverOptions{});
+    ASSERT_TRUE(r.converged()) << x1 << ": " << ToString(r.status);
+    EXPECT_NEAR(r.x[0], 1.0, 1e-5) << x1;
+    EXPECT_NEAR(r.x[2], 0.5, 1e-5) << x1;
+  }
+}
+
+TEST(InteriorPoint, ALocallyInfeasibleProgramIsReportedSo) {
+  // x^2 + y^2 <= 1 and x + y >= 3 have no common point.
+  DenseNlp p;
+  p.n = 2;
+  p.m = 2;
+  p.x_lo.assign(2, -kInfinity);
+  p.x_hi.assign(2, kInfinity);
+  p.g_lo = {-kInfinity, 3.0};
+  p.g_hi = {1.0, kInfinity};
+  p.x0 = {0.2, 0.1};
+  p.f = [](const double* x) { return x[0] * x[0] + x[1]; };
+  p.grad = [](const double* x, double* o) { o[0] = 2 * x[0], o[1] = 1.0; };
+  p.g = [](const double* x, double* o) { o[0] = x[0] * x[0] + x[1] * x[1], o[1] = x[0] + x[1]; };
+  p.jac = [](const double* x, double* o) { o[0] = 2 * x[0], o[1] = 2 * x[1], o[2] = 1.0, o[3] = 1.0; };
+  p.hess = [](const double*, double s, const double* l, double* h) {
+    h[0] = 2 * s + 2 * l[0], h[1] = 0.0, h[2] = 0.0, h[3] = 2 * l[0];
+  };
+  p.Finish();
+  const SolveResult r = MakeInteriorPointSolver()->Solve(p, SolverOptions{});
+  EXPECT_FALSE(r.converged());
+  EXPECT_EQ(r.status, SolveStatus::kInfeasible) << ToString(r.status);
+  EXPECT_GE(r.restorations, 1);
+  EXPECT_GT(r.max_violation, 0.1);
+}
+
 TEST(SolverChoice, ByNameWithOursAsTheDefault) {
   EXPECT_EQ(MakeSolver("")->name(), "interior_point");
   EXPECT_EQ(MakeSolver("interior_point")->name(), "interior_point");

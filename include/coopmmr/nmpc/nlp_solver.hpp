@@ -81,6 +81,7 @@ struct SolveResult {
   int iterations = 0;
   SolveTiming timing;
   bool fell_back = false;  ///< the fallback backend produced this result
+  int restorations = 0;    ///< feasibility restoration phases (own solver only)
   bool converged() const { return status == SolveStatus::kSolved || status == SolveStatus::kAcceptable; }
 };
 
@@ -97,8 +98,8 @@ class NlpSolver {
 std::unique_ptr<NlpSolver> MakeIpoptSolver();
 
 /// Our primal-dual interior-point method (Waechter & Biegler 2006) with a
-/// sparse quasi-definite LDL^T Newton step; no restoration phase (see
-/// MakeSolverWithFallback).
+/// sparse quasi-definite LDL^T Newton step and a feasibility restoration
+/// phase (their section 3.3) where the line search fails.
 std::unique_ptr<NlpSolver> MakeInteriorPointSolver();
 
 /// `primary`, and `fallback` on the same program when the primary does not
@@ -109,7 +110,8 @@ std::unique_ptr<NlpSolver> MakeSolverWithFallback(std::unique_ptr<NlpSolver> pri
                                                   std::unique_ptr<NlpSolver> fallback);
 
 /// The backend a scenario names: "ipopt", or "interior_point" / "" (the
-/// default: ours with Ipopt as fallback).
+/// default: ours alone; its restoration phase replaced the Ipopt fallback,
+/// which MakeSolverWithFallback still builds).
 /// @throws std::invalid_argument for another name.
 std::unique_ptr<NlpSolver> MakeSolver(const std::string& name);
 
