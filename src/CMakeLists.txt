@@ -42,6 +42,9 @@ set(COOPMMR_RUN_SOURCES
   nmpc/kkt_system.cpp
   nmpc/restoration_nlp.cpp
   nmpc/interior_point_solver.cpp
+  nmpc/static_discs.cpp
+  nmpc/obstacle_clearance.cpp
+  nmpc/yaw_reference.cpp
   nmpc/controller.cpp
   sim/from_scenario.cpp
   sim/closed_loop.cpp

@@ -70,6 +70,35 @@ std::string TableToCsv(const verify::TrajectoryTable& table) {
   return out;
 }
 
+namespace {
+
+// A row stands when its object moves less than this on to the next row:
+// 1 mm per step is 4 mm/s at the paper's dt, far below any motion the
+// planner means (v_op is 0.15 m/s).
+constexpr double kStandingStep = 1e-3;
+
+bool Stands(const sim::RunResult& run, std::size_t k) {
+  return (run.rows[k + 1].state.object.xy() - run.rows[k].state.object.xy()).norm() < kStandingStep;
+}
+
+}  // namespace
+
+double StandingTime(const sim::RunResult& run, double from, double to) {
+  double total = 0.0;
+  for (std::size_t k = 0; k + 1 < run.rows.size(); ++k)
+    if (run.rows[k].t >= from - 1e-9 && run.rows[k].t < to - 1e-9 && Stands(run, k)) total += run.rows[k + 1].t - run.rows[k].t;
+  return total;
+}
+
+double LongestStanding(const sim::RunResult& run) {
+  double longest = 0.0, current = 0.0;
+  for (std::size_t k = 0; k + 1 < run.rows.size(); ++k) {
+    current = Stands(run, k) ? current + (run.rows[k + 1].t - run.rows[k].t) : 0.0;
+    longest = std::max(longest, current);
+  }
+  return longest;
+}
+
 std::string SummaryToJson(const sim::RunResult& run, const verify::VerifyReport& measured, double planned_path_length) {
   nlohmann::json j;
   j["status"] = run.reached() ? "reached" : "failed";
@@ -89,6 +118,12 @@ std::string SummaryToJson(const sim::RunResult& run, const verify::VerifyReport&
 
   std::vector<double> solve, iterations;
   nlohmann::json horizons = nlohmann::json::array();
+  const double end = run.rows.empty() ? 0.0 : run.rows.back().t;
+  auto next_t0 = [&](const sim::HorizonRecord& h) {
+    const auto it = std::upper_bound(run.horizons.begin(), run.horizons.end(), h.t0,
+                                     [](double t, const sim::HorizonRecord& o) { return t < o.t0; });
+    return it == run.horizons.end() ? end : it->t0;
+  };
   for (const auto& h : run.horizons) {
     solve.push_back(h.solve_time);
     iterations.push_back(h.iterations);
@@ -98,18 +133,27 @@ std::string SummaryToJson(const sim::RunResult& run, const verify::VerifyReport&
                         {"status", h.status()},
                         {"solver_status", nmpc::ToString(h.solver_status)},
                         {"fell_back_to_ipopt", h.fell_back},
+                        {"restorations", h.restorations},
                         {"evasive", h.evasive},
                         {"setup_time_s", h.setup_time},
                         {"evaluation_time_s", h.eval_time},
                         {"linear_solver_time_s", h.linear_solver_time},
                         {"max_violation", h.max_violation},
                         {"variables", h.num_variables},
-                        {"constraints", h.num_constraints}});
+                        {"constraints", h.num_constraints},
+                        {"progress_m", h.progress},
+                        {"standing_s", StandingTime(run, h.t0, next_t0(h))},
+                        {"region", h.region},
+                        {"pulled", h.pulled},
+                        {"kept_dynamic_margin", Finite(h.kept_dynamic_margin)}});
   }
   const Stats st = Of(solve);
   j["solve_time_s"] = {{"min", st.min}, {"mean", st.mean}, {"sd", st.sd}, {"max", st.max}};
   j["iterations"] = {{"mean", Of(iterations).mean}, {"max", Of(iterations).max}};
   j["failed_horizons"] = run.failures;
+  j["standing_time_s"] = StandingTime(run, 0.0, end);
+  j["longest_standing_s"] = LongestStanding(run);
+  j["pulled_horizons"] = std::count_if(run.horizons.begin(), run.horizons.end(), [](const auto& h) { return h.pulled; });
   j["evasive_horizons"] = std::count_if(run.horizons.begin(), run.horizons.end(), [](const auto& h) { return h.evasive; });
 
   // Table 3's control effort: ||u^k||_2 of the whole team's input at each

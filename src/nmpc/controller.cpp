@@ -5,8 +5,10 @@
 #include <cmath>
 #include <cstdlib>
 #include <stdexcept>
+#include <numbers>
 #include <unordered_map>
 
+#include "coopmmr/nmpc/obstacle_clearance.hpp"
 #include "coopmmr/robot/kinematics.hpp"
 
 namespace coopmmr::nmpc {
@@ -30,6 +32,11 @@ bool ControllerOptions::IsValid(std::string* error) const {
   if (!(face_prune_distance > 0)) return fail("face_prune_distance must be > 0");
   if (cold_start_max_iterations < 1) return fail("cold_start_max_iterations must be >= 1");
   if (!(warm_start_barrier > 0)) return fail("warm_start_barrier must be > 0");
+  if (!(yaw_weight >= 0) || !std::isfinite(yaw_weight) || !(terminal_yaw_weight >= 0) || !std::isfinite(terminal_yaw_weight))
+    return fail("yaw_weight and terminal_yaw_weight must be >= 0 and finite");
+  if (!yaw_reference.IsValid(error)) return false;
+  if (!(pull_weight >= 0) || !std::isfinite(pull_weight)) return fail("pull_weight must be >= 0 and finite");
+  if (!(parked_speed >= 0) || !std::isfinite(parked_speed)) return fail("parked_speed must be >= 0 and finite");
   if (evaluation_threads < 1) return fail("evaluation_threads must be >= 1");
   if (!(evasive_slack_weight >= 0) || !std::isfinite(evasive_slack_weight))
     return fail("evasive_slack_weight must be >= 0 and finite");
@@ -37,7 +44,7 @@ bool ControllerOptions::IsValid(std::string* error) const {
 }
 
 Route Route::Build(std::vector<Vec2> samples, std::vector<geometry::HPolygon> regions, bool ends_in_goal_region) {
-  Route route{std::move(samples), std::move(regions), {}};
+  Route route{std::move(samples), std::move(regions), {}, {}};
   const int count = static_cast<int>(route.regions.size());
   // The goal's own region serves the goal sample only: entered earlier (it is
   // often deeper than the last segment's well before the goal), it asked the
@@ -74,27 +81,6 @@ std::vector<Face> FacesOf(const geometry::HPolygon& p) {
   return faces;
 }
 
-std::vector<StaticDisc> StaticDiscs(const FormationModel& model, const FormationState& s) {
-  std::vector<StaticDisc> discs;
-  for (std::size_t i = 0; i < model.robots.size(); ++i) {
-    const RobotModel& r = model.robots[i];
-    const Eigen::VectorXd& x = s.robots[i];
-    const auto arm = robot::ForwardKinematics<double>(r.type, x[0], x[1], x[2], x.tail(r.num_joints()));
-    discs.push_back({Vec2(x[0], x[1]), r.collision.base_radius});
-    for (int j : r.collision.arm_points) discs.push_back({GroundPoint(arm, x[0], x[1], j), r.collision.arm_radius});
-  }
-  const double c = std::cos(s.object.yaw), sn = std::sin(s.object.yaw);
-  for (const Vec2& v : model.object_footprint)
-    discs.push_back({Vec2(s.object.x + c * v.x() - sn * v.y(), s.object.y + sn * v.x() + c * v.y()), 0.0});
-  return discs;
-}
-
-double StaticViolation(const FormationModel& model, const FormationState& s, const geometry::HPolygon& p) {
-  double worst = -kInfinity;
-  for (const StaticDisc& d : StaticDiscs(model, s)) worst = std::max(worst, p.MaxViolation(d.centre) + d.radius + model.d_safe);
-  return worst;
-}
-
 NmpcController::NmpcController(const FormationModel& model, Route route, ControllerOptions options,
                                std::unique_ptr<NlpSolver> solver)
     : model_(model), route_(std::move(route)), options_(std::move(options)), solver_(std::move(solver)) {
@@ -126,33 +112,55 @@ std::vector<FormationState> NmpcController::GuessFromRest(const FormationState& 
   return std::vector<FormationState>(At(options_.horizon_steps + 1), x0);
 }
 
-std::vector<int> NmpcController::RegionsPerStep(int lambda, const std::vector<FormationState>& guess) const {
+std::vector<int> NmpcController::RegionsByReference(const std::vector<FormationState>& guess) const {
   const int n = options_.horizon_steps, last = static_cast<int>(route_.samples.size()) - 1;
   const int regions = static_cast<int>(route_.regions.size());
   std::vector<int> chosen(At(n + 1), 0);
   for (int k = 1; k <= n; ++k) {
-    const int preferred = route_.sample_region[At(std::min(lambda + k, last))];
-    // Prefer the reference's region; where the starting guess does not fit
-    // it, take one the guess fits (the last plan's region for that instant
-    // first): the guess then satisfies every static row, and the formation
-    // passes into the next region once it can, instead of being asked to jump.
-    // Only the neighbours: falling back to any region the guess fits (tried)
-    // let a formation stay in its region for ever at paper_sim's corridor
-    // mouth; a step that fits none of these is asked to move on.
-    std::vector<int> candidates = {preferred};
-    if (last_) candidates.push_back(last_->regions[At(std::min(k + options_.execute_steps, n))]);
-    candidates.push_back(preferred - 1);
-    candidates.push_back(preferred + 1);
+    const int preferred = route_.sample_region[At(std::min(lambda_ + k, last))];
+    // The reference's region where the guess fits it, else a route
+    // neighbour the guess fits, else the reference's region all the same.
     chosen[At(k)] = preferred;
-    for (int c : candidates) {
+    for (int c : {preferred, preferred - 1, preferred + 1}) {
       if (c < 0 || c >= regions) continue;
-      if (StaticViolation(model_, guess[At(k)], route_.regions[At(c)]) <= 1e-9) {
+      if (Fits(guess[At(k)], c)) {
         chosen[At(k)] = c;
         break;
       }
     }
   }
   chosen[0] = chosen[1];
+  return chosen;
+}
+
+bool NmpcController::Fits(const FormationState& s, int r) const {
+  return StaticViolation(model_, s, route_.regions[At(r)]) <= options_.feasibility_tolerance;
+}
+
+std::vector<int> NmpcController::RegionsPerStep(const std::vector<FormationState>& guess) const {
+  const int n = options_.horizon_steps, count = static_cast<int>(route_.regions.size());
+  // How far one step may look along the route: consecutive regions can be
+  // identical or tiny (the short segments around a dilated corner).
+  constexpr int kLookAhead = 4;
+  std::vector<int> chosen(At(n + 1), region_now_);
+  int r = region_now_;
+  if (!Fits(guess[0], r)) {
+    // Only a state the controller did not plan (the first one, or one it is
+    // handed mid-route) can miss its region: take the nearest region along
+    // the route that it fits, later ones first.
+    for (int d = 1; d < count; ++d) {
+      if (r + d < count && Fits(guess[0], r + d)) { r += d; break; }
+      if (r - d >= 0 && Fits(guess[0], r - d)) { r -= d; break; }
+    }
+  }
+  for (int k = 0; k <= n; ++k) {
+    for (int next = std::min(count - 1, r + kLookAhead); next > r; --next)
+      if (Fits(guess[At(k)], next) && (k == 0 || Fits(guess[At(k - 1)], next) || Fits(guess[At(k)], r) == false)) {
+        r = next;
+        break;
+      }
+    chosen[At(k)] = r;
+  }
   return chosen;
 }
 
@@ -184,6 +192,54 @@ Multipliers NmpcController::ShiftedMultipliers(const HorizonNlp& nlp) const {
   return warm;
 }
 
+std::vector<double> NmpcController::YawReference(const std::vector<FormationState>& guess) const {
+  // Indexed by where the guess is, not by time: a time-indexed yaw asks a
+  // formation that lags its reference for the yaw of a place it has not
+  // reached, and it then waits where that yaw fits (measured: paper_sim's
+  // plans stood still for 12 of their 36 steps and rushed the rest).
+  const int last = static_cast<int>(route_.samples.size()) - 1;
+  std::vector<double> yaws;
+  int j = lambda_;
+  double near = guess[0].object.yaw;
+  for (const FormationState& s : guess) {
+    const int end = std::min(last, j + options_.reference_search_window);
+    int best = j;
+    for (int c = j; c <= end; ++c)
+      if ((route_.samples[At(c)] - s.object.xy()).squaredNorm() < (route_.samples[At(best)] - s.object.xy()).squaredNorm()) best = c;
+    j = best;
+    const double yaw = route_.sample_yaw[At(j)];
+    yaws.push_back(yaw + 2.0 * std::numbers::pi * std::round((near - yaw) / (2.0 * std::numbers::pi)));
+    near = yaws.back();
+  }
+  return yaws;
+}
+
+std::vector<PredictedObstacle> NmpcController::WithinReach(const FormationState& x0,
+                                                           std::vector<PredictedObstacle> obstacles) const {
+  for (PredictedObstacle& o : obstacles) {
+    // A moving obstacle this close is the paper's case (stop, or the
+    // evasive program): planning closer to where it is predicted to go
+    // let a 1 m/s sweeper into a team that kept a reduced margin.
+    if (o.velocity.norm() > options_.parked_speed) continue;
+    const double nominal = o.radius + model_.d_safe_dyn;
+    const double clear = ClearObstacleRadius(model_, x0, o.position, nominal);
+    // A parked obstacle that stopped closer than d_safe_dyn keeps the room
+    // it has left: the plan may not get closer, but standing is feasible
+    // and the team can move on (it otherwise deadlocks every plan: paper_sim's
+    // corridor mouth).
+    if (clear < nominal) o.radius = std::max(0.0, clear - 1e-4) - model_.d_safe_dyn;
+  }
+  return obstacles;
+}
+
+double NmpcController::KeptDynamicMargin(const std::vector<PredictedObstacle>& measured,
+                                         const std::vector<PredictedObstacle>& planned) const {
+  double kept = kInfinity;
+  for (std::size_t o = 0; o < measured.size(); ++o)
+    if (planned[o].radius < measured[o].radius) kept = std::min(kept, planned[o].radius + model_.d_safe_dyn - measured[o].radius);
+  return kept;
+}
+
 HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<PredictedObstacle>& obstacles,
                                   const std::vector<FormationState>& states,
                                   const std::vector<std::vector<Eigen::VectorXd>>& inputs,
@@ -200,7 +256,21 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
     data.reference.push_back(route_.samples[At(std::min(lambda_ + k, last))]);
     data.faces.push_back(FacesOf(route_.regions[At(region_of_step[At(k)])]));
   }
+  // Pull the plan's end into the next region when the reference is already
+  // beyond the plan's last one: tracking alone presses the formation against
+  // the face between them, where it may not fit the overlap (paper_sim's
+  // door: 0.56 m outside the next region, for ever).
+  const int pull_region = region_of_step[At(n)] + 1;
+  if (options_.pull_weight > 0 && pull_region < static_cast<int>(route_.regions.size()) &&
+      route_.sample_region[At(std::min(lambda_ + n, last))] >= pull_region) {
+    data.pull_faces = FacesOf(route_.regions[At(pull_region)]);
+    data.pull_weight = options_.pull_weight;
+  }
+  if (!route_.sample_yaw.empty()) data.reference_yaw = YawReference(states);
+  data.yaw_weight = options_.yaw_weight;
+  data.terminal_yaw_weight = options_.terminal_yaw_weight;
   data.obstacles = obstacles;
+  data.reachable_set_steps = options_.guard_executed_part ? options_.execute_steps : 0;
   data.evaluation_threads = options_.evaluation_threads;
   data.region_of_step = region_of_step;
   data.dynamic_slack_weight = slack_weight;
@@ -213,8 +283,13 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
   HorizonNlp nlp(model_, std::move(data));
   constexpr double kSlackStart = 1.0;  // m^2: room for the guess's intrusions
   if (nlp.slack_index() >= 0) guess.push_back(kSlackStart);
+  if (nlp.pull_index() >= 0)
+    guess.push_back(std::max(0.0, StaticViolation(model_, states[At(n)], route_.regions[At(pull_region)])) + 1e-3);
   nlp.SetInitialPoint(guess);
   plan.num_variables = nlp.num_variables();
+  plan.first_region = region_of_step.front();
+  plan.last_region = region_of_step.back();
+  plan.pulled = nlp.pull_index() >= 0;
   plan.num_constraints = nlp.num_constraints();
   plan.setup_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
@@ -243,10 +318,14 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
   return plan;
 }
 
-HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<PredictedObstacle>& obstacles) {
+HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<PredictedObstacle>& measured) {
+  const std::vector<PredictedObstacle> obstacles = WithinReach(x0, measured);
   const int n = options_.horizon_steps, ne = options_.execute_steps;
   const int robots = static_cast<int>(model_.robots.size());
   NearestReferenceIndex(x0.object.xy());
+  if (route_.sample_yaw.empty() && (options_.yaw_weight > 0 || options_.terminal_yaw_weight > 0))
+    route_.sample_yaw = FittingYaws(MakeRigidFormation(model_, x0), route_.samples, route_.regions, route_.sample_region,
+                                    x0.object.yaw, model_.dt, options_.yaw_reference);
 
   // Starting guess: the last plan shifted by T_e, or standing still (see
   // GuessFromRest); the reference enters through the cost.
@@ -267,15 +346,37 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
       for (int i = 0; i < robots; ++i) inputs[At(k)].push_back(Eigen::VectorXd::Zero(model_.robots[At(i)].num_inputs()));
   }
   states[0] = x0;
-  const std::vector<int> region_of_step = RegionsPerStep(lambda_, states);
+  std::vector<int> region_of_step = RegionsPerStep(states);
   // A cold start moves far from its guess: keep every face then.
   const double prune = last_ ? options_.face_prune_distance : kInfinity;
   HorizonPlan plan = Solve(x0, obstacles, states, inputs, region_of_step, prune);
+  const double kept_margin = KeptDynamicMargin(measured, obstacles);
   if (!plan.executable && plan.full_region_violation > options_.feasibility_tolerance && prune < kInfinity) {
     const double first_time = plan.solve.timing.total + plan.setup_seconds;
     plan = Solve(x0, obstacles, states, inputs, region_of_step, kInfinity);
     plan.resolved_with_all_faces = true;
     plan.solve.timing.total += first_time;
+  }
+  if (!plan.executable && !obstacles.empty()) {
+    // Another structure before giving up on a hard plan near a dynamic
+    // obstacle: the steps in the regions of their reference samples, which
+    // lets later steps be where the guess is not yet (a way past or away
+    // the plan-following regions do not offer). It cannot make standing
+    // feasible, so it is only the second try (measured: a doorway swept at
+    // 1 m/s, where the plan-following regions alone left the team standing
+    // in the sweep's way).
+    const std::vector<int> by_reference = RegionsByReference(states);
+    if (by_reference != region_of_step) {
+      const double spent = plan.solve.timing.total + plan.setup_seconds;
+      HorizonPlan second = Solve(x0, obstacles, states, inputs, by_reference, kInfinity);
+      second.solve.timing.total += spent;
+      if (second.executable) {
+        plan = std::move(second);
+        region_of_step = by_reference;
+      } else {
+        plan.solve.timing.total = second.solve.timing.total;
+      }
+    }
   }
   if (!plan.executable && !obstacles.empty() && options_.evasive_slack_weight > 0) {
     const double spent = plan.solve.timing.total + plan.setup_seconds;
@@ -291,6 +392,8 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
   // After a plan that may not run, the next starts from rest. Retrying the
   // same warm start first (with the cold-start caps) was tried: at
   // paper_sim's corridor mouth it settled into a plan that never moved.
+  plan.kept_dynamic_margin = kept_margin;
+  if (plan.executable) region_now_ = region_of_step[At(ne)];
   if (plan.executable)
     last_ = std::make_unique<LastPlan>(
         LastPlan{plan.states, plan.inputs, region_of_step, plan.row_keys,

@@ -33,4 +33,19 @@ std::vector<std::vector<WedgeSide>> SelfCollisionWedges(const std::vector<Vec2>&
   return wedges;
 }
 
+FormationState MovedRigidly(const FormationState& s, const Vec2& p, double yaw) {
+  const double turn = yaw - s.object.yaw, c = std::cos(turn), sn = std::sin(turn);
+  FormationState moved = s;
+  moved.object.x = p.x();
+  moved.object.y = p.y();
+  moved.object.yaw = yaw;
+  for (Eigen::VectorXd& r : moved.robots) {
+    const Vec2 rel = Vec2(r[0], r[1]) - s.object.xy();
+    r[0] = p.x() + c * rel.x() - sn * rel.y();
+    r[1] = p.y() + sn * rel.x() + c * rel.y();
+    r[2] += turn;
+  }
+  return moved;
+}
+
 }  // namespace coopmmr::nmpc

@@ -1,6 +1,7 @@
 #include "coopmmr/nmpc/horizon_nlp.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <random>
 #include <stdexcept>
@@ -22,7 +23,7 @@ std::vector<int> Concat(std::vector<int> a, const std::vector<int>& b) {
 
 std::size_t At(int i) { return static_cast<std::size_t>(i); }
 
-enum RowKind { kBaseDynamicsRows = 1, kJointDynamicsRows, kGraspRows, kRobotClearanceRows, kObjectClearanceRows };
+enum RowKind { kBaseDynamicsRows = 1, kJointDynamicsRows, kGraspRows, kRobotClearanceRows, kObjectClearanceRows, kPullRows };
 
 }  // namespace
 
@@ -48,6 +49,10 @@ HorizonNlp::HorizonNlp(const FormationModel& model, HorizonData data)
   const std::size_t points = At(data_.steps + 1);
   if (data_.steps < 1 || data_.reference.size() != points || data_.faces.size() != points)
     throw std::invalid_argument("HorizonNlp: reference and faces need steps + 1 entries");
+  if (!data_.reference_yaw.empty() && data_.reference_yaw.size() != points)
+    throw std::invalid_argument("HorizonNlp: reference_yaw needs steps + 1 entries or none");
+  if (!(data_.yaw_weight >= 0) || !(data_.terminal_yaw_weight >= 0))
+    throw std::invalid_argument("HorizonNlp: yaw weights must be >= 0");
   if (static_cast<int>(data_.initial.robots.size()) != n)
     throw std::invalid_argument("HorizonNlp: initial state has the wrong number of robots");
   for (int i = 0; i < n; ++i)
@@ -60,6 +65,9 @@ HorizonNlp::HorizonNlp(const FormationModel& model, HorizonData data)
     if (!data_.prune_at.empty()) throw std::invalid_argument("HorizonNlp: the evasive program is not pruned");
     slack_index_ = num_variables_++;
   }
+  if (data_.pull_weight < 0 || !std::isfinite(data_.pull_weight))
+    throw std::invalid_argument("HorizonNlp: pull_weight must be >= 0 and finite");
+  if (data_.pull_weight > 0 && !data_.pull_faces.empty()) pull_index_ = num_variables_++;
   BuildBlocks();
   BuildPatterns();
   // Halves of about equal work for two threads: a block's jets cost about
@@ -156,14 +164,16 @@ void HorizonNlp::BuildBlocks() {
     const std::vector<Face>& faces = data_.faces[At(k)];
     std::vector<ObstacleDisc> obstacles;
     for (const PredictedObstacle& o : data_.obstacles)
-      obstacles.push_back({o.At(k * dt), o.radius + model_.d_safe_dyn});
+      obstacles.push_back(k <= data_.reachable_set_steps ? ObstacleDisc{o.position, o.radius + model_.d_safe_dyn + o.velocity.norm() * k * dt}
+                                                         : ObstacleDisc{o.At(k * dt), o.radius + model_.d_safe_dyn});
     const int o = ObjectIndex(k);
     const bool soft = slack_index_ >= 0 && k > data_.hard_dynamic_steps && !obstacles.empty();
     auto add = [&](std::vector<int> vars, auto rows, RowTag tag) {
       if (!soft) return AddInequalities(std::move(vars), std::move(rows), tag);
       const int slack_at = static_cast<int>(vars.size());
       vars.push_back(slack_index_);
-      AddInequalities(std::move(vars), SoftenedDynamicRows<decltype(rows)>{std::move(rows), slack_at}, tag);
+      const int first_soft = rows.num_rows() - rows.num_dynamic_rows();
+      AddInequalities(std::move(vars), SlackRelaxedRows<decltype(rows)>{std::move(rows), slack_at, first_soft}, tag);
     };
     for (int i = 0; i < n; ++i) {
       const RobotModel& r = model_.robots[At(i)];
@@ -174,6 +184,27 @@ void HorizonNlp::BuildBlocks() {
     }
     add({o, o + 1, o + 3}, ObjectClearanceRows{&model_, faces, obstacles}, {kObjectClearanceRows, k, 0});
   }
+  if (pull_index_ >= 0) AddPullRows();
+}
+
+// The pull's rows: every disc of the team at the last step against the next
+// region's faces, all relaxed by one slack (never pruned: they are the
+// point of the program).
+void HorizonNlp::AddPullRows() {
+  const int k = data_.steps, o = ObjectIndex(k);
+  const int robots = static_cast<int>(model_.robots.size());
+  auto add = [&](std::vector<int> vars, auto rows, RowTag tag) {
+    const int slack_at = static_cast<int>(vars.size());
+    vars.push_back(pull_index_);
+    AddBlock(MakeBlock(std::move(vars), num_rows_, SlackRelaxedRows<decltype(rows)>{std::move(rows), slack_at, 0}), false, tag);
+  };
+  for (int i = 0; i < robots; ++i) {
+    const RobotModel& r = model_.robots[At(i)];
+    RobotClearanceRows rows{&r, data_.pull_faces, {}, model_.d_safe};
+    rows.with_wedges = false;
+    add(Concat(Range(StateIndex(i, k), r.num_states()), {o, o + 1, o + 3}), rows, {kPullRows, k, i});
+  }
+  add({o, o + 1, o + 3}, ObjectClearanceRows{&model_, data_.pull_faces, {}}, {kPullRows, k, 0});
 }
 
 // Structural nonzeros by probing each block at two random points: an entry
@@ -230,6 +261,7 @@ void HorizonNlp::BuildPatterns() {
   const int n = static_cast<int>(model_.robots.size());
   for (int k = 0; k <= data_.steps; ++k) {
     for (int c = 0; c < 2; ++c) cost_hessian_[At(ObjectIndex(k) + c)] = hessian_entry(ObjectIndex(k) + c, ObjectIndex(k) + c);
+    if (YawWeight(k) > 0) cost_hessian_[At(ObjectIndex(k) + 3)] = hessian_entry(ObjectIndex(k) + 3, ObjectIndex(k) + 3);
     if (k == data_.steps) continue;
     for (int i = 0; i < n; ++i)
       for (int u = 0; u < model_.robots[At(i)].num_inputs(); ++u) {
@@ -277,6 +309,7 @@ void HorizonNlp::Bounds(double* x_lo, double* x_hi, double* g_lo, double* g_hi) 
     for (int c = 0; c < model_.robots[At(i)].num_states(); ++c)
       x_lo[StateIndex(i, 0) + c] = x_hi[StateIndex(i, 0) + c] = data_.initial.robots[At(i)][c];
   if (slack_index_ >= 0) x_lo[slack_index_] = 0.0;
+  if (pull_index_ >= 0) x_lo[pull_index_] = 0.0;
   for (int r = 0; r < num_rows_; ++r) {
     g_lo[r] = row_is_equality_[At(r)] ? 0.0 : -kInfinity;
     g_hi[r] = 0.0;
@@ -288,11 +321,20 @@ void HorizonNlp::InitialPoint(double* x) const {
   std::copy(initial_point_.begin(), initial_point_.end(), x);
 }
 
+double HorizonNlp::YawWeight(int k) const {
+  if (data_.reference_yaw.empty() || k == 0) return 0.0;  // yaw^0 is the measured one
+  return k == data_.steps ? data_.terminal_yaw_weight : data_.yaw_weight;
+}
+
 double HorizonNlp::Cost(const double* x) const {
   double f = 0.0;
   const int n = static_cast<int>(model_.robots.size());
   for (int k = 0; k <= data_.steps; ++k) {
     const Vec2 e = Vec2(x[ObjectIndex(k)], x[ObjectIndex(k) + 1]) - data_.reference[At(k)];
+    if (const double wy = YawWeight(k); wy > 0) {
+      const double ey = x[ObjectIndex(k) + 3] - data_.reference_yaw[At(k)];
+      f += wy * ey * ey;
+    }
     if (k == data_.steps) {
       f += model_.terminal_weight * e.squaredNorm();
       continue;
@@ -304,6 +346,7 @@ double HorizonNlp::Cost(const double* x) const {
     }
   }
   if (slack_index_ >= 0) f += data_.dynamic_slack_weight * x[slack_index_];
+  if (pull_index_ >= 0) f += data_.pull_weight * x[pull_index_];
   return f;
 }
 
@@ -316,6 +359,7 @@ void HorizonNlp::CostGradient(const double* x, double* gradient) const {
     const Vec2 w = k == data_.steps ? Vec2::Constant(model_.terminal_weight) : model_.tracking_weights;
     gradient[o] = 2.0 * w.x() * e.x();
     gradient[o + 1] = 2.0 * w.y() * e.y();
+    if (const double wy = YawWeight(k); wy > 0) gradient[o + 3] = 2.0 * wy * (x[o + 3] - data_.reference_yaw[At(k)]);
     if (k == data_.steps) continue;
     for (int i = 0; i < n; ++i) {
       const auto& wu = model_.robots[At(i)].control_weights;
@@ -326,6 +370,7 @@ void HorizonNlp::CostGradient(const double* x, double* gradient) const {
     }
   }
   if (slack_index_ >= 0) gradient[slack_index_] = data_.dynamic_slack_weight;
+  if (pull_index_ >= 0) gradient[pull_index_] = data_.pull_weight;
 }
 
 void HorizonNlp::Constraints(const double* x, double* g) const {
@@ -387,6 +432,7 @@ void HorizonNlp::HessianValues(const double* x, double sigma, const double* lamb
     const Vec2 w = k == data_.steps ? Vec2::Constant(model_.terminal_weight) : model_.tracking_weights;
     values[cost_hessian_[At(o)]] += sigma * 2.0 * w.x();
     values[cost_hessian_[At(o + 1)]] += sigma * 2.0 * w.y();
+    if (const double wy = YawWeight(k); wy > 0) values[cost_hessian_[At(o + 3)]] += sigma * 2.0 * wy;
     if (k == data_.steps) continue;
     for (int i = 0; i < n; ++i) {
       const auto& wu = model_.robots[At(i)].control_weights;

@@ -89,12 +89,17 @@ RunResult RunClosedLoop(const scenario::Scenario& s, nmpc::NmpcController& contr
     h.linear_solver_time = plan.solve.timing.linear_solver;
     h.iterations = plan.solve.iterations;
     h.fell_back = plan.solve.fell_back;
+    h.restorations = plan.solve.restorations;
     h.solver_status = plan.solve.status;
     h.executed = plan.executable;
     h.evasive = plan.evasive;
     h.max_violation = plan.solve.max_violation;
     h.num_variables = plan.num_variables;
     h.num_constraints = plan.num_constraints;
+    h.progress = controller.Progress(plan.reference_index);
+    h.region = plan.first_region;
+    h.pulled = plan.pulled;
+    h.kept_dynamic_margin = plan.kept_dynamic_margin;
     run.horizons.push_back(h);
     if (options.on_horizon) options.on_horizon(h, t_of(step), static_cast<int>(run.horizons.size()));
 

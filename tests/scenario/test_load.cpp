@@ -95,7 +95,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"name not text", R"(name: paper_sim)", "name: [a, b]", "name", "must be text"},
         BadCase{"too many horizon steps", R"(dt: 0\.25)", "dt: 0.0001", "planner.horizon", "at most 1000"},
         BadCase{"too many run steps", R"(max_time: [0-9.]+)", "max_time: 1.0e7", "planner.max_time", "at most"},
-        BadCase{"unknown solver", R"(solver: ipopt)", "solver: magic", "planner.solver",
+        BadCase{"unknown solver", R"(  weights:)", "  solver: magic\n  weights:", "planner.solver",
                 "unknown solver"},
         BadCase{"dynamic obstacle name taken", R"(name: upper_room)", "name: crossing", "dynamic_obstacles[1].name",
                 "already the name of dynamic_obstacles[0]"},

@@ -240,7 +240,9 @@ TEST_P(ScenarioRunTest, ReachesTheGoalAndVerifies) {
 
 INSTANTIATE_TEST_SUITE_P(Shipped, ScenarioRunTest,
                          ::testing::Values(std::pair{"compare", true}, std::pair{"paper_hw", true},
-                                           std::pair{"concave_clutter", true}, std::pair{"paper_sim", false},
+                                           std::pair{"concave_clutter", true}, std::pair{"hairpin", true},
+                                           std::pair{"switchback", false}, std::pair{"corridor_mouth_parked", false},
+                                           std::pair{"hairpin_five", false}, std::pair{"paper_sim", false},
                                            std::pair{"maze", false}, std::pair{"warehouse_beam", false},
                                            std::pair{"eight_robots", false}),
                          [](const auto& param_info) { return std::string(param_info.param.first); });

@@ -12,6 +12,7 @@
 #include "coopmmr/io/run_outputs.hpp"
 #include "coopmmr/nmpc/collision_model.hpp"
 #include "coopmmr/nmpc/nlp_solver.hpp"
+#include "coopmmr/nmpc/obstacle_clearance.hpp"
 #include "coopmmr/scenario/load.hpp"
 #include "coopmmr/sim/closed_loop.hpp"
 #include "coopmmr/sim/from_scenario.hpp"
@@ -120,12 +121,14 @@ void ExpectStopsWhereNotExecuted(const Outcome& o) {
 
 TEST(FailurePaths, FailedSolvesStopTheRobotsAndTheRunRecovers) {
   const scenario::Scenario s = Load("tests/data/short_hop.yaml");
-  // Solves 2 to 5: the second and third horizons, each the plan and then the
-  // evasive program tried after it (short_hop has a dynamic obstacle).
+  // Solves 2 to 5: one or two horizons, as a failed horizon near a dynamic
+  // obstacle (short_hop has one) tries two or three programs: the plan, the
+  // reference's regions where they differ, the evasive program.
   const Outcome o = RunLoop(s, std::make_unique<FailingSolver>([](int call) { return call >= 2 && call <= 5; }));
   ExpectSafe(o);
   ExpectStopsWhereNotExecuted(o);
-  EXPECT_EQ(o.run.failures, 2);
+  EXPECT_GE(o.run.failures, 1);
+  EXPECT_LE(o.run.failures, 2);
   EXPECT_TRUE(o.run.reached()) << o.run.reason;
 }
 
@@ -150,19 +153,38 @@ Eigen::Vector2d BesideBase(const scenario::Scenario& s, int i, double obstacle_r
   return base + (disc + obstacle_radius + gap) * out;
 }
 
-TEST(FailurePaths, AnObstacleInsideTheSafetyDistanceAtTheStartStopsThenTheRunGoesOn) {
+// How much room the team leaves an obstacle at `p` at each row with t in
+// [from, to): the largest obstacle disc clear of every dynamic-obstacle disc
+// of the formation (what the controller keeps when it plans with a reduced
+// margin).
+std::vector<double> RoomLeft(const scenario::Scenario& s, const Outcome& o, const Eigen::Vector2d& p, double from, double to) {
+  const Team team = MakeTeam(s);
+  std::vector<double> room;
+  for (const auto& row : o.run.rows)
+    if (row.t >= from - 1e-9 && row.t < to - 1e-9) room.push_back(nmpc::ClearObstacleRadius(team.model, row.state, p, 10.0));
+  return room;
+}
+
+TEST(FailurePaths, AnObstacleInsideTheSafetyDistanceAtTheStartIsNeverApproachedAndTheRunGoesOn) {
   scenario::Scenario s = Load("tests/data/short_hop.yaml");
   // 1 cm outside base 1 (d_safe_dyn is 10 cm) for 2 s, then away to a corner.
   const Eigen::Vector2d p = BesideBase(s, 0, 0.15, 0.01);
   s.dynamic_obstacles = {{"intruder", 0.15, {{0.0, p}, {2.0, p}, {2.01, {3.8, 2.8}}}}};
   const Outcome o = RunLoop(s, nullptr, 5.0);
   ExpectSafe(o);
-  ExpectStopsWhereNotExecuted(o);
-  EXPECT_FALSE(o.run.horizons.front().executed) << "the first horizon cannot keep the safety distance";
+  // The paper's program is infeasible here (its first step cannot restore
+  // the safety distance); the controller plans with the 1 cm the obstacle
+  // left instead, so the team moves on without coming closer.
+  ASSERT_FALSE(o.run.horizons.empty());
+  EXPECT_TRUE(o.run.horizons.front().executed);
+  EXPECT_NEAR(o.run.horizons.front().kept_dynamic_margin, 0.01, 1e-3);
+  const std::vector<double> room = RoomLeft(s, o, p, 0.0, 2.0);
+  ASSERT_FALSE(room.empty());
+  for (double v : room) EXPECT_GE(v, room.front() - 1e-3) << "the team came closer to the obstacle";
   EXPECT_TRUE(o.run.reached()) << o.run.reason;
 }
 
-TEST(FailurePaths, AnObstacleAppearingInsideTheSafetyDistanceMidRunStopsTheRobots) {
+TEST(FailurePaths, AnObstacleAppearingInsideTheSafetyDistanceMidRunIsNeverApproached) {
   scenario::Scenario s = Load("tests/data/short_hop.yaml");
   // Where base 1 is at t = 3 s of the undisturbed run, 1 cm beyond its disc
   // ahead of it, from t = 3 s to t = 5 s.
@@ -178,7 +200,14 @@ TEST(FailurePaths, AnObstacleAppearingInsideTheSafetyDistanceMidRunStopsTheRobot
   s.dynamic_obstacles = {{"intruder", 0.15, {{0.0, {3.8, 2.8}}, {2.99, {3.8, 2.8}}, {3.0, p}, {5.0, p}, {5.01, {3.8, 2.8}}}}};
   const Outcome o = RunLoop(s, nullptr, 5.0);
   ExpectSafe(o);
-  EXPECT_GT(o.run.failures, 0) << "a plan kept the robots moving into the safety distance";
+  const auto seen = std::find_if(o.run.horizons.begin(), o.run.horizons.end(), [](const auto& h) { return h.t0 >= 3.0 - 1e-9; });
+  ASSERT_NE(seen, o.run.horizons.end());
+  ASSERT_LT(seen->t0, 5.0) << "no plan while the obstacle was there";
+  EXPECT_LT(seen->kept_dynamic_margin, s.planner.d_safe_dyn) << "the obstacle was not inside the safety distance";
+  // From the first plan that saw it on, the team never came closer.
+  const std::vector<double> room = RoomLeft(s, o, p, seen->t0, 5.0);
+  ASSERT_FALSE(room.empty());
+  for (double v : room) EXPECT_GE(v, room.front() - 1e-3) << "a plan moved the team into the obstacle";
 }
 
 TEST(FailurePaths, ADynamicObstacleFasterThanTheRobotsIsWaitedFor) {

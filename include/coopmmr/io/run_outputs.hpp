@@ -23,6 +23,12 @@ std::string TableToCsv(const verify::TrajectoryTable& table);
 /// The contract's fields with margins and grasp error from the verifier's
 /// exact measurement of the written trajectory, plus the solver breakdown
 /// per horizon and the planned path length.
+/// Time in [from, to) during which the object stood still (moved less than
+/// 1 mm from one row to the next), s.
+double StandingTime(const sim::RunResult& run, double from, double to);
+/// The longest stretch of rows in which the object stood still, s.
+double LongestStanding(const sim::RunResult& run);
+
 std::string SummaryToJson(const sim::RunResult& run, const verify::VerifyReport& measured, double planned_path_length);
 
 /// A run's measured outputs: the trajectory table, the verifier's report

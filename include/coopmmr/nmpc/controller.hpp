@@ -12,6 +12,8 @@
 #include "coopmmr/nmpc/formation_model.hpp"
 #include "coopmmr/nmpc/horizon_nlp.hpp"
 #include "coopmmr/nmpc/nlp_solver.hpp"
+#include "coopmmr/nmpc/static_discs.hpp"
+#include "coopmmr/nmpc/yaw_reference.hpp"
 
 namespace coopmmr::nmpc {
 
@@ -65,6 +67,29 @@ struct ControllerOptions {
   /// still there let it walk into the formation. Default 1e6; 0 stops at
   /// once (the paper's policy). Must be >= 0.
   double evasive_slack_weight = 1e6;
+  /// Tracking of the object yaw reference (Route::sample_yaw, FittingYaws:
+  /// the yaw at which the formation fits the regions ahead), per rad^2 and
+  /// step. 0 leaves the yaw free, as in the paper. Default 1.
+  double yaw_weight = 1.0;
+  /// The same at the horizon's last step. Default 1000.
+  double terminal_yaw_weight = 1000.0;
+  YawReferenceOptions yaw_reference;
+  /// Weight per m of violation of the pull into the next region
+  /// (HorizonData::pull_faces), applied when the reference at the horizon's
+  /// end is beyond the plan's last region. It must outweigh the terminal
+  /// tracking's gradient (2 W_N |e|, 1e5 for 0.5 m with the paper's W_N).
+  /// 0 turns the pull off. Default 1e6.
+  double pull_weight = 1e6;
+  /// A dynamic obstacle measured slower than this (m/s) that is already
+  /// nearer than d_safe_dyn is planned against with the room it has left
+  /// (WithinReach); a faster one keeps the full margin (the plan then fails
+  /// and the robots stop, as in the paper). Default 0.02.
+  double parked_speed = 0.02;
+  /// Over the executed T_e, keep clear of every place a dynamic obstacle
+  /// can reach at its measured speed (HorizonData::reachable_set_steps)
+  /// rather than of its constant-velocity prediction only: the executed
+  /// part then holds whatever the obstacle turns to or stops. Default true.
+  bool guard_executed_part = true;
   bool IsValid(std::string* error) const;
 };
 
@@ -74,11 +99,15 @@ struct Route {
   std::vector<Vec2> samples;
   std::vector<geometry::HPolygon> regions;  ///< in path order
   std::vector<int> sample_region;           ///< one per sample
+  /// Object yaw per sample (FittingYaws), or empty: the controller fills it
+  /// at its first plan from the formation it is given then.
+  std::vector<double> sample_yaw;
 
   /// Sample j's region: the deepest containing one among the current region
-  /// and the next, never going back (docs/algorithms.md §11). When
-  /// `ends_in_goal_region`, the last region is the one centred on the goal
-  /// and serves only the last sample (the goal).
+  /// and the next, never going back. When `ends_in_goal_region`, the last
+  /// region is the one centred on the goal and serves only the last sample
+  /// (the goal). The steps of a horizon do not take these (RegionsPerStep
+  /// follows the plan); the yaw reference and the pull read them.
   static Route Build(std::vector<Vec2> samples, std::vector<geometry::HPolygon> regions,
                      bool ends_in_goal_region = false);
 };
@@ -99,6 +128,14 @@ struct HorizonPlan {
   /// m^2 of squared distance (0 when it avoided every obstacle after all).
   bool evasive = false;
   double predicted_intrusion = 0.0;
+  /// The route region of step 0 and of the last step (RegionsPerStep).
+  int first_region = 0, last_region = 0;
+  /// The plan was pulled into region last_region + 1 (ControllerOptions::pull_weight).
+  bool pulled = false;
+  /// A dynamic obstacle was already nearer than d_safe_dyn at the start: the
+  /// plan kept this much instead (m, the smallest over such obstacles;
+  /// infinity when none was).
+  double kept_dynamic_margin = kInfinity;
   std::vector<std::uint64_t> row_keys;   ///< of the NLP solved (HorizonNlp::RowKeys), with warm_start_multipliers
 };
 
@@ -112,7 +149,7 @@ class NmpcController {
   NmpcController(FormationModel&& model, Route route, ControllerOptions options, std::unique_ptr<NlpSolver> solver) = delete;
 
   /// Plans from `x0`, with obstacles as measured at this instant.
-  HorizonPlan Plan(const FormationState& x0, const std::vector<PredictedObstacle>& obstacles);
+  HorizonPlan Plan(const FormationState& x0, const std::vector<PredictedObstacle>& measured);
 
   /// Forget the last plan: the next one starts from rest (Plan does this
   /// itself after a plan that may not be executed).
@@ -122,13 +159,35 @@ class NmpcController {
   const Route& route() const { return route_; }
   /// Distance along the reference still to go from index lambda, m.
   double RemainingReference(int lambda) const;
+  /// Distance along the reference from its start to index lambda, m.
+  double Progress(int lambda) const { return RemainingReference(0) - RemainingReference(lambda); }
 
  private:
   int NearestReferenceIndex(const Vec2& p);
   HorizonPlan Solve(const FormationState& x0, const std::vector<PredictedObstacle>& obstacles,
                     const std::vector<FormationState>& states, const std::vector<std::vector<Eigen::VectorXd>>& inputs,
                     const std::vector<int>& region_of_step, double prune_distance, double slack_weight = 0.0);
-  std::vector<int> RegionsPerStep(int lambda, const std::vector<FormationState>& guess) const;
+  /// The region of each step, from where the guess is (docs/algorithms.md
+  /// §11): step 0 takes the region the executed state was planned in (or
+  /// the nearest one it fits); every later step keeps its predecessor's
+  /// region or moves on to a later one the guess fits there (and at the step
+  /// before). A standing guess therefore meets every static row.
+  std::vector<int> RegionsPerStep(const std::vector<FormationState>& guess) const;
+  /// The rule before issue 12, the second try near dynamic obstacles: step
+  /// k takes the region of reference sample lambda + k where the guess fits
+  /// it, else a route neighbour the guess fits, else that region anyway.
+  std::vector<int> RegionsByReference(const std::vector<FormationState>& guess) const;
+  /// Whether the formation in state s keeps to region r (to the tolerance).
+  bool Fits(const FormationState& s, int r) const;
+  /// Yaw reference of each step: the route's yaw at the sample nearest to
+  /// where the guess's object is (searched forward from lambda, monotone),
+  /// moved by whole turns to stay continuous from the guess's first yaw.
+  std::vector<double> YawReference(const std::vector<FormationState>& guess) const;
+  /// The obstacles as planned against: a parked one (options().parked_speed)
+  /// nearer than d_safe_dyn to the formation at x0 gets the radius it leaves.
+  std::vector<PredictedObstacle> WithinReach(const FormationState& x0, std::vector<PredictedObstacle> obstacles) const;
+  /// The margin WithinReach kept (HorizonPlan::kept_dynamic_margin).
+  double KeptDynamicMargin(const std::vector<PredictedObstacle>& measured, const std::vector<PredictedObstacle>& planned) const;
   Multipliers ShiftedMultipliers(const HorizonNlp& nlp) const;
   /// The cold-start guess: the formation held still at x0 for the whole
   /// horizon. It satisfies every dynamics, grasp, limit and static row, so
@@ -142,6 +201,7 @@ class NmpcController {
   ControllerOptions options_;
   std::unique_ptr<NlpSolver> solver_;
   int lambda_ = 0;
+  int region_now_ = 0;  ///< the region the state being planned from was planned in
   struct LastPlan {
     std::vector<FormationState> states;
     std::vector<std::vector<Eigen::VectorXd>> inputs;
@@ -153,18 +213,5 @@ class NmpcController {
 };
 
 std::vector<Face> FacesOf(const geometry::HPolygon& p);
-
-/// A ground disc that must stay in the static region: base discs, arm
-/// point discs, and the object's vertices (radius 0).
-struct StaticDisc {
-  Vec2 centre = Vec2::Zero();
-  double radius = 0.0;
-};
-std::vector<StaticDisc> StaticDiscs(const FormationModel& model, const FormationState& s);
-
-/// max over the StaticDiscs of the violation of region `p` shrunk by d_safe
-/// (<= 0: all inside).
-double StaticViolation(const FormationModel& model, const FormationState& s, const geometry::HPolygon& p);
-
 
 }  // namespace coopmmr::nmpc

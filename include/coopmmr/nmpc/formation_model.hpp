@@ -54,6 +54,11 @@ struct FormationState {
   std::vector<Eigen::VectorXd> robots;
 };
 
+/// `s` moved as one rigid body so that its object stands at (p, yaw):
+/// bases turned about the object's centre, arms and the object's height as
+/// they are. Grasp and wedge rows hold exactly as they did in `s`.
+FormationState MovedRigidly(const FormationState& s, const Vec2& p, double yaw);
+
 /// Wedge sides for robots grasping at these object-frame points: the
 /// boundaries bisect the angular gaps between neighbouring grasps about the
 /// object's centre (the paper divides the periphery equally; this also works

@@ -41,11 +41,22 @@ struct HorizonData {
   int steps = 0;                                 ///< N >= 1
   FormationState initial;                        ///< the state at k = 0
   std::vector<Vec2> reference;                   ///< p_r for k = 0..N
+  /// Object yaw reference for k = 0..N, or empty (the paper: position only).
+  /// With it the cost gains yaw_weight (yaw^k - reference_yaw^k)^2 for
+  /// 0 < k < N and terminal_yaw_weight times that at k = N.
+  std::vector<double> reference_yaw;
+  double yaw_weight = 0.0;           ///< per rad^2 and step, >= 0
+  double terminal_yaw_weight = 0.0;  ///< per rad^2, >= 0
   /// Faces a . p <= b of the convex region each step must keep to, k = 0..N
   /// ([0] unused); a subset of the region's faces when the controller has
   /// pruned ones far from the formation (it checks the full region after).
   std::vector<std::vector<Face>> faces;
   std::vector<PredictedObstacle> obstacles;
+  /// Steps 1..reachable_set_steps keep clear of everywhere each obstacle can
+  /// be at its measured speed, whatever it turns to or stops: a disc about
+  /// its position at the start of radius r + |v| t. Later steps take the
+  /// paper's constant-velocity prediction. Default 0 (the paper throughout).
+  int reachable_set_steps = 0;
   /// When not empty (a full point of the program, e.g. the warm start):
   /// inequality rows with g <= -prune_distance there are left out of the
   /// program; FullViolation still checks them.
@@ -63,6 +74,15 @@ struct HorizonData {
   /// @pre prune_at empty when > 0 (std::invalid_argument otherwise).
   double dynamic_slack_weight = 0.0;
   int hard_dynamic_steps = 0;
+  /// The pull into the next region: when pull_weight > 0 and pull_faces is
+  /// not empty, every disc of the team at the last step N is asked to keep
+  /// to these faces too, softly: a . c + r + d_safe - b <= p for one slack
+  /// p >= 0 (a variable after the evasive slack), and pull_weight * p joins
+  /// the cost. The hard rows of step N keep it in its own region, so the
+  /// plan ends where both regions hold the formation if it can get there:
+  /// the next horizon may then assign the next region (controller).
+  std::vector<Face> pull_faces;
+  double pull_weight = 0.0;  ///< per m of violation, >= 0
   /// Threads sharing the Jacobian and Hessian evaluations (blocks split in
   /// fixed halves, so results do not depend on timing). Default 1.
   int evaluation_threads = 1;
@@ -127,6 +147,8 @@ class HorizonNlp final : public Nlp {
   int num_pruned_rows() const { return pruned_rows_; }
   /// Index of the evasive program's slack s, or -1 in the hard program.
   int slack_index() const { return slack_index_; }
+  /// Index of the pull's slack p, or -1 without a pull.
+  int pull_index() const { return pull_index_; }
 
   // Nlp.
   int num_variables() const override { return num_variables_; }
@@ -150,7 +172,10 @@ class HorizonNlp final : public Nlp {
   template <class F>
   void AddInequalities(std::vector<int> vars, F f, RowTag tag);
   void BuildBlocks();
+  void AddPullRows();
   void BuildPatterns();
+  /// The yaw tracking weight of step k (0 without a yaw reference).
+  double YawWeight(int k) const;
 
   const FormationModel& model_;
   HorizonData data_;
@@ -162,6 +187,7 @@ class HorizonNlp final : public Nlp {
   std::vector<std::unique_ptr<StageBlock>> all_inequalities_;  ///< unpruned, for FullViolation
   int pruned_rows_ = 0;
   int slack_index_ = -1;
+  int pull_index_ = -1;
   std::vector<double> initial_point_;
   // Per block: which local entries are structurally nonzero and where they go.
   struct Scatter {

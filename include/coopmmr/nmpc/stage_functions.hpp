@@ -98,13 +98,15 @@ struct RobotClearanceRows {
   std::vector<Face> faces;
   std::vector<ObstacleDisc> obstacles;
   double d_safe = 0.0;
+  bool with_wedges = true;  ///< false: only the static and dynamic rows
 
+  int num_wedge_sides() const { return with_wedges ? static_cast<int>(robot->wedge.size()) : 0; }
   int num_static_discs() const { return 1 + static_cast<int>(robot->collision.arm_points.size()); }
   int num_dynamic_discs() const { return 1 + static_cast<int>(robot->collision.link_discs.size()); }
-  /// The dynamic rows, which come last (SoftenedDynamicRows relies on it).
+  /// The dynamic rows, which come last (the evasive SlackRelaxedRows rely on it).
   int num_dynamic_rows() const { return num_dynamic_discs() * static_cast<int>(obstacles.size()); }
   int num_rows() const {
-    return num_static_discs() * static_cast<int>(faces.size() + robot->wedge.size()) + num_dynamic_rows();
+    return num_static_discs() * (static_cast<int>(faces.size()) + num_wedge_sides()) + num_dynamic_rows();
   }
 
   template <typename T>
@@ -123,7 +125,7 @@ struct RobotClearanceRows {
       const double r = StaticDisc(arm, z, j, p);
       for (const Face& f : faces) out[row++] = p[0] * f.a.x() + p[1] * f.a.y() + (r + d_safe - f.b);
     }
-    for (int j = 0; j < discs; ++j) {
+    for (int j = 0; j < discs && with_wedges; ++j) {
       StaticDisc(arm, z, j, p);
       const double margin = robot->wedge_margins[static_cast<std::size_t>(j)];
       const Vec2T<T> rel = p - centre;
@@ -170,7 +172,7 @@ struct RobotClearanceRows {
       }
       if (!a.isZero(0.0)) sum = sum + p[0] * a.x() + p[1] * a.y();
     }
-    for (int j = 0; j < discs; ++j) {
+    for (int j = 0; j < discs && with_wedges; ++j) {
       Vec2 n = Vec2::Zero();
       const double margin = robot->wedge_margins[static_cast<std::size_t>(j)];
       for (const WedgeSide& side : robot->wedge) {
@@ -229,7 +231,7 @@ struct ObjectClearanceRows {
   const FormationModel* model;
   std::vector<Face> faces;
   std::vector<ObstacleDisc> obstacles;
-  /// The dynamic rows, which come last (SoftenedDynamicRows relies on it).
+  /// The dynamic rows, which come last (the evasive SlackRelaxedRows rely on it).
   int num_dynamic_rows() const { return static_cast<int>(model->object_discs.size() * obstacles.size()); }
   int num_rows() const { return static_cast<int>(model->object_footprint.size() * faces.size()) + num_dynamic_rows(); }
   template <typename T>
@@ -289,28 +291,27 @@ struct ObjectClearanceRows {
 };
 
 /// A clearance function (RobotClearanceRows, ObjectClearanceRows) with its
-/// dynamic-obstacle rows, the last inner.num_dynamic_rows(), relaxed by a
-/// slack s >= 0 read from z[slack_index] (after the inner function's
-/// variables): out_r = inner_r(z) - s there. The evasive program's rows.
+/// rows from first_soft_row on relaxed by a slack s >= 0 read from
+/// z[slack_index] (after the inner function's variables): out_r = inner_r(z)
+/// - s there. The evasive program relaxes the dynamic-obstacle rows (the
+/// last inner.num_dynamic_rows()); the pull into the next region relaxes all.
 template <class F>
-struct SoftenedDynamicRows {
+struct SlackRelaxedRows {
   F inner;
   int slack_index = 0;
+  int first_soft_row = 0;
   int num_rows() const { return inner.num_rows(); }
   template <typename T>
   void operator()(const T* z, T* out) const {
     inner(z, out);
-    for (int r = FirstSoftRow(); r < num_rows(); ++r) out[r] = out[r] - z[slack_index];
+    for (int r = first_soft_row; r < num_rows(); ++r) out[r] = out[r] - z[slack_index];
   }
   template <typename T>
   T Weighted(const T* z, const double* w) const {
     double total = 0.0;
-    for (int r = FirstSoftRow(); r < num_rows(); ++r) total += w[r];
+    for (int r = first_soft_row; r < num_rows(); ++r) total += w[r];
     return inner.Weighted(z, w) - total * z[slack_index];
   }
-
- private:
-  int FirstSoftRow() const { return num_rows() - inner.num_dynamic_rows(); }
 };
 
 /// Some rows of another stage function: those in `kept` (ascending). The

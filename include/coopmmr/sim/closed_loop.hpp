@@ -33,12 +33,21 @@ struct HorizonRecord {
   int iterations = 0;
   nmpc::SolveStatus solver_status = nmpc::SolveStatus::kFailed;
   bool executed = false;       ///< false: the robots stopped instead
-  bool fell_back = false;      ///< the default backend handed this horizon to Ipopt
+  bool fell_back = false;      ///< a fallback chain (MakeSolverWithFallback) handed this horizon to Ipopt
+  int restorations = 0;        ///< feasibility restoration phases of our solver
   /// The hard plan could not run; the evasive one did (controller option
   /// evasive_slack_weight), keeping every guarantee over what was executed.
   bool evasive = false;
   double max_violation = 0.0;
   int num_variables = 0, num_constraints = 0;
+  /// Progress: distance along the reference to the sample nearest the
+  /// object at t0 (m), and the route region the plan started in.
+  double progress = 0.0;
+  int region = 0;
+  bool pulled = false;  ///< pulled into the next region (ControllerOptions::pull_weight)
+  /// A dynamic obstacle was nearer than d_safe_dyn at t0; the plan kept this
+  /// margin instead (m; infinity when none was).
+  double kept_dynamic_margin = nmpc::kInfinity;
   std::string status() const;  ///< "solved", "feasible" (limit hit, plan safe) or "failed"
 };
 

@@ -1,0 +1,16 @@
+#pragma once
+// How much room a formation leaves a dynamic obstacle where it stands.
+
+#include "coopmmr/nmpc/formation_model.hpp"
+
+namespace coopmmr::nmpc {
+
+/// The largest R in [0, nominal] such that a disc of radius R about `centre`
+/// meets no dynamic-obstacle disc of the formation in state `s` (every
+/// dynamic row of the NMPC at s holds for an obstacle of reach R there);
+/// `nominal` when the formation is that far away, 0 when it already
+/// touches the centre. Found by bisection to 1e-6 m.
+/// @pre nominal >= 0.
+double ClearObstacleRadius(const FormationModel& model, const FormationState& s, const Vec2& centre, double nominal);
+
+}  // namespace coopmmr::nmpc
