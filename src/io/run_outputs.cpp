@@ -76,6 +76,9 @@ namespace {
 // 1 mm per step is 4 mm/s at the paper's dt, far below any motion the
 // planner means (v_op is 0.15 m/s).
 constexpr double kStandingStep = 1e-3;
+// A stall: less than 5 cm along the reference in 12 s (four of the paper's
+// horizons), where the reference asks for 1.8 m.
+constexpr double kStallWindow = 12.0, kStallProgress = 0.05;
 
 bool Stands(const sim::RunResult& run, std::size_t k) {
   return (run.rows[k + 1].state.object.xy() - run.rows[k].state.object.xy()).norm() < kStandingStep;
@@ -88,6 +91,14 @@ double StandingTime(const sim::RunResult& run, double from, double to) {
   for (std::size_t k = 0; k + 1 < run.rows.size(); ++k)
     if (run.rows[k].t >= from - 1e-9 && run.rows[k].t < to - 1e-9 && Stands(run, k)) total += run.rows[k + 1].t - run.rows[k].t;
   return total;
+}
+
+bool Stalled(const sim::RunResult& run, const sim::HorizonRecord& h) {
+  // The latest horizon at least kStallWindow before this one.
+  const sim::HorizonRecord* earlier = nullptr;
+  for (const auto& o : run.horizons)
+    if (o.t0 <= h.t0 - kStallWindow + 1e-9) earlier = &o;
+  return earlier && h.progress - earlier->progress < kStallProgress;
 }
 
 double LongestStanding(const sim::RunResult& run) {
@@ -145,7 +156,9 @@ std::string SummaryToJson(const sim::RunResult& run, const verify::VerifyReport&
                         {"standing_s", StandingTime(run, h.t0, next_t0(h))},
                         {"region", h.region},
                         {"pulled", h.pulled},
-                        {"kept_dynamic_margin", Finite(h.kept_dynamic_margin)}});
+                        {"stalled", Stalled(run, h)},
+                        {"kept_dynamic_margin", h.kept_dynamic_margin < nmpc::kInfinity ? nlohmann::json(h.kept_dynamic_margin)
+                                                                                        : nlohmann::json(nullptr)}});
   }
   const Stats st = Of(solve);
   j["solve_time_s"] = {{"min", st.min}, {"mean", st.mean}, {"sd", st.sd}, {"max", st.max}};
@@ -153,6 +166,7 @@ std::string SummaryToJson(const sim::RunResult& run, const verify::VerifyReport&
   j["failed_horizons"] = run.failures;
   j["standing_time_s"] = StandingTime(run, 0.0, end);
   j["longest_standing_s"] = LongestStanding(run);
+  j["stalled_horizons"] = std::count_if(run.horizons.begin(), run.horizons.end(), [&](const auto& h) { return Stalled(run, h); });
   j["pulled_horizons"] = std::count_if(run.horizons.begin(), run.horizons.end(), [](const auto& h) { return h.pulled; });
   j["evasive_horizons"] = std::count_if(run.horizons.begin(), run.horizons.end(), [](const auto& h) { return h.evasive; });
 

@@ -249,3 +249,29 @@ INSTANTIATE_TEST_SUITE_P(Shipped, ScenarioRunTest,
 
 }  // namespace
 }  // namespace coopmmr
+
+namespace coopmmr {
+namespace {
+
+sim::RunResult WithProgress(const std::vector<double>& progress) {
+  sim::RunResult run;
+  for (std::size_t k = 0; k < progress.size(); ++k) {
+    sim::HorizonRecord h;
+    h.t0 = 3.0 * static_cast<double>(k);
+    h.progress = progress[k];
+    run.horizons.push_back(h);
+  }
+  return run;
+}
+
+TEST(Progress, AStallIsLessThanFiveCentimetresAlongTheReferenceInTwelveSeconds) {
+  const sim::RunResult crawling = WithProgress({0.0, 0.45, 0.46, 0.47, 0.48, 0.49});
+  EXPECT_FALSE(io::Stalled(crawling, crawling.horizons[3])) << "the window reaches back to the moving horizon";
+  EXPECT_FALSE(io::Stalled(crawling, crawling.horizons[4]));
+  EXPECT_TRUE(io::Stalled(crawling, crawling.horizons[5]));
+  const sim::RunResult moving = WithProgress({0.0, 0.45, 0.9, 1.35, 1.8, 2.25});
+  for (const auto& h : moving.horizons) EXPECT_FALSE(io::Stalled(moving, h)) << h.t0;
+}
+
+}  // namespace
+}  // namespace coopmmr

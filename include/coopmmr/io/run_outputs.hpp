@@ -26,6 +26,10 @@ std::string TableToCsv(const verify::TrajectoryTable& table);
 /// Time in [from, to) during which the object stood still (moved less than
 /// 1 mm from one row to the next), s.
 double StandingTime(const sim::RunResult& run, double from, double to);
+/// Whether the team made less than 5 cm of progress along the reference in
+/// the 12 s before horizon h (the stall the issue-12 work removes; counted
+/// in summary.json as stalled_horizons, per horizon as stalled).
+bool Stalled(const sim::RunResult& run, const sim::HorizonRecord& h);
 /// The longest stretch of rows in which the object stood still, s.
 double LongestStanding(const sim::RunResult& run);
 
