@@ -26,6 +26,6 @@ fi
 if [ "${COOPMMR_SKIP_SANITIZE:-0}" != 1 ]; then
   cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCOOPMMR_SANITIZE=ON -DCOOPMMR_BUILD_BENCH=OFF -DCOOPMMR_BUILD_PYTHON=OFF
   cmake --build build-sanitize -j "$jobs"
-  COOPMMR_TEST_MAPS=300 COOPMMR_TEST_SCENARIO_RUNS=fast COOPMMR_STRESS_PLANS=60 COOPMMR_STRESS_RUNS=4 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+  COOPMMR_TEST_MAPS=300 COOPMMR_STANDING_SAMPLES=6 COOPMMR_TEST_SCENARIO_RUNS=fast COOPMMR_STRESS_PLANS=60 COOPMMR_STRESS_RUNS=4 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
     ctest --test-dir build-sanitize --output-on-failure -j "$jobs"
 fi

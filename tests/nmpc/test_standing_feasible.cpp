@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 
 #include "coopmmr/global/from_scenario.hpp"
@@ -35,6 +36,13 @@ class StartingPointProbe : public nmpc::NlpSolver {
   double violation = -1.0;
 };
 
+// COOPMMR_STANDING_SAMPLES: reference samples tried per route (default 24;
+// the sanitizer pass takes fewer, its programs build ~8x slower).
+int Places() {
+  const char* env = std::getenv("COOPMMR_STANDING_SAMPLES");
+  return env ? std::max(4, std::atoi(env)) : 24;
+}
+
 struct StandingCase {
   std::string scenario;
   int tested = 0;
@@ -56,7 +64,7 @@ StandingCase CheckRoute(const fs::path& file) {
   const nmpc::Route route = sim::MakeRoute(plan);
   const std::vector<double> yaws = nmpc::FittingYaws(nmpc::MakeRigidFormation(model, start), route.samples, route.regions,
                                                      route.sample_region, start.object.yaw, model.dt);
-  const int stride = std::max(1, static_cast<int>(route.samples.size()) / 24);
+  const int stride = std::max(1, static_cast<int>(route.samples.size()) / Places());
   for (std::size_t j = 0; j < route.samples.size(); j += static_cast<std::size_t>(stride))
     for (double turn : {0.0, 0.5}) {
       const nmpc::FormationState standing = nmpc::MovedRigidly(start, route.samples[j], yaws[j] + turn);
@@ -84,7 +92,7 @@ TEST(StandingFeasible, EveryLegalStandingFormationAlongTheShippedRoutesIsAFeasib
     if (entry.path().extension() != ".yaml") continue;
     const StandingCase c = CheckRoute(entry.path());
     // Enough standing places on every route for the check to mean something.
-    EXPECT_GE(c.tested, 20) << c.scenario;
+    EXPECT_GE(c.tested, Places() * 3 / 4) << c.scenario;
     ++scenarios;
   }
   EXPECT_GE(scenarios, 11);
