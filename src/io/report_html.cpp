@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "coopmmr/geometry/polygon.hpp"
+#include "coopmmr/io/run_outputs.hpp"
 #include "coopmmr/io/scene.hpp"
 #include "embedded_report.hpp"
 
@@ -124,6 +125,9 @@ json HorizonsJson(const scenario::Scenario& s, const sim::RunResult& run) {
                    {"iterations", h.iterations},
                    {"status", h.status()},
                    {"executed", h.executed},
+                   {"progress_m", h.progress},
+                   {"standing_s", HorizonStanding(run, h)},
+                   {"pulled", h.pulled},
                    {"predicted", predicted}});
   }
   return out;

@@ -93,6 +93,13 @@ double StandingTime(const sim::RunResult& run, double from, double to) {
   return total;
 }
 
+double HorizonStanding(const sim::RunResult& run, const sim::HorizonRecord& h) {
+  const auto next = std::upper_bound(run.horizons.begin(), run.horizons.end(), h.t0,
+                                     [](double t, const sim::HorizonRecord& o) { return t < o.t0; });
+  const double end = next != run.horizons.end() ? next->t0 : run.rows.empty() ? h.t0 : run.rows.back().t;
+  return StandingTime(run, h.t0, end);
+}
+
 bool Stalled(const sim::RunResult& run, const sim::HorizonRecord& h) {
   // The latest horizon at least kStallWindow before this one.
   const sim::HorizonRecord* earlier = nullptr;
@@ -130,11 +137,6 @@ std::string SummaryToJson(const sim::RunResult& run, const verify::VerifyReport&
   std::vector<double> solve, iterations;
   nlohmann::json horizons = nlohmann::json::array();
   const double end = run.rows.empty() ? 0.0 : run.rows.back().t;
-  auto next_t0 = [&](const sim::HorizonRecord& h) {
-    const auto it = std::upper_bound(run.horizons.begin(), run.horizons.end(), h.t0,
-                                     [](double t, const sim::HorizonRecord& o) { return t < o.t0; });
-    return it == run.horizons.end() ? end : it->t0;
-  };
   for (const auto& h : run.horizons) {
     solve.push_back(h.solve_time);
     iterations.push_back(h.iterations);
@@ -153,7 +155,7 @@ std::string SummaryToJson(const sim::RunResult& run, const verify::VerifyReport&
                         {"variables", h.num_variables},
                         {"constraints", h.num_constraints},
                         {"progress_m", h.progress},
-                        {"standing_s", StandingTime(run, h.t0, next_t0(h))},
+                        {"standing_s", HorizonStanding(run, h)},
                         {"region", h.region},
                         {"pulled", h.pulled},
                         {"stalled", Stalled(run, h)},

@@ -26,6 +26,8 @@ std::string TableToCsv(const verify::TrajectoryTable& table);
 /// Time in [from, to) during which the object stood still (moved less than
 /// 1 mm from one row to the next), s.
 double StandingTime(const sim::RunResult& run, double from, double to);
+/// StandingTime over horizon h's executed part (up to the next horizon).
+double HorizonStanding(const sim::RunResult& run, const sim::HorizonRecord& h);
 /// Whether the team made less than 5 cm of progress along the reference in
 /// the 12 s before horizon h (the stall the issue-12 work removes; counted
 /// in summary.json as stalled_horizons, per horizon as stalled).
