@@ -77,9 +77,12 @@ nmpc::ControllerOptions Uncapped(const scenario::Scenario& s, double cold_cap = 
   return options;
 }
 
-Outcome RunLoop(const scenario::Scenario& s, std::unique_ptr<nmpc::NlpSolver> solver, double cold_cap = 1000.0) {
+Outcome RunLoop(const scenario::Scenario& s, std::unique_ptr<nmpc::NlpSolver> solver, double cold_cap = 1000.0,
+                int cold_iterations = 0) {
   const Team team = MakeTeam(s);
-  nmpc::NmpcController controller(team.model, sim::MakeRoute(team.plan), Uncapped(s, cold_cap),
+  nmpc::ControllerOptions options = Uncapped(s, cold_cap);
+  if (cold_iterations > 0) options.cold_start_max_iterations = cold_iterations;
+  nmpc::NmpcController controller(team.model, sim::MakeRoute(team.plan), options,
                                   solver ? std::move(solver) : nmpc::MakeSolver(s.planner.solver));
   Outcome o;
   o.run = sim::RunClosedLoop(s, controller, sim::StartState(s, team.formation.robots));
@@ -221,7 +224,11 @@ TEST(FailurePaths, ADynamicObstacleFasterThanTheRobotsIsWaitedFor) {
   ASSERT_GT((sweep[1].p - sweep[0].p).norm() / 3.0, 3 * s.robots[0].type.v.hi);
   // No time caps at all: under ASan a 5 s cap on cold starts made plans fail
   // near the sweep, and the standing formation was run into (see stress.hpp).
-  const Outcome o = RunLoop(s, nullptr);
+  // Plans near the sweep are infeasible by design (the executed part keeps
+  // clear of its reachable set): 150 iterations from rest, not 500, bound
+  // what each such plan costs (an iteration count, not a time: the outcome
+  // stays the same on every machine).
+  const Outcome o = RunLoop(s, nullptr, 1000.0, 150);
   ExpectSafe(o);
   EXPECT_TRUE(o.run.reached()) << o.run.reason;
   EXPECT_GT(o.run.time_to_goal, 32.0) << "it crossed the sprinter's sweep while it swept";
