@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 
 #include "coopmmr/global/from_scenario.hpp"
 #include "coopmmr/io/run_outputs.hpp"
@@ -214,6 +215,10 @@ TEST(FailurePaths, AnObstacleAppearingInsideTheSafetyDistanceMidRunIsNeverApproa
 }
 
 TEST(FailurePaths, ADynamicObstacleFasterThanTheRobotsIsWaitedFor) {
+  // About 2.5 minutes in Release (20 plans near the sweep fail by design);
+  // the sanitizer pass, ~5x slower, leaves it out (scripts/test.sh).
+  if (const char* skip = std::getenv("COOPMMR_SKIP_SLOW_FAILURE_PATHS"); skip && std::string(skip) == "1")
+    GTEST_SKIP() << "COOPMMR_SKIP_SLOW_FAILURE_PATHS=1";
   scenario::Scenario s = Load("scenarios/compare.yaml");
   // Sweeps the doorway above the static obstacle at 1 m/s (bases: 0.3 m/s)
   // for 30 s, then stays at the top wall.
