@@ -91,15 +91,16 @@ NmpcController::NmpcController(const FormationModel& model, Route route, Control
   if (!solver_) throw std::invalid_argument("NmpcController: no solver");
 }
 
-int NmpcController::NearestReferenceIndex(const Vec2& p) {
+int NmpcController::NearestSampleFrom(int from, const Vec2& p) const {
   const int last = static_cast<int>(route_.samples.size()) - 1;
-  const int end = std::min(last, lambda_ + options_.reference_search_window);
-  int best = lambda_;
-  for (int j = lambda_; j <= end; ++j)
+  const int end = std::min(last, from + options_.reference_search_window);
+  int best = from;
+  for (int j = from; j <= end; ++j)
     if ((route_.samples[At(j)] - p).squaredNorm() < (route_.samples[At(best)] - p).squaredNorm()) best = j;
-  lambda_ = best;
   return best;
 }
+
+int NmpcController::NearestReferenceIndex(const Vec2& p) { return lambda_ = NearestSampleFrom(lambda_, p); }
 
 double NmpcController::RemainingReference(int lambda) const {
   double d = 0.0;
@@ -155,7 +156,7 @@ std::vector<int> NmpcController::RegionsPerStep(const std::vector<FormationState
   }
   for (int k = 0; k <= n; ++k) {
     for (int next = std::min(count - 1, r + kLookAhead); next > r; --next)
-      if (Fits(guess[At(k)], next) && (k == 0 || Fits(guess[At(k - 1)], next) || Fits(guess[At(k)], r) == false)) {
+      if (Fits(guess[At(k)], next) && (k == 0 || Fits(guess[At(k - 1)], next) || !Fits(guess[At(k)], r))) {
         r = next;
         break;
       }
@@ -197,16 +198,11 @@ std::vector<double> NmpcController::YawReference(const std::vector<FormationStat
   // formation that lags its reference for the yaw of a place it has not
   // reached, and it then waits where that yaw fits (measured: paper_sim's
   // plans stood still for 12 of their 36 steps and rushed the rest).
-  const int last = static_cast<int>(route_.samples.size()) - 1;
   std::vector<double> yaws;
   int j = lambda_;
   double near = guess[0].object.yaw;
   for (const FormationState& s : guess) {
-    const int end = std::min(last, j + options_.reference_search_window);
-    int best = j;
-    for (int c = j; c <= end; ++c)
-      if ((route_.samples[At(c)] - s.object.xy()).squaredNorm() < (route_.samples[At(best)] - s.object.xy()).squaredNorm()) best = c;
-    j = best;
+    j = NearestSampleFrom(j, s.object.xy());
     const double yaw = route_.sample_yaw[At(j)];
     yaws.push_back(yaw + 2.0 * std::numbers::pi * std::round((near - yaw) / (2.0 * std::numbers::pi)));
     near = yaws.back();
@@ -288,7 +284,6 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
   nlp.SetInitialPoint(guess);
   plan.num_variables = nlp.num_variables();
   plan.first_region = region_of_step.front();
-  plan.last_region = region_of_step.back();
   plan.pulled = nlp.pull_index() >= 0;
   plan.num_constraints = nlp.num_constraints();
   plan.setup_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

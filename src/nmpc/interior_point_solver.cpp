@@ -563,8 +563,7 @@ bool InteriorPointRun::Restore(double mu) {
   result_.iterations += r.iterations;
   ++result_.restorations;
   if (r.x.size() != At(restoration.num_variables())) return false;
-  const std::vector<double> x = restoration.OriginalPoint(r.x.data());
-  VectorXd full = Eigen::Map<const VectorXd>(x.data(), n_);
+  const VectorXd full = Eigen::Map<const VectorXd>(r.x.data(), n_);  // its x comes first
   VectorXd g(m_);
   nlp_.Constraints(full.data(), g.data());
   if (!g.allFinite() || UnscaledViolation(g) > 0.9 * before) return false;
@@ -582,8 +581,13 @@ SolveResult InteriorPointRun::Run() {
   double mu = Start(x0, options_.initial_barrier);
 
   Filter filter;
-  double theta0 = row_residual_.lpNorm<1>();
-  double theta_max = 1e4 * std::max(1.0, theta0), theta_min = 1e-4 * std::max(1.0, theta0);
+  double theta_max = 0.0, theta_min = 0.0;
+  auto bound_violation = [&] {
+    const double theta0 = row_residual_.lpNorm<1>();
+    theta_max = 1e4 * std::max(1.0, theta0);
+    theta_min = 1e-4 * std::max(1.0, theta0);
+  };
+  bound_violation();
   const double mu_min = options_.tolerance / 10.0;
   int acceptable_count = 0;
   bool free_mode = options_.barrier == BarrierStrategy::kAdaptive;
@@ -594,9 +598,7 @@ SolveResult InteriorPointRun::Run() {
   auto restored = [&] {
     if (!Restore(mu)) return false;
     filter.entries.clear();
-    theta0 = row_residual_.lpNorm<1>();
-    theta_max = 1e4 * std::max(1.0, theta0);
-    theta_min = 1e-4 * std::max(1.0, theta0);
+    bound_violation();
     acceptable_count = 0;
     recent_errors.clear();
     return true;

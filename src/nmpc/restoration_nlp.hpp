@@ -19,9 +19,6 @@ class RestorationNlp final : public Nlp {
   /// @pre reference.size() == inner.num_variables(); `inner` outlives this.
   RestorationNlp(const Nlp& inner, std::vector<double> reference, double mu, double rho = 1000.0);
 
-  /// The original program's x of a point of this one.
-  std::vector<double> OriginalPoint(const double* x) const { return {x, x + n_}; }
-
   int num_variables() const override { return n_ + 2 * m_; }
   int num_constraints() const override { return m_; }
   void Bounds(double* x_lo, double* x_hi, double* g_lo, double* g_hi) const override;

@@ -128,9 +128,10 @@ struct HorizonPlan {
   /// m^2 of squared distance (0 when it avoided every obstacle after all).
   bool evasive = false;
   double predicted_intrusion = 0.0;
-  /// The route region of step 0 and of the last step (RegionsPerStep).
-  int first_region = 0, last_region = 0;
-  /// The plan was pulled into region last_region + 1 (ControllerOptions::pull_weight).
+  /// The route region of step 0 (RegionsPerStep).
+  int first_region = 0;
+  /// The plan's last step was pulled into the region after its own
+  /// (ControllerOptions::pull_weight).
   bool pulled = false;
   /// A dynamic obstacle was already nearer than d_safe_dyn at the start: the
   /// plan kept this much instead (m, the smallest over such obstacles;
@@ -164,6 +165,10 @@ class NmpcController {
 
  private:
   int NearestReferenceIndex(const Vec2& p);
+  /// The sample nearest p among the reference_search_window samples from
+  /// `from` on (a forward search keeps indices monotone on routes that pass
+  /// near themselves).
+  int NearestSampleFrom(int from, const Vec2& p) const;
   HorizonPlan Solve(const FormationState& x0, const std::vector<PredictedObstacle>& obstacles,
                     const std::vector<FormationState>& states, const std::vector<std::vector<Eigen::VectorXd>>& inputs,
                     const std::vector<int>& region_of_step, double prune_distance, double slack_weight = 0.0);

@@ -9,7 +9,7 @@ namespace coopmmr::nmpc {
 /// meets no dynamic-obstacle disc of the formation in state `s` (every
 /// dynamic row of the NMPC at s holds for an obstacle of reach R there);
 /// `nominal` when the formation is that far away, 0 when it already
-/// touches the centre. Found by bisection to 1e-6 m.
+/// touches the centre: min(nominal, min over discs of |c - p| - r), clamped at 0.
 /// @pre nominal >= 0.
 double ClearObstacleRadius(const FormationModel& model, const FormationState& s, const Vec2& centre, double nominal);
 

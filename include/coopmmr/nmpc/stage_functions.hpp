@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "coopmmr/nmpc/arm_jets.hpp"
@@ -145,6 +146,21 @@ struct RobotClearanceRows {
     }
   }
 
+  /// min over the dynamic discs of |c - p| - r at z: the largest obstacle
+  /// reach about p that every dynamic row would hold.
+  double DynamicClearance(const double* z, const Vec2& p) const {
+    const int m = robot->num_joints();
+    Eigen::Map<const VecXT<double>> q(z + 3, m);
+    const robot::ArmPose<double> arm = ArmPoseOf(robot->type, z[0], z[1], z[2], q);
+    double clearance = std::numeric_limits<double>::infinity();
+    Vec2T<double> c;
+    for (int j = 0; j < num_dynamic_discs(); ++j) {
+      const double r = DynamicDisc(arm, z, j, c);
+      clearance = std::min(clearance, (c - p).norm() - r);
+    }
+    return clearance;
+  }
+
   /// sum_r w[r] out[r], with the row weights folded into double
   /// coefficients first: the rows are affine in a disc centre (static),
   /// bilinear in it and the object's rotation (wedges) or quadratic in it
@@ -252,6 +268,16 @@ struct ObjectClearanceRows {
         out[row++] = reach * reach - (dx * dx + dy * dy);
       }
     }
+  }
+  /// min over the covering discs of |c - p| - r at z = [ox, oy, oyaw].
+  double DynamicClearance(const double* z, const Vec2& p) const {
+    const double c = std::cos(z[2]), s = std::sin(z[2]);
+    double clearance = std::numeric_limits<double>::infinity();
+    for (const ObjectDisc& d : model->object_discs) {
+      const Vec2 w(z[0] + c * d.centre.x() - s * d.centre.y(), z[1] + s * d.centre.x() + c * d.centre.y());
+      clearance = std::min(clearance, (w - p).norm() - d.radius);
+    }
+    return clearance;
   }
   /// sum_r w[r] out[r] with the weights folded first (see RobotClearanceRows).
   template <typename T>
