@@ -137,9 +137,12 @@ std::string SummaryToJson(const sim::RunResult& run, const verify::VerifyReport&
   std::vector<double> solve, iterations;
   nlohmann::json horizons = nlohmann::json::array();
   const double end = run.rows.empty() ? 0.0 : run.rows.back().t;
+  int stalled_horizons = 0;
   for (const auto& h : run.horizons) {
     solve.push_back(h.solve_time);
     iterations.push_back(h.iterations);
+    const bool is_stalled = Stalled(run, h);
+    stalled_horizons += is_stalled ? 1 : 0;
     horizons.push_back({{"t0", h.t0},
                         {"solve_time_s", h.solve_time},
                         {"iterations", h.iterations},
@@ -158,7 +161,7 @@ std::string SummaryToJson(const sim::RunResult& run, const verify::VerifyReport&
                         {"standing_s", HorizonStanding(run, h)},
                         {"region", h.region},
                         {"pulled", h.pulled},
-                        {"stalled", Stalled(run, h)},
+                        {"stalled", is_stalled},
                         {"kept_dynamic_margin", h.kept_dynamic_margin < nmpc::kInfinity ? nlohmann::json(h.kept_dynamic_margin)
                                                                                         : nlohmann::json(nullptr)}});
   }
@@ -168,7 +171,7 @@ std::string SummaryToJson(const sim::RunResult& run, const verify::VerifyReport&
   j["failed_horizons"] = run.failures;
   j["standing_time_s"] = StandingTime(run, 0.0, end);
   j["longest_standing_s"] = LongestStanding(run);
-  j["stalled_horizons"] = std::count_if(run.horizons.begin(), run.horizons.end(), [&](const auto& h) { return Stalled(run, h); });
+  j["stalled_horizons"] = stalled_horizons;
   j["pulled_horizons"] = std::count_if(run.horizons.begin(), run.horizons.end(), [](const auto& h) { return h.pulled; });
   j["evasive_horizons"] = std::count_if(run.horizons.begin(), run.horizons.end(), [](const auto& h) { return h.evasive; });
 

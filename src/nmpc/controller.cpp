@@ -313,6 +313,16 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
   return plan;
 }
 
+bool NmpcController::TryInstead(HorizonPlan& plan, HorizonPlan other) {
+  other.solve.timing.total += plan.solve.timing.total + plan.setup_seconds;
+  if (!other.executable) {
+    plan.solve.timing.total = other.solve.timing.total;  // the time of both, the first plan's status
+    return false;
+  }
+  plan = std::move(other);
+  return true;
+}
+
 HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<PredictedObstacle>& measured) {
   const std::vector<PredictedObstacle> obstacles = WithinReach(x0, measured);
   const int n = options_.horizon_steps, ne = options_.execute_steps;
@@ -357,33 +367,16 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
     // obstacle: the steps in the regions of their reference samples, which
     // lets later steps be where the guess is not yet (a way past or away
     // the plan-following regions do not offer). It cannot make standing
-    // feasible, so it is only the second try (measured: a doorway swept at
-    // 1 m/s, where the plan-following regions alone left the team standing
-    // in the sweep's way).
+    // feasible, so it is only the second try. Not measured to help on its
+    // own: the 1 m/s sweeper it was written for needed the reachable-set
+    // guard (HorizonData::reachable_set_steps).
     const std::vector<int> by_reference = RegionsByReference(states);
-    if (by_reference != region_of_step) {
-      const double spent = plan.solve.timing.total + plan.setup_seconds;
-      HorizonPlan second = Solve(x0, obstacles, states, inputs, by_reference, kInfinity);
-      second.solve.timing.total += spent;
-      if (second.executable) {
-        plan = std::move(second);
-        region_of_step = by_reference;
-      } else {
-        plan.solve.timing.total = second.solve.timing.total;
-      }
-    }
+    if (by_reference != region_of_step && TryInstead(plan, Solve(x0, obstacles, states, inputs, by_reference, kInfinity)))
+      region_of_step = by_reference;
   }
-  if (!plan.executable && !obstacles.empty() && options_.evasive_slack_weight > 0) {
-    const double spent = plan.solve.timing.total + plan.setup_seconds;
-    HorizonPlan evasive = Solve(x0, obstacles, states, inputs, region_of_step, kInfinity, options_.evasive_slack_weight);
-    evasive.solve.timing.total += spent;
-    if (evasive.executable) {
-      plan = std::move(evasive);
-      plan.evasive = true;
-    } else {
-      plan.solve.timing.total = evasive.solve.timing.total;  // the time of both, the hard plan's status
-    }
-  }
+  if (!plan.executable && !obstacles.empty() && options_.evasive_slack_weight > 0 &&
+      TryInstead(plan, Solve(x0, obstacles, states, inputs, region_of_step, kInfinity, options_.evasive_slack_weight)))
+    plan.evasive = true;
   // After a plan that may not run, the next starts from rest. Retrying the
   // same warm start first (with the cold-start caps) was tried: at
   // paper_sim's corridor mouth it settled into a plan that never moved.

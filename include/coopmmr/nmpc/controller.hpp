@@ -184,6 +184,9 @@ class NmpcController {
   std::vector<int> RegionsByReference(const std::vector<FormationState>& guess) const;
   /// Whether the formation in state s keeps to region r (to the tolerance).
   bool Fits(const FormationState& s, int r) const;
+  /// After `plan` could not run, `other` (another program's plan) replaces
+  /// it if it may run; the solve time counts both either way. True if it did.
+  static bool TryInstead(HorizonPlan& plan, HorizonPlan other);
   /// Yaw reference of each step: the route's yaw at the sample nearest to
   /// where the guess's object is (searched forward from lambda, monotone),
   /// moved by whole turns to stay continuous from the guess's first yaw.
