@@ -239,7 +239,8 @@ double NmpcController::KeptDynamicMargin(const std::vector<PredictedObstacle>& m
 HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<PredictedObstacle>& obstacles,
                                   const std::vector<FormationState>& states,
                                   const std::vector<std::vector<Eigen::VectorXd>>& inputs,
-                                  const std::vector<int>& region_of_step, double prune_distance, double slack_weight) {
+                                  const std::vector<int>& region_of_step, double prune_distance, double max_cpu_time,
+                                  double slack_weight) {
   const auto start = std::chrono::steady_clock::now();
   const int n = options_.horizon_steps, robots = static_cast<int>(model_.robots.size());
   const int last = static_cast<int>(route_.samples.size()) - 1;
@@ -289,11 +290,9 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
   plan.setup_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   SolverOptions solver_options = options_.solver;
+  solver_options.max_cpu_time = max_cpu_time;
   if (last_) solver_options.initial_barrier = options_.warm_start_barrier;
-  if (!last_) {
-    solver_options.max_cpu_time = options_.cold_start_max_cpu_time;
-    solver_options.max_iterations = options_.cold_start_max_iterations;
-  }
+  if (!last_) solver_options.max_iterations = options_.cold_start_max_iterations;
   const Multipliers warm = last_ && options_.warm_start_multipliers ? ShiftedMultipliers(nlp) : Multipliers{};
   plan.solve = solver_->Solve(nlp, solver_options, warm.empty() ? nullptr : &warm);
   if (options_.warm_start_multipliers) plan.row_keys = nlp.RowKeys();  // only the next warm start reads them
@@ -354,11 +353,15 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
   std::vector<int> region_of_step = RegionsPerStep(states);
   // A cold start moves far from its guess: keep every face then.
   const double prune = last_ ? options_.face_prune_distance : kInfinity;
-  HorizonPlan plan = Solve(x0, obstacles, states, inputs, region_of_step, prune);
+  // Every program tried for this horizon shares its cap (the next plan must
+  // be ready when T_e ends); a later try gets what is left, at least 5 %.
+  const double cap = last_ ? options_.solver.max_cpu_time : options_.cold_start_max_cpu_time;
+  HorizonPlan plan = Solve(x0, obstacles, states, inputs, region_of_step, prune, cap);
+  auto time_left = [&] { return std::max(0.05 * cap, cap - plan.solve.timing.total - plan.setup_seconds); };
   const double kept_margin = KeptDynamicMargin(measured, obstacles);
   if (!plan.executable && plan.full_region_violation > options_.feasibility_tolerance && prune < kInfinity) {
     const double first_time = plan.solve.timing.total + plan.setup_seconds;
-    plan = Solve(x0, obstacles, states, inputs, region_of_step, kInfinity);
+    plan = Solve(x0, obstacles, states, inputs, region_of_step, kInfinity, time_left());
     plan.resolved_with_all_faces = true;
     plan.solve.timing.total += first_time;
   }
@@ -371,11 +374,11 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
     // own: the 1 m/s sweeper it was written for needed the reachable-set
     // guard (HorizonData::reachable_set_steps).
     const std::vector<int> by_reference = RegionsByReference(states);
-    if (by_reference != region_of_step && TryInstead(plan, Solve(x0, obstacles, states, inputs, by_reference, kInfinity)))
+    if (by_reference != region_of_step && TryInstead(plan, Solve(x0, obstacles, states, inputs, by_reference, kInfinity, time_left())))
       region_of_step = by_reference;
   }
   if (!plan.executable && !obstacles.empty() && options_.evasive_slack_weight > 0 &&
-      TryInstead(plan, Solve(x0, obstacles, states, inputs, region_of_step, kInfinity, options_.evasive_slack_weight)))
+      TryInstead(plan, Solve(x0, obstacles, states, inputs, region_of_step, kInfinity, time_left(), options_.evasive_slack_weight)))
     plan.evasive = true;
   // After a plan that may not run, the next starts from rest. Retrying the
   // same warm start first (with the cold-start caps) was tried: at

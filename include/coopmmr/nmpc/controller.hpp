@@ -171,7 +171,8 @@ class NmpcController {
   int NearestSampleFrom(int from, const Vec2& p) const;
   HorizonPlan Solve(const FormationState& x0, const std::vector<PredictedObstacle>& obstacles,
                     const std::vector<FormationState>& states, const std::vector<std::vector<Eigen::VectorXd>>& inputs,
-                    const std::vector<int>& region_of_step, double prune_distance, double slack_weight = 0.0);
+                    const std::vector<int>& region_of_step, double prune_distance, double max_cpu_time,
+                    double slack_weight = 0.0);
   /// The region of each step, from where the guess is (docs/algorithms.md
   /// §11): step 0 takes the region the executed state was planned in (or
   /// the nearest one it fits); every later step keeps its predecessor's
