@@ -55,7 +55,7 @@ sim::RunResult Run(const scenario::Scenario& s, int horizon_steps = -1, bool unc
   auto options = sim::MakeControllerOptions(s);
   if (horizon_steps > 0) options.horizon_steps = horizon_steps;
   if (uncapped) options.solver.max_cpu_time = options.cold_start_max_cpu_time = 120.0;
-  nmpc::NmpcController controller(model, sim::MakeRoute(plan), options, nmpc::MakeSolver(s.planner.solver));
+  nmpc::NmpcController controller(model, sim::MakeRoute(plan), options, solver::MakeSolver(s.planner.solver));
   return sim::RunClosedLoop(s, controller, sim::StartState(s, formation.robots));
 }
 

@@ -3,7 +3,7 @@
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
-install(TARGETS coopmmr EXPORT coopmmrTargets
+install(TARGETS coopmmr_solver coopmmr EXPORT coopmmrTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/coopmmr DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

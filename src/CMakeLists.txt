@@ -36,12 +36,6 @@ set(COOPMMR_RUN_SOURCES
   nmpc/collision_model.cpp
   nmpc/formation_model.cpp
   nmpc/horizon_nlp.cpp
-  nmpc/ipopt_solver.cpp
-  nmpc/nlp_solver.cpp
-  nmpc/box.cpp
-  nmpc/kkt_system.cpp
-  nmpc/restoration_nlp.cpp
-  nmpc/interior_point_solver.cpp
   nmpc/static_discs.cpp
   nmpc/obstacle_clearance.cpp
   nmpc/yaw_reference.cpp
@@ -59,14 +53,33 @@ set(COOPMMR_RUN_SOURCES
 if(COOPMMR_FUZZ)
   add_library(coopmmr ${COOPMMR_CORE_SOURCES})
 else()
+  # The NLP solvers: problem-agnostic (an Nlp in, a SolveResult out), so
+  # their own library, which links nothing of robots or scenarios.
+  add_library(coopmmr_solver
+    solver/nlp_solver.cpp
+    solver/box.cpp
+    solver/kkt_system.cpp
+    solver/restoration_nlp.cpp
+    solver/interior_point_solver.cpp
+    solver/ipopt_solver.cpp)
+  add_library(coopmmr::solver ALIAS coopmmr_solver)
+  target_include_directories(coopmmr_solver PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:include>)
+  target_link_libraries(coopmmr_solver PUBLIC Eigen3::Eigen PRIVATE PkgConfig::IPOPT)
+  set_target_properties(coopmmr_solver PROPERTIES EXPORT_NAME solver)
+  target_compile_definitions(coopmmr_solver PUBLIC EIGEN_INITIALIZE_MATRICES_BY_ZERO)
+  coopmmr_warnings(coopmmr_solver)
+
   add_library(coopmmr ${COOPMMR_CORE_SOURCES} ${COOPMMR_RUN_SOURCES})
+  target_link_libraries(coopmmr PUBLIC coopmmr_solver)
 endif()
 add_library(coopmmr::coopmmr ALIAS coopmmr)
 target_include_directories(coopmmr PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(coopmmr PUBLIC Eigen3::Eigen Boost::boost fmt::fmt Threads::Threads
-                      PRIVATE yaml-cpp nlohmann_json::nlohmann_json PkgConfig::IPOPT PkgConfig::CAIRO)
+                      PRIVATE yaml-cpp nlohmann_json::nlohmann_json PkgConfig::CAIRO)
 target_include_directories(coopmmr PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/io)
 # Boost.Geometry default-constructs points; Eigen would leave them
 # uninitialised. Zeroing costs nothing measurable here and removes that UB.

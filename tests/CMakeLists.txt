@@ -18,6 +18,7 @@ file(GLOB_RECURSE COOPMMR_TEST_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/scenario/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/robot/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/global/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/solver/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/nmpc/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/sim/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp
@@ -58,3 +59,12 @@ add_test(NAME install.find_package_consumer
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/install_and_consume.cmake)
 set_tests_properties(install.find_package_consumer PROPERTIES TIMEOUT 600)
 endif()
+
+# The layering, data flowing one way: the solver and geometry include only
+# their own headers.
+add_test(NAME architecture.solver_includes_only_solver
+         COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DDIRS=src/solver,include/coopmmr/solver
+                 -DALLOWED=solver -P ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_includes.cmake)
+add_test(NAME architecture.geometry_includes_only_geometry
+         COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DDIRS=src/geometry,include/coopmmr/geometry
+                 -DALLOWED=geometry -P ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_includes.cmake)

@@ -147,7 +147,7 @@ std::string SummaryToJson(const sim::RunResult& run, const verify::VerifyReport&
                         {"solve_time_s", h.solve_time},
                         {"iterations", h.iterations},
                         {"status", h.status()},
-                        {"solver_status", nmpc::ToString(h.solver_status)},
+                        {"solver_status", solver::ToString(h.solver_status)},
                         {"fell_back_to_ipopt", h.fell_back},
                         {"restorations", h.restorations},
                         {"evasive", h.evasive},
@@ -162,7 +162,7 @@ std::string SummaryToJson(const sim::RunResult& run, const verify::VerifyReport&
                         {"region", h.region},
                         {"pulled", h.pulled},
                         {"stalled", is_stalled},
-                        {"kept_dynamic_margin", h.kept_dynamic_margin < nmpc::kInfinity ? nlohmann::json(h.kept_dynamic_margin)
+                        {"kept_dynamic_margin", h.kept_dynamic_margin < solver::kInfinity ? nlohmann::json(h.kept_dynamic_margin)
                                                                                         : nlohmann::json(nullptr)}});
   }
   const Stats st = Of(solve);

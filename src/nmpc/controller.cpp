@@ -82,7 +82,7 @@ std::vector<Face> FacesOf(const geometry::HPolygon& p) {
 }
 
 NmpcController::NmpcController(const FormationModel& model, Route route, ControllerOptions options,
-                               std::unique_ptr<NlpSolver> solver)
+                               std::unique_ptr<solver::NlpSolver> solver)
     : model_(model), route_(std::move(route)), options_(std::move(options)), solver_(std::move(solver)) {
   std::string error;
   if (!options_.IsValid(&error)) throw std::invalid_argument("NmpcController: " + error);
@@ -167,9 +167,9 @@ std::vector<int> NmpcController::RegionsPerStep(const std::vector<FormationState
 
 // The last plan's multipliers moved by T_e: rows by their keys, bound
 // multipliers by stage (the layout of a stage does not change).
-Multipliers NmpcController::ShiftedMultipliers(const HorizonNlp& nlp) const {
-  Multipliers warm;
-  const Multipliers& old = last_->multipliers;
+solver::Multipliers NmpcController::ShiftedMultipliers(const HorizonNlp& nlp) const {
+  solver::Multipliers warm;
+  const solver::Multipliers& old = last_->multipliers;
   if (old.empty()) return warm;
   const int n = options_.horizon_steps, ne = options_.execute_steps;
   std::unordered_map<std::uint64_t, double> by_key;
@@ -230,7 +230,7 @@ std::vector<PredictedObstacle> NmpcController::WithinReach(const FormationState&
 
 double NmpcController::KeptDynamicMargin(const std::vector<PredictedObstacle>& measured,
                                          const std::vector<PredictedObstacle>& planned) const {
-  double kept = kInfinity;
+  double kept = solver::kInfinity;
   for (std::size_t o = 0; o < measured.size(); ++o)
     if (planned[o].radius < measured[o].radius) kept = std::min(kept, planned[o].radius + model_.d_safe_dyn - measured[o].radius);
   return kept;
@@ -273,7 +273,7 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
   data.dynamic_slack_weight = slack_weight;
   data.hard_dynamic_steps = options_.execute_steps;
   std::vector<double> guess = HorizonLayout(model_, n).Pack(states, inputs);
-  if (prune_distance < kInfinity) {
+  if (prune_distance < solver::kInfinity) {
     data.prune_at = guess;
     data.prune_distance = prune_distance;
   }
@@ -289,11 +289,11 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
   plan.num_constraints = nlp.num_constraints();
   plan.setup_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-  SolverOptions solver_options = options_.solver;
+  solver::SolverOptions solver_options = options_.solver;
   solver_options.max_cpu_time = max_cpu_time;
   if (last_) solver_options.initial_barrier = options_.warm_start_barrier;
   if (!last_) solver_options.max_iterations = options_.cold_start_max_iterations;
-  const Multipliers warm = last_ && options_.warm_start_multipliers ? ShiftedMultipliers(nlp) : Multipliers{};
+  const solver::Multipliers warm = last_ && options_.warm_start_multipliers ? ShiftedMultipliers(nlp) : solver::Multipliers{};
   plan.solve = solver_->Solve(nlp, solver_options, warm.empty() ? nullptr : &warm);
   if (options_.warm_start_multipliers) plan.row_keys = nlp.RowKeys();  // only the next warm start reads them
   // A broken iterate (wrong size, NaN or infinity) is no plan: the robots stop.
@@ -352,16 +352,16 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
   states[0] = x0;
   std::vector<int> region_of_step = RegionsPerStep(states);
   // A cold start moves far from its guess: keep every face then.
-  const double prune = last_ ? options_.face_prune_distance : kInfinity;
+  const double prune = last_ ? options_.face_prune_distance : solver::kInfinity;
   // Every program tried for this horizon shares its cap (the next plan must
   // be ready when T_e ends); a later try gets what is left, at least 5 %.
   const double cap = last_ ? options_.solver.max_cpu_time : options_.cold_start_max_cpu_time;
   HorizonPlan plan = Solve(x0, obstacles, states, inputs, region_of_step, prune, cap);
   auto time_left = [&] { return std::max(0.05 * cap, cap - plan.solve.timing.total - plan.setup_seconds); };
   const double kept_margin = KeptDynamicMargin(measured, obstacles);
-  if (!plan.executable && plan.full_region_violation > options_.feasibility_tolerance && prune < kInfinity) {
+  if (!plan.executable && plan.full_region_violation > options_.feasibility_tolerance && prune < solver::kInfinity) {
     const double first_time = plan.solve.timing.total + plan.setup_seconds;
-    plan = Solve(x0, obstacles, states, inputs, region_of_step, kInfinity, time_left());
+    plan = Solve(x0, obstacles, states, inputs, region_of_step, solver::kInfinity, time_left());
     plan.resolved_with_all_faces = true;
     plan.solve.timing.total += first_time;
   }
@@ -374,11 +374,11 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
     // own: the 1 m/s sweeper it was written for needed the reachable-set
     // guard (HorizonData::reachable_set_steps).
     const std::vector<int> by_reference = RegionsByReference(states);
-    if (by_reference != region_of_step && TryInstead(plan, Solve(x0, obstacles, states, inputs, by_reference, kInfinity, time_left())))
+    if (by_reference != region_of_step && TryInstead(plan, Solve(x0, obstacles, states, inputs, by_reference, solver::kInfinity, time_left())))
       region_of_step = by_reference;
   }
   if (!plan.executable && !obstacles.empty() && options_.evasive_slack_weight > 0 &&
-      TryInstead(plan, Solve(x0, obstacles, states, inputs, region_of_step, kInfinity, time_left(), options_.evasive_slack_weight)))
+      TryInstead(plan, Solve(x0, obstacles, states, inputs, region_of_step, solver::kInfinity, time_left(), options_.evasive_slack_weight)))
     plan.evasive = true;
   // After a plan that may not run, the next starts from rest. Retrying the
   // same warm start first (with the cold-start caps) was tried: at
@@ -388,7 +388,7 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
   if (plan.executable)
     last_ = std::make_unique<LastPlan>(
         LastPlan{plan.states, plan.inputs, region_of_step, plan.row_keys,
-                 options_.warm_start_multipliers ? plan.solve.multipliers : Multipliers{}});
+                 options_.warm_start_multipliers ? plan.solve.multipliers : solver::Multipliers{}});
   else
     last_.reset();
   return plan;

@@ -123,7 +123,7 @@ void HorizonNlp::AddInequalities(std::vector<int> vars, F f, RowTag tag) {
 
 double HorizonNlp::FullViolation(const std::vector<double>& x) const {
   std::vector<double> z, g;
-  double worst = -kInfinity;
+  double worst = -solver::kInfinity;
   if (all_inequalities_.empty()) {  // nothing pruned: the program's own rows are all of them
     std::vector<double> all(At(num_rows_));
     Constraints(x.data(), all.data());
@@ -278,8 +278,8 @@ void HorizonNlp::BuildPatterns() {
 }
 
 void HorizonNlp::Bounds(double* x_lo, double* x_hi, double* g_lo, double* g_hi) const {
-  std::fill(x_lo, x_lo + num_variables_, -kInfinity);
-  std::fill(x_hi, x_hi + num_variables_, kInfinity);
+  std::fill(x_lo, x_lo + num_variables_, -solver::kInfinity);
+  std::fill(x_hi, x_hi + num_variables_, solver::kInfinity);
   const int n = static_cast<int>(model_.robots.size());
   for (int k = 0; k <= data_.steps; ++k) {
     for (int i = 0; i < n; ++i) {
@@ -311,7 +311,7 @@ void HorizonNlp::Bounds(double* x_lo, double* x_hi, double* g_lo, double* g_hi) 
   if (slack_index_ >= 0) x_lo[slack_index_] = 0.0;
   if (pull_index_ >= 0) x_lo[pull_index_] = 0.0;
   for (int r = 0; r < num_rows_; ++r) {
-    g_lo[r] = row_is_equality_[At(r)] ? 0.0 : -kInfinity;
+    g_lo[r] = row_is_equality_[At(r)] ? 0.0 : -solver::kInfinity;
     g_hi[r] = 0.0;
   }
 }
@@ -476,17 +476,6 @@ std::vector<double> HorizonLayout::Pack(const std::vector<FormationState>& state
     }
   }
   return x;
-}
-
-double MaxViolation(const Nlp& nlp, const std::vector<double>& x) {
-  const int n = nlp.num_variables(), m = nlp.num_constraints();
-  std::vector<double> xl(At(n)), xu(At(n)), gl(At(m)), gu(At(m)), g(At(m));
-  nlp.Bounds(xl.data(), xu.data(), gl.data(), gu.data());
-  nlp.Constraints(x.data(), g.data());
-  double worst = 0.0;
-  for (int i = 0; i < n; ++i) worst = std::max({worst, xl[At(i)] - x[At(i)], x[At(i)] - xu[At(i)]});
-  for (int r = 0; r < m; ++r) worst = std::max({worst, gl[At(r)] - g[At(r)], g[At(r)] - gu[At(r)]});
-  return worst;
 }
 
 }  // namespace coopmmr::nmpc

@@ -22,7 +22,7 @@ std::vector<StaticDisc> StaticDiscs(const FormationModel& model, const Formation
 }
 
 double StaticViolation(const FormationModel& model, const FormationState& s, const geometry::HPolygon& p) {
-  double worst = -kInfinity;
+  double worst = -solver::kInfinity;
   for (const StaticDisc& d : StaticDiscs(model, s)) worst = std::max(worst, p.MaxViolation(d.centre) + d.radius + model.d_safe);
   return worst;
 }

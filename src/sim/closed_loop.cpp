@@ -39,7 +39,7 @@ const char* ToString(RunStatus s) {
 
 std::string HorizonRecord::status() const {
   if (!executed) return "failed";
-  return solver_status == nmpc::SolveStatus::kSolved || solver_status == nmpc::SolveStatus::kAcceptable ? "solved"
+  return solver_status == solver::SolveStatus::kSolved || solver_status == solver::SolveStatus::kAcceptable ? "solved"
                                                                                                       : "feasible";
 }
 
@@ -109,7 +109,7 @@ RunResult RunClosedLoop(const scenario::Scenario& s, nmpc::NmpcController& contr
       if (++consecutive_failures >= options.max_consecutive_failures) {
         run.status = RunStatus::kSolverFailures;
         run.reason = fmt::format("{} plans in a row failed (last solver status: {}) at t = {:.2f} s",
-                                 consecutive_failures, nmpc::ToString(plan.solve.status), t_of(step));
+                                 consecutive_failures, solver::ToString(plan.solve.status), t_of(step));
         break;
       }
       add_row(x, ZeroInputs(s));

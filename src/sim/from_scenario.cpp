@@ -10,7 +10,7 @@ namespace {
 
 // Smallest distance of a disc's centre from the wedge's sides, object frame.
 double WedgeSlack(const std::vector<nmpc::WedgeSide>& wedge, const nmpc::Vec2& p) {
-  double slack = nmpc::kInfinity;
+  double slack = solver::kInfinity;
   for (const auto& w : wedge) slack = std::min(slack, w.normal.dot(p));
   return slack;
 }

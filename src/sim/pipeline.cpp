@@ -4,7 +4,7 @@
 #include <fmt/format.h>
 
 #include "coopmmr/global/from_scenario.hpp"
-#include "coopmmr/nmpc/nlp_solver.hpp"
+#include "coopmmr/solver/nlp_solver.hpp"
 #include "coopmmr/scenario/load.hpp"
 #include "coopmmr/sim/from_scenario.hpp"
 
@@ -39,7 +39,7 @@ RunResult RunScenario(const scenario::Scenario& s, const PlannedScenario& planne
   nmpc::ControllerOptions controller_options = MakeControllerOptions(s);
   if (options.solve_time_cap > 0)
     controller_options.solver.max_cpu_time = controller_options.cold_start_max_cpu_time = options.solve_time_cap;
-  nmpc::NmpcController controller(model, MakeRoute(planned.plan), controller_options, nmpc::MakeSolver(s.planner.solver));
+  nmpc::NmpcController controller(model, MakeRoute(planned.plan), controller_options, solver::MakeSolver(s.planner.solver));
   RunOptions run_options;
   run_options.on_horizon = options.on_horizon;
   return RunClosedLoop(s, controller, start, run_options);

@@ -79,7 +79,7 @@ void CheckDerivatives(const std::string& scenario_name, bool pruned_threaded = f
   std::vector<double> x;
   const auto nlp = MakeNlp(f, 4, x, 7, pruned_threaded, evasive);
   const int n = nlp->num_variables(), m = nlp->num_constraints();
-  const SparsityPattern& jp = nlp->JacobianPattern();
+  const solver::SparsityPattern& jp = nlp->JacobianPattern();
   std::vector<double> jac(static_cast<std::size_t>(jp.size()));
   nlp->JacobianValues(x.data(), jac.data());
   Eigen::MatrixXd J = Eigen::MatrixXd::Zero(m, n);
@@ -120,7 +120,7 @@ void CheckDerivatives(const std::string& scenario_name, bool pruned_threaded = f
     for (int e = 0; e < jp.size(); ++e) out[jp.cols[e]] += lambda[static_cast<std::size_t>(jp.rows[e])] * jv[static_cast<std::size_t>(e)];
     return out;
   };
-  const SparsityPattern& hp = nlp->HessianPattern();
+  const solver::SparsityPattern& hp = nlp->HessianPattern();
   std::vector<double> hv(static_cast<std::size_t>(hp.size()));
   nlp->HessianValues(x.data(), sigma, lambda.data(), hv.data());
   Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n, n);
@@ -187,7 +187,7 @@ TEST(HorizonNlp, EvasiveSlackRelaxesOnlyTheLaterDynamicRows) {
   std::vector<double> gl(static_cast<std::size_t>(m)), gu(static_cast<std::size_t>(m));
   nlp->Bounds(lo.data(), hi.data(), gl.data(), gu.data());
   EXPECT_EQ(lo.back(), 0.0);
-  EXPECT_EQ(hi.back(), kInfinity);
+  EXPECT_EQ(hi.back(), solver::kInfinity);
 }
 
 }  // namespace

@@ -20,14 +20,14 @@ namespace fs = std::filesystem;
 
 // Records how far the program's starting point (the standing formation) is
 // from feasible, and solves nothing.
-class StartingPointProbe : public nmpc::NlpSolver {
+class StartingPointProbe : public solver::NlpSolver {
  public:
-  nmpc::SolveResult Solve(const nmpc::Nlp& nlp, const nmpc::SolverOptions&, const nmpc::Multipliers*) override {
+  solver::SolveResult Solve(const solver::Nlp& nlp, const solver::SolverOptions&, const solver::Multipliers*) override {
     std::vector<double> x(static_cast<std::size_t>(nlp.num_variables()));
     nlp.InitialPoint(x.data());
-    violation = nmpc::MaxViolation(nlp, x);
-    nmpc::SolveResult r;
-    r.status = nmpc::SolveStatus::kFailed;
+    violation = solver::MaxViolation(nlp, x);
+    solver::SolveResult r;
+    r.status = solver::SolveStatus::kFailed;
     r.x = x;
     r.max_violation = violation;
     return r;

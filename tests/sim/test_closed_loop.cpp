@@ -40,7 +40,7 @@ LoopRun RunScenario(const scenario::Scenario& s, const std::function<void(nmpc::
   nmpc::ControllerOptions options = sim::MakeControllerOptions(s);
   options.solver.max_cpu_time = options.cold_start_max_cpu_time = 1000.0;
   if (tweak) tweak(options);
-  nmpc::NmpcController controller(model, sim::MakeRoute(plan), options, nmpc::MakeSolver(s.planner.solver));
+  nmpc::NmpcController controller(model, sim::MakeRoute(plan), options, solver::MakeSolver(s.planner.solver));
   LoopRun run;
   run.result = sim::RunClosedLoop(s, controller, sim::StartState(s, formation.robots));
   const fs::path csv = fs::temp_directory_path() / ("coopmmr_run_" + s.name + std::to_string(::getpid()) + ".csv");

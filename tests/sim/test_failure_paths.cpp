@@ -12,7 +12,7 @@
 #include "coopmmr/global/from_scenario.hpp"
 #include "coopmmr/io/run_outputs.hpp"
 #include "coopmmr/nmpc/collision_model.hpp"
-#include "coopmmr/nmpc/nlp_solver.hpp"
+#include "coopmmr/solver/nlp_solver.hpp"
 #include "coopmmr/nmpc/obstacle_clearance.hpp"
 #include "coopmmr/scenario/load.hpp"
 #include "coopmmr/sim/closed_loop.hpp"
@@ -27,13 +27,13 @@ scenario::Scenario Load(const std::string& relative) {
 
 // A backend that fails the horizons it is told to (returning a NaN-filled
 // iterate, as a broken solver might) and hands the others to the default.
-class FailingSolver : public nmpc::NlpSolver {
+class FailingSolver : public solver::NlpSolver {
  public:
-  explicit FailingSolver(std::function<bool(int)> fails) : fails_(std::move(fails)), inner_(nmpc::MakeSolver("")) {}
-  nmpc::SolveResult Solve(const nmpc::Nlp& nlp, const nmpc::SolverOptions& options, const nmpc::Multipliers* warm) override {
+  explicit FailingSolver(std::function<bool(int)> fails) : fails_(std::move(fails)), inner_(solver::MakeSolver("")) {}
+  solver::SolveResult Solve(const solver::Nlp& nlp, const solver::SolverOptions& options, const solver::Multipliers* warm) override {
     if (!fails_(++calls_)) return inner_->Solve(nlp, options, warm);
-    nmpc::SolveResult r;
-    r.status = nmpc::SolveStatus::kFailed;
+    solver::SolveResult r;
+    r.status = solver::SolveStatus::kFailed;
     r.x.assign(static_cast<std::size_t>(nlp.num_variables()), std::nan(""));
     r.max_violation = std::nan("");
     return r;
@@ -42,7 +42,7 @@ class FailingSolver : public nmpc::NlpSolver {
 
  private:
   std::function<bool(int)> fails_;
-  std::unique_ptr<nmpc::NlpSolver> inner_;
+  std::unique_ptr<solver::NlpSolver> inner_;
   int calls_ = 0;
 };
 
@@ -78,13 +78,13 @@ nmpc::ControllerOptions Uncapped(const scenario::Scenario& s, double cold_cap = 
   return options;
 }
 
-Outcome RunLoop(const scenario::Scenario& s, std::unique_ptr<nmpc::NlpSolver> solver, double cold_cap = 1000.0,
+Outcome RunLoop(const scenario::Scenario& s, std::unique_ptr<solver::NlpSolver> solver, double cold_cap = 1000.0,
                 int cold_iterations = 0) {
   const Team team = MakeTeam(s);
   nmpc::ControllerOptions options = Uncapped(s, cold_cap);
   if (cold_iterations > 0) options.cold_start_max_iterations = cold_iterations;
   nmpc::NmpcController controller(team.model, sim::MakeRoute(team.plan), options,
-                                  solver ? std::move(solver) : nmpc::MakeSolver(s.planner.solver));
+                                  solver ? std::move(solver) : solver::MakeSolver(s.planner.solver));
   Outcome o;
   o.run = sim::RunClosedLoop(s, controller, sim::StartState(s, team.formation.robots));
   o.measured = io::MeasureRun(s, o.run, team.plan.path_length);
@@ -262,17 +262,17 @@ TEST(FailurePaths, AnIntrusionNoPlanAvoidsIsPutOffByTheEvasiveProgram) {
   auto plan_with = [&](double evasive_weight) {
     nmpc::ControllerOptions options = Uncapped(s);
     options.evasive_slack_weight = evasive_weight;
-    nmpc::NmpcController controller(team.model, sim::MakeRoute(team.plan), options, nmpc::MakeSolver(s.planner.solver));
+    nmpc::NmpcController controller(team.model, sim::MakeRoute(team.plan), options, solver::MakeSolver(s.planner.solver));
     return controller.Plan(x0, obstacles);
   };
   const nmpc::HorizonPlan hard = plan_with(0.0);
   EXPECT_FALSE(hard.executable) << "a hard plan avoided the obstacle; the test's premise is wrong: "
-                                << nmpc::ToString(hard.solve.status) << " " << hard.solve.iterations << " it, violation "
+                                << solver::ToString(hard.solve.status) << " " << hard.solve.iterations << " it, violation "
                                 << hard.solve.max_violation << (hard.solve.fell_back ? " (Ipopt)" : "")
                                 << " front " << front << " reach " << reach;
   EXPECT_FALSE(hard.evasive);
   const nmpc::HorizonPlan evasive = plan_with(1e6);
-  ASSERT_TRUE(evasive.executable) << nmpc::ToString(evasive.solve.status);
+  ASSERT_TRUE(evasive.executable) << solver::ToString(evasive.solve.status);
   EXPECT_TRUE(evasive.evasive);
   EXPECT_GT(evasive.predicted_intrusion, 0.0);
   EXPECT_LE(evasive.solve.max_violation, 1e-6);

@@ -11,7 +11,7 @@
 #include "coopmmr/geometry/hpolygon.hpp"
 #include "coopmmr/nmpc/formation_model.hpp"
 #include "coopmmr/nmpc/horizon_nlp.hpp"
-#include "coopmmr/nmpc/nlp_solver.hpp"
+#include "coopmmr/solver/nlp_solver.hpp"
 #include "coopmmr/nmpc/static_discs.hpp"
 #include "coopmmr/nmpc/yaw_reference.hpp"
 
@@ -20,7 +20,7 @@ namespace coopmmr::nmpc {
 struct ControllerOptions {
   int horizon_steps = 36;  ///< N_h = T_h / dt. Default 36.
   int execute_steps = 12;  ///< T_e / dt, executed of each plan. Default 12.
-  SolverOptions solver;
+  solver::SolverOptions solver;
   /// Time cap for a plan made from rest (the first one, and the one after a
   /// failure): the robots stand still meanwhile, so it may exceed T_e.
   /// Default 30 s.
@@ -113,7 +113,7 @@ struct Route {
 };
 
 struct HorizonPlan {
-  SolveResult solve;
+  solver::SolveResult solve;
   bool executable = false;             ///< feasible to the tolerance: may be executed
   std::vector<FormationState> states;  ///< k = 0..N
   std::vector<std::vector<Eigen::VectorXd>> inputs;  ///< [k][robot], k < N
@@ -136,7 +136,7 @@ struct HorizonPlan {
   /// A dynamic obstacle was already nearer than d_safe_dyn at the start: the
   /// plan kept this much instead (m, the smallest over such obstacles;
   /// infinity when none was).
-  double kept_dynamic_margin = kInfinity;
+  double kept_dynamic_margin = solver::kInfinity;
   std::vector<std::uint64_t> row_keys;   ///< of the NLP solved (HorizonNlp::RowKeys), with warm_start_multipliers
 };
 
@@ -145,9 +145,9 @@ class NmpcController {
   /// `model` must outlive the controller.
   /// @throws std::invalid_argument for invalid options or an empty route.
   NmpcController(const FormationModel& model, Route route, ControllerOptions options,
-                 std::unique_ptr<NlpSolver> solver);
+                 std::unique_ptr<solver::NlpSolver> solver);
   /// A temporary model would dangle (the controller keeps a reference).
-  NmpcController(FormationModel&& model, Route route, ControllerOptions options, std::unique_ptr<NlpSolver> solver) = delete;
+  NmpcController(FormationModel&& model, Route route, ControllerOptions options, std::unique_ptr<solver::NlpSolver> solver) = delete;
 
   /// Plans from `x0`, with obstacles as measured at this instant.
   HorizonPlan Plan(const FormationState& x0, const std::vector<PredictedObstacle>& measured);
@@ -197,7 +197,7 @@ class NmpcController {
   std::vector<PredictedObstacle> WithinReach(const FormationState& x0, std::vector<PredictedObstacle> obstacles) const;
   /// The margin WithinReach kept (HorizonPlan::kept_dynamic_margin).
   double KeptDynamicMargin(const std::vector<PredictedObstacle>& measured, const std::vector<PredictedObstacle>& planned) const;
-  Multipliers ShiftedMultipliers(const HorizonNlp& nlp) const;
+  solver::Multipliers ShiftedMultipliers(const HorizonNlp& nlp) const;
   /// The cold-start guess: the formation held still at x0 for the whole
   /// horizon. It satisfies every dynamics, grasp, limit and static row, so
   /// the solver starts feasible; measured on compare.yaml it converges in
@@ -208,7 +208,7 @@ class NmpcController {
   const FormationModel& model_;
   Route route_;
   ControllerOptions options_;
-  std::unique_ptr<NlpSolver> solver_;
+  std::unique_ptr<solver::NlpSolver> solver_;
   int lambda_ = 0;
   int region_now_ = 0;  ///< the region the state being planned from was planned in
   struct LastPlan {
@@ -216,7 +216,7 @@ class NmpcController {
     std::vector<std::vector<Eigen::VectorXd>> inputs;
     std::vector<int> regions;  ///< per step
     std::vector<std::uint64_t> row_keys;
-    Multipliers multipliers;
+    solver::Multipliers multipliers;
   };
   std::unique_ptr<LastPlan> last_;
 };

@@ -21,7 +21,7 @@
 
 #include "coopmmr/nmpc/formation_model.hpp"
 #include "coopmmr/nmpc/helper_thread.hpp"
-#include "coopmmr/nmpc/nlp.hpp"
+#include "coopmmr/solver/nlp.hpp"
 #include "coopmmr/nmpc/stage_block.hpp"
 #include "coopmmr/nmpc/stage_functions.hpp"
 
@@ -113,7 +113,7 @@ class HorizonLayout {
   int total_states_ = 0, num_variables_ = 0;
 };
 
-class HorizonNlp final : public Nlp {
+class HorizonNlp final : public solver::Nlp {
  public:
   /// @pre data.reference.size() == data.faces.size() == data.steps + 1;
   ///      initial matches the model's robots. `model` must outlive this.
@@ -158,9 +158,9 @@ class HorizonNlp final : public Nlp {
   double Cost(const double* x) const override;
   void CostGradient(const double* x, double* gradient) const override;
   void Constraints(const double* x, double* g) const override;
-  const SparsityPattern& JacobianPattern() const override { return jacobian_; }
+  const solver::SparsityPattern& JacobianPattern() const override { return jacobian_; }
   void JacobianValues(const double* x, double* values) const override;
-  const SparsityPattern& HessianPattern() const override { return hessian_; }
+  const solver::SparsityPattern& HessianPattern() const override { return hessian_; }
   void HessianValues(const double* x, double sigma, const double* lambda, double* values) const override;
 
  private:
@@ -203,7 +203,7 @@ class HorizonNlp final : public Nlp {
   mutable std::vector<double> second_half_;  ///< the other thread's Hessian sum
   std::size_t split_ = 0;                    ///< first block of the second thread
   std::unique_ptr<HelperThread> helper_;     ///< runs the second half (evaluation_threads > 1)
-  SparsityPattern jacobian_, hessian_;
+  solver::SparsityPattern jacobian_, hessian_;
 };
 
 }  // namespace coopmmr::nmpc

@@ -6,7 +6,7 @@
 
 #include "coopmmr/geometry/hpolygon.hpp"
 #include "coopmmr/nmpc/formation_model.hpp"
-#include "coopmmr/nmpc/nlp.hpp"
+#include "coopmmr/solver/nlp.hpp"
 
 namespace coopmmr::nmpc {
 

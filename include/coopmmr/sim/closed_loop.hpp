@@ -31,9 +31,9 @@ struct HorizonRecord {
   double eval_time = 0.0;      ///< s, in function and derivative evaluation
   double linear_solver_time = 0.0;  ///< s
   int iterations = 0;
-  nmpc::SolveStatus solver_status = nmpc::SolveStatus::kFailed;
+  solver::SolveStatus solver_status = solver::SolveStatus::kFailed;
   bool executed = false;       ///< false: the robots stopped instead
-  bool fell_back = false;      ///< a fallback chain (MakeSolverWithFallback) handed this horizon to Ipopt
+  bool fell_back = false;      ///< a fallback chain (solver::MakeSolverWithFallback) handed this horizon to Ipopt
   int restorations = 0;        ///< feasibility restoration phases of our solver
   /// The hard plan could not run; the evasive one did (controller option
   /// evasive_slack_weight), keeping every guarantee over what was executed.
@@ -47,7 +47,7 @@ struct HorizonRecord {
   bool pulled = false;  ///< pulled into the next region (ControllerOptions::pull_weight)
   /// A dynamic obstacle was nearer than d_safe_dyn at t0; the plan kept this
   /// margin instead (m; infinity when none was).
-  double kept_dynamic_margin = nmpc::kInfinity;
+  double kept_dynamic_margin = solver::kInfinity;
   std::string status() const;  ///< "solved", "feasible" (limit hit, plan safe) or "failed"
 };
 

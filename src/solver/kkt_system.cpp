@@ -1,9 +1,9 @@
-#include "coopmmr/nmpc/kkt_system.hpp"
+#include "coopmmr/solver/kkt_system.hpp"
 
 #include <algorithm>
 #include <stdexcept>
 
-namespace coopmmr::nmpc {
+namespace coopmmr::solver {
 
 namespace {
 
@@ -88,4 +88,4 @@ Eigen::VectorXd KktSystem::Solve(const Eigen::VectorXd& rhs, const Eigen::Vector
   return v;
 }
 
-}  // namespace coopmmr::nmpc
+}  // namespace coopmmr::solver

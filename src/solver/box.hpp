@@ -6,9 +6,9 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "coopmmr/nmpc/nlp.hpp"
+#include "coopmmr/solver/nlp.hpp"
 
-namespace coopmmr::nmpc::detail {
+namespace coopmmr::solver::detail {
 
 struct Box {
   Eigen::VectorXd lo, hi;
@@ -53,4 +53,4 @@ double ComplementaritySum(const Box& box, const Eigen::VectorXd& v, const Eigen:
 /// z_i = mu / gap_i: perfectly centred multipliers.
 BoxDuals CentredDuals(const Box& box, const Eigen::VectorXd& v, double mu);
 
-}  // namespace coopmmr::nmpc::detail
+}  // namespace coopmmr::solver::detail

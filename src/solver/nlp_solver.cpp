@@ -1,14 +1,17 @@
 // What every backend shares: statuses, option checks, the fallback chain
 // and the choice by name.
 
-#include "coopmmr/nmpc/nlp_solver.hpp"
+#include "coopmmr/solver/nlp_solver.hpp"
 
 #include <algorithm>
 #include <stdexcept>
+#include <vector>
 
-namespace coopmmr::nmpc {
+namespace coopmmr::solver {
 
 namespace {
+
+std::size_t Index(int i) { return static_cast<std::size_t>(i); }
 
 class FallbackSolver final : public NlpSolver {
  public:
@@ -71,4 +74,15 @@ bool SolverOptions::IsValid(std::string* error) const {
   return true;
 }
 
-}  // namespace coopmmr::nmpc
+double MaxViolation(const Nlp& nlp, const std::vector<double>& x) {
+  const int n = nlp.num_variables(), m = nlp.num_constraints();
+  std::vector<double> xl(Index(n)), xu(Index(n)), gl(Index(m)), gu(Index(m)), g(Index(m));
+  nlp.Bounds(xl.data(), xu.data(), gl.data(), gu.data());
+  nlp.Constraints(x.data(), g.data());
+  double worst = 0.0;
+  for (int i = 0; i < n; ++i) worst = std::max({worst, xl[Index(i)] - x[Index(i)], x[Index(i)] - xu[Index(i)]});
+  for (int r = 0; r < m; ++r) worst = std::max({worst, gl[Index(r)] - g[Index(r)], g[Index(r)] - gu[Index(r)]});
+  return worst;
+}
+
+}  // namespace coopmmr::solver

@@ -17,10 +17,10 @@
 
 #include "box.hpp"
 #include "restoration_nlp.hpp"
-#include "coopmmr/nmpc/kkt_system.hpp"
-#include "coopmmr/nmpc/nlp_solver.hpp"
+#include "coopmmr/solver/kkt_system.hpp"
+#include "coopmmr/solver/nlp_solver.hpp"
 
-namespace coopmmr::nmpc {
+namespace coopmmr::solver {
 
 namespace {
 
@@ -697,4 +697,4 @@ class InteriorPointSolver final : public NlpSolver {
 
 std::unique_ptr<NlpSolver> MakeInteriorPointSolver() { return std::make_unique<InteriorPointSolver>(); }
 
-}  // namespace coopmmr::nmpc
+}  // namespace coopmmr::solver

@@ -7,7 +7,7 @@
 
 #include <vector>
 
-namespace coopmmr::nmpc {
+namespace coopmmr::solver {
 
 inline constexpr double kInfinity = 1e20;
 
@@ -38,4 +38,4 @@ class Nlp {
 /// Largest bound or constraint violation of x (0 when feasible).
 double MaxViolation(const Nlp& nlp, const std::vector<double>& x);
 
-}  // namespace coopmmr::nmpc
+}  // namespace coopmmr::solver

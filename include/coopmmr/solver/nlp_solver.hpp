@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "coopmmr/nmpc/nlp.hpp"
+#include "coopmmr/solver/nlp.hpp"
 
-namespace coopmmr::nmpc {
+namespace coopmmr::solver {
 
 enum class SolveStatus {
   kSolved,          ///< converged to the tolerances
@@ -115,4 +115,4 @@ std::unique_ptr<NlpSolver> MakeSolverWithFallback(std::unique_ptr<NlpSolver> pri
 /// @throws std::invalid_argument for another name.
 std::unique_ptr<NlpSolver> MakeSolver(const std::string& name);
 
-}  // namespace coopmmr::nmpc
+}  // namespace coopmmr::solver

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace coopmmr::nmpc::detail {
+namespace coopmmr::solver::detail {
 
 namespace {
 std::size_t At(int i) { return static_cast<std::size_t>(i); }
@@ -147,4 +147,4 @@ BoxDuals CentredDuals(const Box& box, const Eigen::VectorXd& v, double mu) {
   return z;
 }
 
-}  // namespace coopmmr::nmpc::detail
+}  // namespace coopmmr::solver::detail

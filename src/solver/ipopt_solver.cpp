@@ -7,9 +7,9 @@
 #include <IpTNLP.hpp>
 #include <chrono>
 
-#include "coopmmr/nmpc/nlp_solver.hpp"
+#include "coopmmr/solver/nlp_solver.hpp"
 
-namespace coopmmr::nmpc {
+namespace coopmmr::solver {
 
 namespace {
 
@@ -166,4 +166,4 @@ class IpoptSolver final : public NlpSolver {
 
 std::unique_ptr<NlpSolver> MakeIpoptSolver() { return std::make_unique<IpoptSolver>(); }
 
-}  // namespace coopmmr::nmpc
+}  // namespace coopmmr::solver

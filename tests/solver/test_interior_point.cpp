@@ -1,20 +1,16 @@
 // Our interior-point solver: the quasi-definite LDL^T and its inertia, and
-// agreement with Ipopt on a classic test problem, on random convex
-// programs and on NMPC horizons.
+// agreement with Ipopt on a classic test problem and on random convex
+// programs (tests/nmpc/test_horizon_solvers.cpp: on NMPC horizons).
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
 #include <random>
 
-#include "coopmmr/global/from_scenario.hpp"
-#include "coopmmr/nmpc/controller.hpp"
-#include "coopmmr/nmpc/kkt_system.hpp"
-#include "coopmmr/nmpc/nlp_solver.hpp"
-#include "coopmmr/scenario/load.hpp"
-#include "coopmmr/sim/from_scenario.hpp"
+#include "coopmmr/solver/kkt_system.hpp"
+#include "coopmmr/solver/nlp_solver.hpp"
 
-namespace coopmmr::nmpc {
+namespace coopmmr::solver {
 namespace {
 
 std::size_t At(int i) { return static_cast<std::size_t>(i); }
@@ -283,53 +279,6 @@ TEST(InteriorPoint, ReportsTheIterationLimit) {
   EXPECT_EQ(MakeInteriorPointSolver()->Solve(p, options).status, SolveStatus::kIterationLimit);
 }
 
-// ---- NMPC horizons ----------------------------------------------------------
-
-// The first horizon of a scenario from the formation held still, as the
-// controller builds it.
-void CheckHorizonAgreement(const std::string& name) {
-  const auto s = scenario::LoadScenario(std::string(COOPMMR_SOURCE_DIR) + "/scenarios/" + name + ".yaml");
-  const auto formation = robot::NominalFormation(s, s.object.start);
-  const auto plan = global::PlanGlobal(global::MakeGlobalProblem(s, formation.radius));
-  ASSERT_TRUE(plan.ok());
-  const FormationModel model = sim::MakeFormationModel(s, formation.robots);
-  const Route route = sim::MakeRoute(plan);
-  HorizonData d;
-  d.steps = 12;
-  d.initial = sim::StartState(s, formation.robots);
-  for (int k = 0; k <= d.steps; ++k) {
-    d.reference.push_back(route.samples[At(k)]);
-    d.faces.push_back(FacesOf(route.regions[At(route.sample_region[0])]));
-  }
-  HorizonNlp nlp(model, d);
-  std::vector<FormationState> states(At(d.steps + 1), d.initial);
-  std::vector<std::vector<Eigen::VectorXd>> inputs(At(d.steps));
-  for (auto& u : inputs)
-    for (const auto& r : model.robots) u.push_back(Eigen::VectorXd::Zero(r.num_inputs()));
-  nlp.SetInitialPoint(nlp.Pack(states, inputs));
-  SolverOptions options;
-  options.max_cpu_time = 1000.0;
-  options.max_iterations = 500;
-  options.tolerance = 1e-8;
-  const SolveResult ipopt = MakeIpoptSolver()->Solve(nlp, options);
-  // One decade tighter for ours: with multipliers of ~1e3 (the terminal
-  // weight) the cost still moves by y . c at a 1e-8 violation, and ours
-  // stopped 4.5e-6 (compare) above Ipopt's optimum at equal tolerances.
-  options.tolerance = 1e-9;
-  options.constraint_tolerance = 1e-9;
-  const SolveResult ours = MakeInteriorPointSolver()->Solve(nlp, options);
-  ASSERT_TRUE(ipopt.converged()) << name;
-  ASSERT_TRUE(ours.converged()) << name << ": " << ToString(ours.status);
-  EXPECT_NEAR(ours.cost, ipopt.cost, 1e-6 * std::abs(ipopt.cost))
-      << name << ": " << ToString(ours.status) << " after " << ours.iterations << " iterations";
-  EXPECT_LT(ours.max_violation, 1e-8) << name;
-  EXPECT_LE(nlp.FullViolation(ours.x), 1e-8) << name;
-}
-
-TEST(InteriorPoint, AgreesWithIpoptOnAHorizonDifferentialDrive) { CheckHorizonAgreement("compare"); }
-TEST(InteriorPoint, AgreesWithIpoptOnAHorizonHolonomic) { CheckHorizonAgreement("concave_clutter"); }
-TEST(InteriorPoint, AgreesWithIpoptOnAHorizonFiveRobots) { CheckHorizonAgreement("paper_sim"); }
-
 // Waechter & Biegler's (2000) example where interior-point methods with a
 // line search stall: min x1 s.t. x1^2 - x2 - 1 = 0, x1 - x3 - 0.5 = 0,
 // x2, x3 >= 0, from (-2, 1, 1); the solution is (1, 0, 0.5).
@@ -416,4 +365,4 @@ TEST(SolverChoice, ByNameWithOursAsTheDefault) {
 }
 
 }  // namespace
-}  // namespace coopmmr::nmpc
+}  // namespace coopmmr::solver

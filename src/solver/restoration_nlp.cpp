@@ -4,7 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-namespace coopmmr::nmpc::detail {
+namespace coopmmr::solver::detail {
 
 namespace {
 
@@ -97,4 +97,4 @@ void RestorationNlp::HessianValues(const double* x, double sigma, const double* 
   for (int i = 0; i < n_; ++i) values[diagonal_[At(i)]] += sigma * weight_[At(i)];
 }
 
-}  // namespace coopmmr::nmpc::detail
+}  // namespace coopmmr::solver::detail

@@ -10,9 +10,9 @@
 
 #include <vector>
 
-#include "coopmmr/nmpc/nlp.hpp"
+#include "coopmmr/solver/nlp.hpp"
 
-namespace coopmmr::nmpc::detail {
+namespace coopmmr::solver::detail {
 
 class RestorationNlp final : public Nlp {
  public:
@@ -42,4 +42,4 @@ class RestorationNlp final : public Nlp {
   int inner_hessian_size_ = 0;
 };
 
-}  // namespace coopmmr::nmpc::detail
+}  // namespace coopmmr::solver::detail

@@ -17,9 +17,9 @@
 #include <Eigen/SparseCore>
 #include <vector>
 
-#include "coopmmr/nmpc/nlp.hpp"
+#include "coopmmr/solver/nlp.hpp"
 
-namespace coopmmr::nmpc {
+namespace coopmmr::solver {
 
 struct Inertia {
   int positive = 0, negative = 0, zero = 0;
@@ -63,4 +63,4 @@ class KktSystem {
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt_;
 };
 
-}  // namespace coopmmr::nmpc
+}  // namespace coopmmr::solver

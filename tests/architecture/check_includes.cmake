@@ -1,0 +1,27 @@
+cmake_minimum_required(VERSION 3.20)
+# Fails when a file under DIRS includes a coopmmr header outside ALLOWED:
+# the layering (geometry knows no robots, the solver knows no NMPC) as a
+# test, since a header include links nothing and the build would not see it.
+#   cmake -DSOURCE=... -DDIRS=src/solver,include/coopmmr/solver -DALLOWED=solver -P check_includes.cmake
+string(REPLACE "," ";" DIRS "${DIRS}")
+string(REPLACE "," ";" ALLOWED "${ALLOWED}")
+set(bad "")
+foreach(dir ${DIRS})
+  if(NOT IS_DIRECTORY ${SOURCE}/${dir})
+    message(FATAL_ERROR "no directory ${SOURCE}/${dir}")
+  endif()
+  file(GLOB_RECURSE files ${SOURCE}/${dir}/*.hpp ${SOURCE}/${dir}/*.cpp)
+  foreach(f ${files})
+    file(STRINGS ${f} lines REGEX "#include \"coopmmr/")
+    foreach(line ${lines})
+      string(REGEX MATCH "coopmmr/([a-z_]+)/" _ "${line}")
+      if(NOT CMAKE_MATCH_1 IN_LIST ALLOWED)
+        list(APPEND bad "${f}: ${line}")
+      endif()
+    endforeach()
+  endforeach()
+endforeach()
+if(bad)
+  list(JOIN bad "\n" text)
+  message(FATAL_ERROR "includes across the layering (allowed: ${ALLOWED}):\n${text}")
+endif()
