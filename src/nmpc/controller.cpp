@@ -322,34 +322,58 @@ bool NmpcController::TryInstead(HorizonPlan& plan, HorizonPlan other) {
   return true;
 }
 
+std::vector<Eigen::VectorXd> NmpcController::ZeroInputs() const {
+  std::vector<Eigen::VectorXd> u;
+  for (const auto& r : model_.robots) u.push_back(Eigen::VectorXd::Zero(r.num_inputs()));
+  return u;
+}
+
+NmpcController::Motion NmpcController::ShiftedByExecuted(const std::vector<FormationState>& states,
+                                                         const std::vector<std::vector<Eigen::VectorXd>>& inputs,
+                                                         const FormationState& x0) const {
+  const int n = options_.horizon_steps, ne = options_.execute_steps;
+  Motion m;
+  for (int k = 0; k <= n; ++k) m.states.push_back(states[At(std::min(k + ne, n))]);
+  m.states[0] = x0;
+  for (int k = 0; k < n; ++k) m.inputs.push_back(k + ne < n ? inputs[At(k + ne)] : ZeroInputs());
+  return m;
+}
+
+bool NmpcController::BackupMayRun(const std::vector<FormationState>& states,
+                                  const std::vector<PredictedObstacle>& obstacles) const {
+  const int ne = options_.execute_steps;
+  if (last_->planned_steps - ne < ne) return false;  // it would run into the standing tail
+  for (int k = 1; k <= ne; ++k)
+    for (const PredictedObstacle& o : obstacles) {
+      const double reach = o.radius + model_.d_safe_dyn + o.velocity.norm() * k * model_.dt;
+      if (ClearObstacleRadius(model_, states[At(k)], o.position, reach) < reach) return false;
+    }
+  return true;
+}
+
 HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<PredictedObstacle>& measured) {
   const std::vector<PredictedObstacle> obstacles = WithinReach(x0, measured);
   const int n = options_.horizon_steps, ne = options_.execute_steps;
-  const int robots = static_cast<int>(model_.robots.size());
   NearestReferenceIndex(x0.object.xy());
   if (route_.sample_yaw.empty() && (options_.yaw_weight > 0 || options_.terminal_yaw_weight > 0))
     route_.sample_yaw = FittingYaws(MakeRigidFormation(model_, x0), route_.samples, route_.regions, route_.sample_region,
                                     x0.object.yaw, model_.dt, options_.yaw_reference);
 
-  // Starting guess: the last plan shifted by T_e, or standing still (see
-  // GuessFromRest); the reference enters through the cost.
-  std::vector<FormationState> states;
-  std::vector<std::vector<Eigen::VectorXd>> inputs(At(n));
+  // Starting guess: the last plan shifted by T_e (also the backup), or
+  // standing still (see GuessFromRest); the reference enters through the
+  // cost. After a backup, the solve that ran out of time goes on from its
+  // last iterate rather than from the plan it could not improve in time.
+  Motion backup, guess;
   if (last_) {
-    for (int k = 0; k <= n; ++k) states.push_back(last_->states[At(std::min(k + ne, n))]);
-    for (int k = 0; k < n; ++k) {
-      if (k + ne < n) {
-        inputs[At(k)] = last_->inputs[At(k + ne)];
-      } else {
-        for (int i = 0; i < robots; ++i) inputs[At(k)].push_back(Eigen::VectorXd::Zero(model_.robots[At(i)].num_inputs()));
-      }
-    }
+    backup = ShiftedByExecuted(last_->states, last_->inputs, x0);
+    guess = last_->unfinished.states.empty() ? backup : ShiftedByExecuted(last_->unfinished.states, last_->unfinished.inputs, x0);
   } else {
-    states = GuessFromRest(x0);
-    for (int k = 0; k < n; ++k)
-      for (int i = 0; i < robots; ++i) inputs[At(k)].push_back(Eigen::VectorXd::Zero(model_.robots[At(i)].num_inputs()));
+    guess.states = GuessFromRest(x0);
+    guess.states[0] = x0;
+    guess.inputs.assign(At(n), ZeroInputs());
   }
-  states[0] = x0;
+  const std::vector<FormationState>& states = guess.states;
+  const std::vector<std::vector<Eigen::VectorXd>>& inputs = guess.inputs;
   std::vector<int> region_of_step = RegionsPerStep(states);
   // A cold start moves far from its guess: keep every face then.
   const double prune = last_ ? options_.face_prune_distance : solver::kInfinity;
@@ -358,14 +382,19 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
   const double cap = last_ ? options_.solver.max_cpu_time : options_.cold_start_max_cpu_time;
   HorizonPlan plan = Solve(x0, obstacles, states, inputs, region_of_step, prune, cap);
   auto time_left = [&] { return std::max(0.05 * cap, cap - plan.solve.timing.total - plan.setup_seconds); };
+  // Out of time with a backup at hand: the other programs would get only the
+  // 5 % floor each, and at T_e = T_c that floor alone breaks the period.
+  const bool backup_ready = !plan.executable && last_ && options_.backup_from_remainder &&
+                            plan.solve.status == solver::SolveStatus::kTimeLimit && BackupMayRun(backup.states, obstacles);
   const double kept_margin = KeptDynamicMargin(measured, obstacles);
-  if (!plan.executable && plan.full_region_violation > options_.feasibility_tolerance && prune < solver::kInfinity) {
+  if (!plan.executable && !backup_ready && plan.full_region_violation > options_.feasibility_tolerance &&
+      prune < solver::kInfinity) {
     const double first_time = plan.solve.timing.total + plan.setup_seconds;
     plan = Solve(x0, obstacles, states, inputs, region_of_step, solver::kInfinity, time_left());
     plan.resolved_with_all_faces = true;
     plan.solve.timing.total += first_time;
   }
-  if (!plan.executable && !obstacles.empty()) {
+  if (!plan.executable && !backup_ready && !obstacles.empty()) {
     // Another structure before giving up on a hard plan near a dynamic
     // obstacle: the steps in the regions of their reference samples, which
     // lets later steps be where the guess is not yet (a way past or away
@@ -377,18 +406,33 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
     if (by_reference != region_of_step && TryInstead(plan, Solve(x0, obstacles, states, inputs, by_reference, solver::kInfinity, time_left())))
       region_of_step = by_reference;
   }
-  if (!plan.executable && !obstacles.empty() && options_.evasive_slack_weight > 0 &&
+  if (!plan.executable && !backup_ready && !obstacles.empty() && options_.evasive_slack_weight > 0 &&
       TryInstead(plan, Solve(x0, obstacles, states, inputs, region_of_step, solver::kInfinity, time_left(), options_.evasive_slack_weight)))
     plan.evasive = true;
   // After a plan that may not run, the next starts from rest. Retrying the
   // same warm start first (with the cold-start caps) was tried: at
   // paper_sim's corridor mouth it settled into a plan that never moved.
   plan.kept_dynamic_margin = kept_margin;
+  int planned_steps = n;
+  Motion unfinished;
+  if (!plan.executable && last_ && options_.backup_from_remainder && (backup_ready || BackupMayRun(backup.states, obstacles))) {
+    if (plan.solve.status == solver::SolveStatus::kTimeLimit && plan.states.size() == At(n + 1))
+      unfinished = {std::move(plan.states), std::move(plan.inputs)};
+    plan.executable = plan.backup = true;
+    plan.backup_violation = last_->max_violation;
+    plan.states = backup.states;
+    plan.inputs = backup.inputs;
+    region_of_step = RegionsPerStep(backup.states);
+    plan.first_region = region_of_step.front();
+    plan.row_keys.clear();
+    planned_steps = last_->planned_steps - ne;
+  }
   if (plan.executable) region_now_ = region_of_step[At(ne)];
   if (plan.executable)
     last_ = std::make_unique<LastPlan>(
         LastPlan{plan.states, plan.inputs, region_of_step, plan.row_keys,
-                 options_.warm_start_multipliers ? plan.solve.multipliers : solver::Multipliers{}});
+                 options_.warm_start_multipliers && !plan.backup ? plan.solve.multipliers : solver::Multipliers{},
+                 planned_steps, plan.backup ? plan.backup_violation : plan.solve.max_violation, std::move(unfinished)});
   else
     last_.reset();
   return plan;

@@ -39,6 +39,7 @@ const char* ToString(RunStatus s) {
 
 std::string HorizonRecord::status() const {
   if (!executed) return "failed";
+  if (backup) return "backup";
   return solver_status == solver::SolveStatus::kSolved || solver_status == solver::SolveStatus::kAcceptable ? "solved"
                                                                                                       : "feasible";
 }
@@ -93,7 +94,8 @@ RunResult RunClosedLoop(const scenario::Scenario& s, nmpc::NmpcController& contr
     h.solver_status = plan.solve.status;
     h.executed = plan.executable;
     h.evasive = plan.evasive;
-    h.max_violation = plan.solve.max_violation;
+    h.backup = plan.backup;
+    h.max_violation = plan.backup ? plan.backup_violation : plan.solve.max_violation;
     h.num_variables = plan.num_variables;
     h.num_constraints = plan.num_constraints;
     h.progress = controller.Progress(plan.reference_index);

@@ -79,10 +79,11 @@ nmpc::ControllerOptions Uncapped(const scenario::Scenario& s, double cold_cap = 
 }
 
 Outcome RunLoop(const scenario::Scenario& s, std::unique_ptr<solver::NlpSolver> solver, double cold_cap = 1000.0,
-                int cold_iterations = 0) {
+                int cold_iterations = 0, bool backup = true) {
   const Team team = MakeTeam(s);
   nmpc::ControllerOptions options = Uncapped(s, cold_cap);
   if (cold_iterations > 0) options.cold_start_max_iterations = cold_iterations;
+  options.backup_from_remainder = backup;
   nmpc::NmpcController controller(team.model, sim::MakeRoute(team.plan), options,
                                   solver ? std::move(solver) : solver::MakeSolver(s.planner.solver));
   Outcome o;
@@ -127,13 +128,76 @@ TEST(FailurePaths, FailedSolvesStopTheRobotsAndTheRunRecovers) {
   const scenario::Scenario s = Load("tests/data/short_hop.yaml");
   // Solves 2 to 5: one or two horizons, as a failed horizon near a dynamic
   // obstacle (short_hop has one) tries two or three programs: the plan, the
-  // reference's regions where they differ, the evasive program.
-  const Outcome o = RunLoop(s, std::make_unique<FailingSolver>([](int call) { return call >= 2 && call <= 5; }));
+  // reference's regions where they differ, the evasive program. No backup:
+  // the robots stop.
+  const Outcome o = RunLoop(s, std::make_unique<FailingSolver>([](int call) { return call >= 2 && call <= 5; }), 1000.0, 0,
+                            /*backup=*/false);
   ExpectSafe(o);
   ExpectStopsWhereNotExecuted(o);
   EXPECT_GE(o.run.failures, 1);
   EXPECT_LE(o.run.failures, 2);
   EXPECT_TRUE(o.run.reached()) << o.run.reason;
+}
+
+TEST(FailurePaths, AfterAFailedSolveTheLastPlansNextPartRunsInstead) {
+  const scenario::Scenario s = Load("tests/data/short_hop.yaml");
+  // The same failures with the backup (the default): the team does not stop.
+  const Outcome o = RunLoop(s, std::make_unique<FailingSolver>([](int call) { return call >= 2 && call <= 5; }));
+  ExpectSafe(o);
+  EXPECT_EQ(o.run.failures, 0);
+  int backups = 0;
+  for (const auto& h : o.run.horizons) {
+    if (!h.backup) continue;
+    ++backups;
+    EXPECT_TRUE(h.executed);
+    EXPECT_EQ(h.status(), "backup");
+    double speed = 0.0;  // the backup's first row moves on
+    for (const auto& row : o.run.rows)
+      if (std::abs(row.t - h.t0) < 1e-9)
+        for (const auto& u : row.inputs) speed += u.norm();
+    EXPECT_GT(speed, 0.0) << "standing at a backup at t = " << h.t0;
+  }
+  EXPECT_GE(backups, 1);
+  EXPECT_TRUE(o.run.reached()) << o.run.reason;
+  EXPECT_NE(o.measured.summary_json.find("\"backup_horizons\""), std::string::npos);
+}
+
+TEST(FailurePaths, TheBackupIsTheLastPlanShiftedAndNotTakenWhereAnObstacleCanReachIt) {
+  const scenario::Scenario s = Load("tests/data/short_hop.yaml");
+  const Team team = MakeTeam(s);
+  const auto make = [&] {
+    return std::make_unique<nmpc::NmpcController>(team.model, sim::MakeRoute(team.plan), Uncapped(s),
+                                                  std::make_unique<FailingSolver>([](int call) { return call >= 2; }));
+  };
+  const nmpc::FormationState x0 = sim::StartState(s, team.formation.robots);
+  const int n = sim::MakeControllerOptions(s).horizon_steps, ne = sim::MakeControllerOptions(s).execute_steps;
+  {
+    auto controller = make();
+    const nmpc::HorizonPlan first = controller->Plan(x0, {});
+    ASSERT_TRUE(first.executable);
+    const nmpc::HorizonPlan second = controller->Plan(first.states[static_cast<std::size_t>(ne)], {});
+    ASSERT_TRUE(second.backup);
+    ASSERT_TRUE(second.executable);
+    EXPECT_FALSE(second.solve.converged());
+    for (int k = 0; k + ne <= n; ++k)
+      EXPECT_NEAR((second.states[static_cast<std::size_t>(k)].object.xy() - first.states[static_cast<std::size_t>(k + ne)].object.xy()).norm(),
+                  0.0, 1e-12) << k;
+    for (int k = 0; k + ne < n; ++k)
+      for (std::size_t i = 0; i < s.robots.size(); ++i)
+        EXPECT_EQ(second.inputs[static_cast<std::size_t>(k)][i], first.inputs[static_cast<std::size_t>(k + ne)][i]) << k;
+  }
+  {
+    auto controller = make();
+    const nmpc::HorizonPlan first = controller->Plan(x0, {});
+    ASSERT_TRUE(first.executable);
+    // An obstacle walking (faster than parked) onto where the backup would
+    // take the object one step on.
+    const nmpc::FormationState& next = first.states[static_cast<std::size_t>(ne + 1)];
+    const nmpc::PredictedObstacle walker{next.object.xy(), Eigen::Vector2d(0.1, 0.0), 0.15};
+    const nmpc::HorizonPlan second = controller->Plan(first.states[static_cast<std::size_t>(ne)], {walker});
+    EXPECT_FALSE(second.backup);
+    EXPECT_FALSE(second.executable);
+  }
 }
 
 TEST(FailurePaths, ASolverThatAlwaysFailsEndsTheRunStandingStill) {

@@ -90,6 +90,13 @@ struct ControllerOptions {
   /// rather than of its constant-velocity prediction only: the executed
   /// part then holds whatever the obstacle turns to or stops. Default true.
   bool guard_executed_part = true;
+  /// When no program gives a plan that may run, execute the next T_e of the
+  /// last plan that ran (its planned steps, not its standing tail) if those
+  /// steps keep clear of every place each obstacle can reach at its measured
+  /// speed; the next solve starts warm from it. Without it the robots stop
+  /// and plan again from rest, whose uncapped-by-T_e solve is what broke the
+  /// real-time budget when re-planning every control period. Default true.
+  bool backup_from_remainder = true;
   bool IsValid(std::string* error) const;
 };
 
@@ -128,6 +135,11 @@ struct HorizonPlan {
   /// m^2 of squared distance (0 when it avoided every obstacle after all).
   bool evasive = false;
   double predicted_intrusion = 0.0;
+  /// No program's plan could run; this is the last executed plan shifted by
+  /// T_e (ControllerOptions::backup_from_remainder). `solve` is the failed
+  /// solve's; `backup_violation` the largest violation of the plan that runs.
+  bool backup = false;
+  double backup_violation = 0.0;
   /// The route region of step 0 (RegionsPerStep).
   int first_region = 0;
   /// The plan's last step was pulled into the region after its own
@@ -188,6 +200,18 @@ class NmpcController {
   /// After `plan` could not run, `other` (another program's plan) replaces
   /// it if it may run; the solve time counts both either way. True if it did.
   static bool TryInstead(HorizonPlan& plan, HorizonPlan other);
+  struct Motion {
+    std::vector<FormationState> states;                ///< k = 0..N
+    std::vector<std::vector<Eigen::VectorXd>> inputs;  ///< [k][robot], k < N
+  };
+  std::vector<Eigen::VectorXd> ZeroInputs() const;
+  /// `states`/`inputs` from T_e on, step 0 at x0, the end held still.
+  Motion ShiftedByExecuted(const std::vector<FormationState>& states, const std::vector<std::vector<Eigen::VectorXd>>& inputs,
+                           const FormationState& x0) const;
+  /// Whether the shifted last plan `states` (step 0 at x0) may run as the
+  /// backup: its next T_e are planned steps, and each of their states keeps
+  /// clear of every obstacle's reach r + d_safe_dyn + |v| t at its time.
+  bool BackupMayRun(const std::vector<FormationState>& states, const std::vector<PredictedObstacle>& obstacles) const;
   /// Yaw reference of each step: the route's yaw at the sample nearest to
   /// where the guess's object is (searched forward from lambda, monotone),
   /// moved by whole turns to stay continuous from the guess's first yaw.
@@ -217,6 +241,11 @@ class NmpcController {
     std::vector<int> regions;  ///< per step
     std::vector<std::uint64_t> row_keys;
     solver::Multipliers multipliers;
+    int planned_steps = 0;  ///< of `states`, the rest holds the last one (a backup's shifted tail)
+    double max_violation = 0.0;  ///< of the plan when it was made
+    /// With a backup: the last iterate of the solve that ran out of time,
+    /// the next warm start (empty otherwise).
+    Motion unfinished;
   };
   std::unique_ptr<LastPlan> last_;
 };

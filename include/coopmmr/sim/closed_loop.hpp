@@ -38,6 +38,9 @@ struct HorizonRecord {
   /// The hard plan could not run; the evasive one did (controller option
   /// evasive_slack_weight), keeping every guarantee over what was executed.
   bool evasive = false;
+  /// Every program failed; the last executed plan's next T_e ran instead
+  /// (ControllerOptions::backup_from_remainder).
+  bool backup = false;
   double max_violation = 0.0;
   int num_variables = 0, num_constraints = 0;
   /// Progress: distance along the reference to the sample nearest the
