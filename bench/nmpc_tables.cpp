@@ -3,7 +3,11 @@
 // the scaling of one horizon's solve with team size and horizon length,
 // with where the solve time goes. Prints Markdown tables.
 //
-//   ./build/bench/nmpc_tables [table3|solvers|solvers_fast|scaling|team|horizon|big|all]
+//   ./build/bench/nmpc_tables [table3|solvers|solvers_fast|scaling|team|horizon|big|replan|replan_teams|all]
+//
+// replan: compare, paper_hw and paper_sim executing T_e = 3 s of each plan
+// and re-planning every control period (T_e = T_c), both backends;
+// replan_teams: teams of 2, 3, 5 and 8 robots the same way, 12 s each.
 //
 // solvers: both NLP backends side by side (compare with both base models,
 // teams of 2, 3, 5, paper_sim); solvers_fast leaves paper_sim out.
@@ -176,6 +180,59 @@ void SolverTable(bool with_paper_sim) {
     for (const char* solver : {"interior_point", "ipopt"}) SolverRow("paper_sim", Load("paper_sim"), solver, false);
 }
 
+// One closed loop at the scenario's T_e or at T_e = T_c, real-time caps as
+// in a run (0.9 T_e per warm horizon). "motion max" leaves out the first
+// plan, made from rest before the team moves; "over 0.25 s" counts every
+// solve slower than one control period.
+void ReplanRow(const std::string& label, scenario::Scenario s, const std::string& solver, bool every_step) {
+  s.planner.solver = solver;
+  if (every_step) s.planner.execute = s.planner.dt;
+  const sim::RunResult r = Run(s);
+  std::vector<double> t, it, motion;
+  double eval = 0, lin = 0;
+  int slow = 0;
+  for (std::size_t k = 0; k < r.horizons.size(); ++k) {
+    const auto& h = r.horizons[k];
+    t.push_back(h.solve_time);
+    it.push_back(h.iterations);
+    if (k > 0) motion.push_back(h.solve_time);
+    eval += h.eval_time;
+    lin += h.linear_solver_time;
+    slow += h.solve_time > 0.25 ? 1 : 0;
+  }
+  const Stats all = Of(t), m = Of(motion);
+  const double total = all.sum > 0 ? all.sum : 1.0;
+  std::cout << fmt::format(
+      "| {} | {:.2f} s | {} | {} | {} ({}) | {:.3f} | {:.3f} ± {:.3f} | {:.3f} | {:.3f} | {} | {:.1f} | {:.0f} % | {:.0f} % | {:.0f} % |\n",
+      label, s.planner.execute, solver, r.reached() ? fmt::format("yes, {:.2f} s", r.rows.back().t) : "no: " + r.reason,
+      t.size(), r.failures, all.min, all.mean, all.sd, all.max, m.max, slow, Of(it).mean, 100 * eval / total,
+      100 * lin / total, 100 * (1 - (eval + lin) / total));
+}
+
+void ReplanHeader() {
+  std::cout << "| scenario | T_e | backend | reached | horizons (not executed) | solve min (s) | solve mean ± sd (s) | "
+               "solve max (s) | motion max (s) | over 0.25 s | iterations mean | evaluation | factorisation + solves | rest |\n"
+               "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+}
+
+void ReplanTable() {
+  ReplanHeader();
+  for (const char* name : {"compare", "paper_hw", "paper_sim"})
+    for (bool every_step : {false, true})
+      for (const char* solver : {"interior_point", "ipopt"}) ReplanRow(name, Load(name), solver, every_step);
+}
+
+void ReplanTeamsTable() {
+  ReplanHeader();
+  for (int n : {2, 3, 5, 8})
+    for (bool every_step : {false, true})
+      for (const char* solver : {"interior_point", "ipopt"}) {
+        scenario::Scenario s = Team(n);
+        s.planner.max_time = 12.0;
+        ReplanRow(fmt::format("team of {}", n), s, solver, every_step);
+      }
+}
+
 void ScalingHeader() {
   std::cout << "| robots | N_h | variables x constraints | warm solve mean | warm solve max | iterations mean | "
                "cold solve / iterations | in evaluation | in linear algebra | rest of Ipopt |\n"
@@ -189,6 +246,8 @@ int main(int argc, char** argv) {
   try {
     if (what == "table3" || what == "all") Table3();
     if (what == "solvers" || what == "solvers_fast" || what == "all") SolverTable(what != "solvers_fast");
+    if (what == "replan" || what == "all") ReplanTable();
+    if (what == "replan_teams" || what == "all") ReplanTeamsTable();
     if (what == "scaling" || what == "team" || what == "horizon" || what == "big" || what == "all") ScalingHeader();
     if (what == "big")  // the large teams alone: their cold starts take minutes
       for (int n : {8, 10}) ScalingRow(std::to_string(n), Team(n), 36);
