@@ -1,6 +1,7 @@
 #include "coopmmr/solver/kkt_system.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace coopmmr::solver {
@@ -36,13 +37,41 @@ KktSystem::KktSystem(int n, int m, const SparsityPattern& hessian, const Sparsit
   for (int e = 0; e < jacobian.size(); ++e)
     jacobian_slot_.push_back(jacobian.rows[e] < 0 ? -1 : slot(n + jacobian.rows[e], jacobian.cols[e]));
   for (int i = 0; i < n + m; ++i) diagonal_slot_.push_back(SlotOf(k_, i, i));
-  ldlt_.analyzePattern(k_);
+  Permute();
+  ldlt_.analyzePattern(kp_);
+}
+
+// The fill-reducing order is found once, and K is kept in that order (the
+// upper triangle of P K P^T): a factorisation of it needs no permuted copy,
+// which Eigen otherwise makes on every one (3 % of paper_sim's CPU time).
+// Each stored entry of k_ is tagged with its own slot number, so the permuted
+// copy says where every original entry went.
+void KktSystem::Permute() {
+  {
+    const Eigen::SparseMatrix<double> full = k_.selfadjointView<Eigen::Lower>();
+    Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> inverse;
+    Eigen::AMDOrdering<int>()(full, inverse);
+    permutation_ = inverse.inverse();
+  }
+  for (Eigen::Index e = 0; e < k_.nonZeros(); ++e) k_.valuePtr()[e] = static_cast<double>(e + 1);
+  kp_.resize(k_.rows(), k_.cols());
+  kp_.selfadjointView<Eigen::Upper>() = k_.selfadjointView<Eigen::Lower>().twistedBy(permutation_);
+  // Sorted within each column: the symmetric product in Multiply needs it
+  // (the permuted copy is not; a transpose of a transpose sorts).
+  kp_ = Eigen::SparseMatrix<double>(Eigen::SparseMatrix<double>(kp_.transpose()).transpose());
+  kp_.makeCompressed();
+  std::vector<int> moved(static_cast<std::size_t>(k_.nonZeros()), -1);
+  for (Eigen::Index e = 0; e < kp_.nonZeros(); ++e) moved[static_cast<std::size_t>(std::lround(kp_.valuePtr()[e]) - 1)] = static_cast<int>(e);
+  for (auto* slots : {&hessian_slot_, &jacobian_slot_, &diagonal_slot_})
+    for (int& s : *slots)
+      if (s >= 0) s = moved[static_cast<std::size_t>(s)];
+  k_ = Eigen::SparseMatrix<double>();  // only its pattern was needed
 }
 
 bool KktSystem::Factorize(const double* hessian, double hessian_scale, const double* jacobian, const Eigen::VectorXd& p,
                           const Eigen::VectorXd& d, Inertia* inertia) {
-  double* v = k_.valuePtr();
-  std::fill(v, v + k_.nonZeros(), 0.0);
+  double* v = kp_.valuePtr();
+  std::fill(v, v + kp_.nonZeros(), 0.0);
   if (hessian_scale != 0.0)
     for (std::size_t e = 0; e < hessian_slot_.size(); ++e)
       if (hessian_slot_[e] >= 0) v[hessian_slot_[e]] += hessian_scale * hessian[e];
@@ -51,7 +80,7 @@ bool KktSystem::Factorize(const double* hessian, double hessian_scale, const dou
   for (int i = 0; i < n_; ++i) v[diagonal_slot_[static_cast<std::size_t>(i)]] += p[i];
   for (int r = 0; r < m_; ++r) v[diagonal_slot_[static_cast<std::size_t>(n_ + r)]] -= d[r];
   last_d_ = d;
-  ldlt_.factorize(k_);
+  ldlt_.factorize(kp_);
   Inertia in;
   const bool ok = ldlt_.info() == Eigen::Success;
   if (ok) {
@@ -69,21 +98,25 @@ bool KktSystem::Factorize(const double* hessian, double hessian_scale, const dou
 }
 
 Eigen::VectorXd KktSystem::Multiply(const Eigen::VectorXd& v, const Eigen::VectorXd& d, double primal_shift) const {
-  Eigen::VectorXd out = k_.selfadjointView<Eigen::Lower>() * v;
+  const Eigen::VectorXd vp = permutation_ * v;
+  Eigen::VectorXd out = permutation_.transpose() * Eigen::VectorXd(kp_.selfadjointView<Eigen::Upper>() * vp);
   out.head(n_) -= primal_shift * v.head(n_);
-  // k_ holds -last_d_ on the row diagonal; swap in -d.
+  // K holds -last_d_ on the row diagonal; swap in -d.
   out.tail(m_) += (last_d_ - d).cwiseProduct(v.tail(m_));
   return out;
 }
 
 Eigen::VectorXd KktSystem::Solve(const Eigen::VectorXd& rhs, const Eigen::VectorXd& exact_d, double primal_shift,
                                  int refinement_steps) const {
-  Eigen::VectorXd v = ldlt_.solve(rhs);
+  auto solve = [&](const Eigen::VectorXd& r) -> Eigen::VectorXd {
+    return permutation_.transpose() * Eigen::VectorXd(ldlt_.solve(Eigen::VectorXd(permutation_ * r)));
+  };
+  Eigen::VectorXd v = solve(rhs);
   const double scale = std::max(1.0, rhs.lpNorm<Eigen::Infinity>());
   for (int step = 0; step < refinement_steps; ++step) {
     const Eigen::VectorXd residual = rhs - Multiply(v, exact_d, primal_shift);
     if (residual.lpNorm<Eigen::Infinity>() <= 1e-12 * scale) break;
-    v += ldlt_.solve(residual);
+    v += solve(residual);
   }
   return v;
 }

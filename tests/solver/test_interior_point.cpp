@@ -63,6 +63,8 @@ TEST(KktSystem, SolvesAndCountsTheInertiaOfAQuasiDefiniteSystem) {
   const Eigen::VectorXd rhs = Eigen::VectorXd::LinSpaced(k.n + k.m, -1.0, 2.0);
   const Eigen::VectorXd v = system.Solve(rhs, d, 0.0, 2);
   EXPECT_LT((k.dense * v - rhs).lpNorm<Eigen::Infinity>(), 1e-10);
+  EXPECT_LT((k.dense * rhs - system.Multiply(rhs, d, 0.0)).lpNorm<Eigen::Infinity>(), 1e-10) << "multiply";
+  EXPECT_LT((k.dense * system.Solve(rhs, d, 0.0, 0) - rhs).lpNorm<Eigen::Infinity>(), 1e-10) << "solve0";
 }
 
 TEST(KktSystem, SeesANegativeCurvatureInTheInertia) {

@@ -6,9 +6,10 @@
 //       [ J            -diag(d)  ]      d: row diagonal (>= 0)
 //
 // a sparse symmetric quasi-definite matrix of size n + m, factorised as
-// P K P^T = L D L^T (Eigen SimplicialLDLT, AMD ordering) without pivoting.
-// The symbolic analysis (ordering, elimination tree) is done once when the
-// system is built; each Factorize is numeric only. The inertia is read off
+// P K P^T = L D L^T (Eigen SimplicialLDLT; P the AMD ordering) without
+// pivoting. The ordering and the symbolic analysis are done once when the
+// system is built, and K is stored already permuted; each Factorize is
+// numeric only. The inertia is read off
 // D: the step is a descent direction for the barrier problem iff D has
 // exactly n positive and m negative entries.
 
@@ -56,11 +57,15 @@ class KktSystem {
   Eigen::VectorXd Multiply(const Eigen::VectorXd& v, const Eigen::VectorXd& d, double primal_shift) const;
 
  private:
+  void Permute();
+
   int n_ = 0, m_ = 0;
-  Eigen::SparseMatrix<double> k_;  ///< lower triangle, column-major
-  std::vector<int> hessian_slot_, jacobian_slot_, diagonal_slot_;  ///< into k_.valuePtr()
+  Eigen::SparseMatrix<double> k_;   ///< K's lower triangle in its own order: the pattern, while building
+  Eigen::SparseMatrix<double> kp_;  ///< upper triangle of P K P^T, column-major
+  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> permutation_;  ///< P
+  std::vector<int> hessian_slot_, jacobian_slot_, diagonal_slot_;  ///< into kp_.valuePtr()
   Eigen::VectorXd last_d_;
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt_;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper, Eigen::NaturalOrdering<int>> ldlt_;
 };
 
 }  // namespace coopmmr::solver
