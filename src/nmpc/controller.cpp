@@ -384,8 +384,8 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
   auto time_left = [&] { return std::max(0.05 * cap, cap - plan.solve.timing.total - plan.setup_seconds); };
   // Out of time with a backup at hand: the other programs would get only the
   // 5 % floor each, and at T_e = T_c that floor alone breaks the period.
-  const bool backup_ready = !plan.executable && last_ && options_.backup_from_remainder &&
-                            plan.solve.status == solver::SolveStatus::kTimeLimit && BackupMayRun(backup.states, obstacles);
+  const bool backup_may_run = !plan.executable && last_ && options_.backup_from_remainder && BackupMayRun(backup.states, obstacles);
+  const bool backup_ready = backup_may_run && plan.solve.status == solver::SolveStatus::kTimeLimit;
   const double kept_margin = KeptDynamicMargin(measured, obstacles);
   if (!plan.executable && !backup_ready && plan.full_region_violation > options_.feasibility_tolerance &&
       prune < solver::kInfinity) {
@@ -415,7 +415,7 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
   plan.kept_dynamic_margin = kept_margin;
   int planned_steps = n;
   Motion unfinished;
-  if (!plan.executable && last_ && options_.backup_from_remainder && (backup_ready || BackupMayRun(backup.states, obstacles))) {
+  if (!plan.executable && backup_may_run) {
     if (plan.solve.status == solver::SolveStatus::kTimeLimit && plan.states.size() == At(n + 1))
       unfinished = {std::move(plan.states), std::move(plan.inputs)};
     plan.executable = plan.backup = true;
@@ -432,7 +432,7 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
     last_ = std::make_unique<LastPlan>(
         LastPlan{plan.states, plan.inputs, region_of_step, plan.row_keys,
                  options_.warm_start_multipliers && !plan.backup ? plan.solve.multipliers : solver::Multipliers{},
-                 planned_steps, plan.backup ? plan.backup_violation : plan.solve.max_violation, std::move(unfinished)});
+                 planned_steps, plan.ExecutedViolation(), std::move(unfinished)});
   else
     last_.reset();
   return plan;

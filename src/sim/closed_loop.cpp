@@ -95,7 +95,7 @@ RunResult RunClosedLoop(const scenario::Scenario& s, nmpc::NmpcController& contr
     h.executed = plan.executable;
     h.evasive = plan.evasive;
     h.backup = plan.backup;
-    h.max_violation = plan.backup ? plan.backup_violation : plan.solve.max_violation;
+    h.max_violation = plan.ExecutedViolation();
     h.num_variables = plan.num_variables;
     h.num_constraints = plan.num_constraints;
     h.progress = controller.Progress(plan.reference_index);

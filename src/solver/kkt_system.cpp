@@ -22,7 +22,8 @@ int SlotOf(const Eigen::SparseMatrix<double>& k, int row, int col) {
 }  // namespace
 
 KktSystem::KktSystem(int n, int m, const SparsityPattern& hessian, const SparsityPattern& jacobian)
-    : n_(n), m_(m), k_(n + m, n + m) {
+    : n_(n), m_(m) {
+  Eigen::SparseMatrix<double> k(n + m, n + m);  // K's lower triangle in its own order: the pattern
   std::vector<Triplet> entries;
   entries.reserve(static_cast<std::size_t>(hessian.size() + jacobian.size() + n + m));
   for (int e = 0; e < hessian.size(); ++e)
@@ -30,42 +31,41 @@ KktSystem::KktSystem(int n, int m, const SparsityPattern& hessian, const Sparsit
   for (int e = 0; e < jacobian.size(); ++e)
     if (jacobian.rows[e] >= 0 && jacobian.cols[e] >= 0) entries.emplace_back(n + jacobian.rows[e], jacobian.cols[e], 0.0);
   for (int i = 0; i < n + m; ++i) entries.emplace_back(i, i, 0.0);
-  k_.setFromTriplets(entries.begin(), entries.end());
-  k_.makeCompressed();
-  auto slot = [&](int r, int c) { return r < 0 || c < 0 ? -1 : SlotOf(k_, r, c); };
+  k.setFromTriplets(entries.begin(), entries.end());
+  k.makeCompressed();
+  auto slot = [&](int r, int c) { return r < 0 || c < 0 ? -1 : SlotOf(k, r, c); };
   for (int e = 0; e < hessian.size(); ++e) hessian_slot_.push_back(slot(hessian.rows[e], hessian.cols[e]));
   for (int e = 0; e < jacobian.size(); ++e)
     jacobian_slot_.push_back(jacobian.rows[e] < 0 ? -1 : slot(n + jacobian.rows[e], jacobian.cols[e]));
-  for (int i = 0; i < n + m; ++i) diagonal_slot_.push_back(SlotOf(k_, i, i));
-  Permute();
+  for (int i = 0; i < n + m; ++i) diagonal_slot_.push_back(SlotOf(k, i, i));
+  Permute(std::move(k));
   ldlt_.analyzePattern(kp_);
 }
 
 // The fill-reducing order is found once, and K is kept in that order (the
 // upper triangle of P K P^T): a factorisation of it needs no permuted copy,
 // which Eigen otherwise makes on every one (3 % of paper_sim's CPU time).
-// Each stored entry of k_ is tagged with its own slot number, so the permuted
+// Each stored entry of k is tagged with its own slot number, so the permuted
 // copy says where every original entry went.
-void KktSystem::Permute() {
+void KktSystem::Permute(Eigen::SparseMatrix<double> k) {
   {
-    const Eigen::SparseMatrix<double> full = k_.selfadjointView<Eigen::Lower>();
+    const Eigen::SparseMatrix<double> full = k.selfadjointView<Eigen::Lower>();
     Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> inverse;
     Eigen::AMDOrdering<int>()(full, inverse);
     permutation_ = inverse.inverse();
   }
-  for (Eigen::Index e = 0; e < k_.nonZeros(); ++e) k_.valuePtr()[e] = static_cast<double>(e + 1);
-  kp_.resize(k_.rows(), k_.cols());
-  kp_.selfadjointView<Eigen::Upper>() = k_.selfadjointView<Eigen::Lower>().twistedBy(permutation_);
+  for (Eigen::Index e = 0; e < k.nonZeros(); ++e) k.valuePtr()[e] = static_cast<double>(e + 1);
+  kp_.resize(k.rows(), k.cols());
+  kp_.selfadjointView<Eigen::Upper>() = k.selfadjointView<Eigen::Lower>().twistedBy(permutation_);
   // Sorted within each column: the symmetric product in Multiply needs it
   // (the permuted copy is not; a transpose of a transpose sorts).
   kp_ = Eigen::SparseMatrix<double>(Eigen::SparseMatrix<double>(kp_.transpose()).transpose());
   kp_.makeCompressed();
-  std::vector<int> moved(static_cast<std::size_t>(k_.nonZeros()), -1);
+  std::vector<int> moved(static_cast<std::size_t>(k.nonZeros()), -1);
   for (Eigen::Index e = 0; e < kp_.nonZeros(); ++e) moved[static_cast<std::size_t>(std::lround(kp_.valuePtr()[e]) - 1)] = static_cast<int>(e);
   for (auto* slots : {&hessian_slot_, &jacobian_slot_, &diagonal_slot_})
     for (int& s : *slots)
       if (s >= 0) s = moved[static_cast<std::size_t>(s)];
-  k_ = Eigen::SparseMatrix<double>();  // only its pattern was needed
 }
 
 bool KktSystem::Factorize(const double* hessian, double hessian_scale, const double* jacobian, const Eigen::VectorXd& p,

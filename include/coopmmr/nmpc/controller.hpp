@@ -140,6 +140,9 @@ struct HorizonPlan {
   /// solve's; `backup_violation` the largest violation of the plan that runs.
   bool backup = false;
   double backup_violation = 0.0;
+  /// Largest bound or constraint violation of what runs: the solve's, or the
+  /// backup's.
+  double ExecutedViolation() const { return backup ? backup_violation : solve.max_violation; }
   /// The route region of step 0 (RegionsPerStep).
   int first_region = 0;
   /// The plan's last step was pulled into the region after its own

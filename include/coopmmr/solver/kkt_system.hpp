@@ -57,10 +57,11 @@ class KktSystem {
   Eigen::VectorXd Multiply(const Eigen::VectorXd& v, const Eigen::VectorXd& d, double primal_shift) const;
 
  private:
-  void Permute();
+  /// Sets permutation_ and kp_ from K's lower triangle `k`, and moves the
+  /// slots from k's values to kp_'s.
+  void Permute(Eigen::SparseMatrix<double> k);
 
   int n_ = 0, m_ = 0;
-  Eigen::SparseMatrix<double> k_;   ///< K's lower triangle in its own order: the pattern, while building
   Eigen::SparseMatrix<double> kp_;  ///< upper triangle of P K P^T, column-major
   Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> permutation_;  ///< P
   std::vector<int> hessian_slot_, jacobian_slot_, diagonal_slot_;  ///< into kp_.valuePtr()
