@@ -91,6 +91,17 @@ std::optional<Ellipse> BaseEllipse(const std::vector<Vec2>& candidates, const Ve
   e.center = 0.5 * (p0 + p1);
   const double len = (p1 - p0).norm();
   e.major_axis = len > 1e-12 ? Vec2((p1 - p0) / len) : Vec2::UnitX();
+  if (len <= 1e-12) {
+    // A point has no direction: an ellipse along an arbitrary axis, grown
+    // until a far corner fits, is thin and gives near-parallel tangents (a
+    // band 1.76 m wide about eight_robots' goal, narrower than its
+    // formation). The circle through the nearest concave vertex instead.
+    double nearest = std::numeric_limits<double>::infinity();
+    for (const Vec2& v : candidates) nearest = std::min(nearest, (v - e.center).norm());
+    if (!(nearest > 0.0) || !std::isfinite(nearest)) return std::nullopt;
+    e.a = e.b = nearest;
+    return e;
+  }
   e.a = std::max(0.5 * len + r_f, 1e-9);
   for (int grow = 0; grow < 64; ++grow) {
     double best_b = std::numeric_limits<double>::infinity();

@@ -90,6 +90,20 @@ TEST(Convexify, HoleNextToTheSegment) {
   ExpectGuarantees(free[0], {1, 2}, {9, 2}, r);
 }
 
+TEST(Convexify, AroundAPointTheRegionHoldsTheDiscToTheNearestCornerOrWall) {
+  // eight_robots' goal: a pillar 2.9 m to its left, the wall 1.8 m to its
+  // right. An ellipse along x (the old rule for a point) touched the pillar's
+  // corners with a thin ellipse whose tangents left a band of +-0.87 m.
+  MultiPolygon free;
+  bg::difference(ToPolygon(Box(Vec2(0, 0), Vec2(14, 10))), ToPolygon(Box(Vec2(8.5, 4.5), Vec2(9.3, 5.5))), free);
+  ASSERT_EQ(free.size(), 1u);
+  const Vec2 goal(12.2, 5.0);
+  const auto r = ConvexifyAroundSegment(free[0], goal, goal, 0.9);
+  ExpectGuarantees(free[0], goal, goal, r);
+  EXPECT_NEAR(r.base_ellipse.a, r.base_ellipse.b, 1e-12);
+  EXPECT_GE(r.region.Clearance(goal), 1.8 - 1e-9);
+}
+
 TEST(Convexify, RejectsASegmentOutsideThePolygon) {
   EXPECT_THROW(ConvexifyAroundSegment(ToPolygon(Box(Vec2(0, 0), Vec2(1, 1))), {2, 2}, {3, 3}, 0.1),
                std::invalid_argument);

@@ -39,7 +39,8 @@ struct ConvexifyResult {
 ///
 /// kappa_0 is centred at the segment's midpoint with its major axis along it,
 /// a = |p1 - p0| / 2 + r_f, and b set by the concave vertex it touches first
-/// (the smallest b over vertices with |x| < a). Each step takes the concave
+/// (the smallest b over vertices with |x| < a). For a point (p0 == p1) it is
+/// the circle through the nearest concave vertex. Each step takes the concave
 /// vertex x* nearest in the ellipse's own metric ||C^-1 (x - d)|| (Algorithm 3:
 /// the base ellipse dilated about its centre, aspect ratio kept, so no concave
 /// vertex lies inside it), cuts with the tangent there and keeps the piece
