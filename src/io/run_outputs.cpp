@@ -152,6 +152,7 @@ std::string SummaryToJson(const sim::RunResult& run, const verify::VerifyReport&
                         {"restorations", h.restorations},
                         {"evasive", h.evasive},
                         {"backup", h.backup},
+                        {"escape", h.escape},
                         {"setup_time_s", h.setup_time},
                         {"evaluation_time_s", h.eval_time},
                         {"linear_solver_time_s", h.linear_solver_time},
@@ -176,6 +177,7 @@ std::string SummaryToJson(const sim::RunResult& run, const verify::VerifyReport&
   j["pulled_horizons"] = std::count_if(run.horizons.begin(), run.horizons.end(), [](const auto& h) { return h.pulled; });
   j["evasive_horizons"] = std::count_if(run.horizons.begin(), run.horizons.end(), [](const auto& h) { return h.evasive; });
   j["backup_horizons"] = std::count_if(run.horizons.begin(), run.horizons.end(), [](const auto& h) { return h.backup; });
+  j["escape_horizons"] = std::count_if(run.horizons.begin(), run.horizons.end(), [](const auto& h) { return h.escape; });
 
   // Table 3's control effort: ||u^k||_2 of the whole team's input at each
   // executed step; its sum, mean and standard deviation.

@@ -37,6 +37,7 @@ bool ControllerOptions::IsValid(std::string* error) const {
   if (!yaw_reference.IsValid(error)) return false;
   if (!(pull_weight >= 0) || !std::isfinite(pull_weight)) return fail("pull_weight must be >= 0 and finite");
   if (!(parked_speed >= 0) || !std::isfinite(parked_speed)) return fail("parked_speed must be >= 0 and finite");
+  if (!(prediction_spread >= 0) || !std::isfinite(prediction_spread)) return fail("prediction_spread must be >= 0 and finite");
   if (evaluation_threads < 1) return fail("evaluation_threads must be >= 1");
   if (!(evasive_slack_weight >= 0) || !std::isfinite(evasive_slack_weight))
     return fail("evasive_slack_weight must be >= 0 and finite");
@@ -240,7 +241,7 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
                                   const std::vector<FormationState>& states,
                                   const std::vector<std::vector<Eigen::VectorXd>>& inputs,
                                   const std::vector<int>& region_of_step, double prune_distance, double max_cpu_time,
-                                  double slack_weight) {
+                                  double slack_weight, bool guard_executed_part) {
   const auto start = std::chrono::steady_clock::now();
   const int n = options_.horizon_steps, robots = static_cast<int>(model_.robots.size());
   const int last = static_cast<int>(route_.samples.size()) - 1;
@@ -267,7 +268,8 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
   data.yaw_weight = options_.yaw_weight;
   data.terminal_yaw_weight = options_.terminal_yaw_weight;
   data.obstacles = obstacles;
-  data.reachable_set_steps = options_.guard_executed_part ? options_.execute_steps : 0;
+  data.reachable_set_steps = options_.guard_executed_part && guard_executed_part ? options_.execute_steps : 0;
+  data.prediction_spread = options_.prediction_spread;
   data.evaluation_threads = options_.evaluation_threads;
   data.region_of_step = region_of_step;
   data.dynamic_slack_weight = slack_weight;
@@ -351,6 +353,16 @@ bool NmpcController::BackupMayRun(const std::vector<FormationState>& states,
   return true;
 }
 
+bool NmpcController::StandingIsStruck(const FormationState& x0, const std::vector<PredictedObstacle>& obstacles) const {
+  for (int k = 1; k <= options_.horizon_steps; ++k)
+    for (const PredictedObstacle& o : obstacles) {
+      const double t = k * model_.dt;
+      const double reach = o.radius + model_.d_safe_dyn + options_.prediction_spread * o.velocity.norm() * t;
+      if (ClearObstacleRadius(model_, x0, o.At(t), reach) < reach) return true;
+    }
+  return false;
+}
+
 HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<PredictedObstacle>& measured) {
   const std::vector<PredictedObstacle> obstacles = WithinReach(x0, measured);
   const int n = options_.horizon_steps, ne = options_.execute_steps;
@@ -409,6 +421,11 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
   if (!plan.executable && !backup_ready && !obstacles.empty() && options_.evasive_slack_weight > 0 &&
       TryInstead(plan, Solve(x0, obstacles, states, inputs, region_of_step, solver::kInfinity, time_left(), options_.evasive_slack_weight)))
     plan.evasive = true;
+  if (!plan.executable && !backup_may_run && !obstacles.empty() && options_.escape_when_standing_is_struck &&
+      options_.evasive_slack_weight > 0 && StandingIsStruck(x0, obstacles) &&
+      TryInstead(plan, Solve(x0, obstacles, states, inputs, region_of_step, solver::kInfinity, time_left(),
+                             options_.evasive_slack_weight, false)))
+    plan.evasive = plan.escape = true;
   // After a plan that may not run, the next starts from rest. Retrying the
   // same warm start first (with the cold-start caps) was tried: at
   // paper_sim's corridor mouth it settled into a plan that never moved.

@@ -67,6 +67,8 @@ HorizonNlp::HorizonNlp(const FormationModel& model, HorizonData data)
   }
   if (data_.pull_weight < 0 || !std::isfinite(data_.pull_weight))
     throw std::invalid_argument("HorizonNlp: pull_weight must be >= 0 and finite");
+  if (!(data_.prediction_spread >= 0) || !std::isfinite(data_.prediction_spread))
+    throw std::invalid_argument("HorizonNlp: prediction_spread must be >= 0 and finite");
   if (data_.pull_weight > 0 && !data_.pull_faces.empty()) pull_index_ = num_variables_++;
   BuildBlocks();
   BuildPatterns();
@@ -165,7 +167,7 @@ void HorizonNlp::BuildBlocks() {
     std::vector<ObstacleDisc> obstacles;
     for (const PredictedObstacle& o : data_.obstacles)
       obstacles.push_back(k <= data_.reachable_set_steps ? ObstacleDisc{o.position, o.radius + model_.d_safe_dyn + o.velocity.norm() * k * dt}
-                                                         : ObstacleDisc{o.At(k * dt), o.radius + model_.d_safe_dyn});
+                                                         : ObstacleDisc{o.At(k * dt), o.radius + model_.d_safe_dyn + data_.prediction_spread * o.velocity.norm() * k * dt});
     const int o = ObjectIndex(k);
     const bool soft = slack_index_ >= 0 && k > data_.hard_dynamic_steps && !obstacles.empty();
     auto add = [&](std::vector<int> vars, auto rows, RowTag tag) {

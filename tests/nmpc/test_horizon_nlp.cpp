@@ -36,8 +36,9 @@ Fixture Make(const std::string& name) {
 // `evasive`: the evasive program (dynamic rows after step 2 softened by a
 // slack, the last variable).
 std::unique_ptr<HorizonNlp> MakeNlp(const Fixture& f, int steps, std::vector<double>& x, unsigned seed,
-                                    bool pruned_threaded = false, bool evasive = false) {
+                                    bool pruned_threaded = false, bool evasive = false, double prediction_spread = 0.0) {
   HorizonData d;
+  d.prediction_spread = prediction_spread;
   d.steps = steps;
   d.initial = sim::StartState(f.s, f.formation.robots);
   for (int k = 0; k <= steps; ++k) {
@@ -188,6 +189,35 @@ TEST(HorizonNlp, EvasiveSlackRelaxesOnlyTheLaterDynamicRows) {
   nlp->Bounds(lo.data(), hi.data(), gl.data(), gu.data());
   EXPECT_EQ(lo.back(), 0.0);
   EXPECT_EQ(hi.back(), solver::kInfinity);
+}
+
+// A prediction spread only widens the dynamic rows' discs: every other row
+// is unchanged, and each dynamic row of a moving obstacle tightens.
+TEST(HorizonNlp, PredictionSpreadTightensExactlyTheDynamicRows) {
+  const Fixture f = Make("compare");
+  std::vector<double> x, x_plain;
+  const auto plain = MakeNlp(f, 4, x_plain, 7);
+  const auto spread = MakeNlp(f, 4, x, 7, false, false, 0.5);
+  ASSERT_EQ(x, x_plain);
+  const int m = plain->num_constraints();
+  ASSERT_EQ(spread->num_constraints(), m);
+  std::vector<double> g(static_cast<std::size_t>(m)), g_plain(g.size());
+  spread->Constraints(x.data(), g.data());
+  plain->Constraints(x_plain.data(), g_plain.data());
+  int tightened = 0;
+  for (std::size_t r = 0; r < g.size(); ++r) {
+    ASSERT_GE(g[r] - g_plain[r], -1e-12) << "row " << r << " loosened";
+    tightened += g[r] > g_plain[r] + 1e-12 ? 1 : 0;
+  }
+  int per_step = static_cast<int>(f.model.object_discs.size());
+  for (const auto& r : f.model.robots) per_step += 1 + static_cast<int>(r.collision.link_discs.size());
+  EXPECT_EQ(tightened, 2 * 4 * per_step);  // both fixture obstacles move, steps 1..4
+  ControllerOptions bad;
+  std::string why;
+  EXPECT_TRUE(bad.IsValid(&why)) << why;
+  bad.prediction_spread = -0.1;
+  EXPECT_FALSE(bad.IsValid(&why));
+  EXPECT_NE(why.find("prediction_spread"), std::string::npos) << why;
 }
 
 }  // namespace

@@ -357,5 +357,69 @@ TEST(FailurePaths, AnIntrusionNoPlanAvoidsIsPutOffByTheEvasiveProgram) {
   EXPECT_GT(moving, standing + 0.1) << "standing " << standing << " m, evasive " << moving << " m";
 }
 
+// A sprinter (1 m/s, the bases 0.3 m/s) crossing the team's front: its
+// constant-velocity line cuts 0.2 m into the front base's margin, 1.2 m
+// from it. Within T_e = 3 s it can reach anywhere within 3 m more, so no
+// motion keeps the executed part clear of its reach (the evasive program is
+// infeasible too), and standing still it runs into the front base. The
+// escape program keeps the executed part clear of its prediction and moves
+// the team out of its way.
+TEST(FailurePaths, WhereStandingIsStruckAndNoMotionEscapesTheReachTheEscapeKeepsClearOfThePrediction) {
+  // Two plans from rest near an obstacle, ~10 s in Release: the sanitizer
+  // pass leaves it out with the other slow failure paths.
+  if (const char* skip = std::getenv("COOPMMR_SKIP_SLOW_FAILURE_PATHS"); skip && std::string(skip) == "1")
+    GTEST_SKIP() << "COOPMMR_SKIP_SLOW_FAILURE_PATHS=1";
+  scenario::Scenario s = Load("scenarios/compare.yaml");
+  s.dynamic_obstacles.clear();
+  const Team team = MakeTeam(s);
+  ASSERT_TRUE(team.plan.ok());
+  const nmpc::FormationState x0 = sim::StartState(s, team.formation.robots);
+  std::size_t front = 0;
+  for (std::size_t i = 1; i < x0.robots.size(); ++i)
+    if (x0.robots[i][0] > x0.robots[front][0]) front = i;
+  const double radius = 0.2, speed = 1.0;
+  const double base = nmpc::MakeRobotCollisionModel(s.robots[0].type).base_radius;
+  const double reach = base + radius + s.planner.d_safe_dyn;
+  const Eigen::Vector2d front_base(x0.robots[front][0], x0.robots[front][1]);
+  const std::vector<nmpc::PredictedObstacle> obstacles{
+      {front_base + Eigen::Vector2d(reach - 0.2, -1.2), {0.0, speed}, radius}};
+
+  auto plan_with = [&](bool escape) {
+    nmpc::ControllerOptions options = Uncapped(s);
+    options.escape_when_standing_is_struck = escape;
+    nmpc::NmpcController controller(team.model, sim::MakeRoute(team.plan), options, solver::MakeSolver(s.planner.solver));
+    return controller.Plan(x0, obstacles);
+  };
+  const nmpc::HorizonPlan without = plan_with(false);
+  ASSERT_FALSE(without.executable) << "the test's premise is wrong: a plan kept clear of the reach ("
+                                   << (without.evasive ? "evasive" : "hard") << ")";
+  const nmpc::HorizonPlan escape = plan_with(true);
+  ASSERT_TRUE(escape.executable) << solver::ToString(escape.solve.status);
+  EXPECT_TRUE(escape.escape);
+  EXPECT_TRUE(escape.evasive);
+  EXPECT_LE(escape.solve.max_violation, 1e-6);
+  // Over T_e every disc of the team keeps the margin to the predicted
+  // obstacle; standing, the front base would not.
+  const int ne = static_cast<int>(std::lround(s.planner.execute / s.planner.dt));
+  const double margin = radius + s.planner.d_safe_dyn;
+  for (int k = 1; k <= ne; ++k) {
+    const Eigen::Vector2d at = obstacles[0].At(k * s.planner.dt);
+    EXPECT_GE(nmpc::ClearObstacleRadius(team.model, escape.states[static_cast<std::size_t>(k)], at, margin), margin - 1e-6)
+        << "step " << k;
+  }
+  auto closest = [&](auto state_at) {
+    double d = 1e9;
+    for (int k = 1; k < static_cast<int>(escape.states.size()); ++k) {
+      const Eigen::Vector2d at = obstacles[0].At(k * s.planner.dt);
+      d = std::min(d, nmpc::ClearObstacleRadius(team.model, state_at(k), at, margin) - margin);
+    }
+    return d;
+  };
+  const double standing = closest([&](int) -> const nmpc::FormationState& { return x0; });
+  const double moving = closest([&](int k) -> const nmpc::FormationState& { return escape.states[static_cast<std::size_t>(k)]; });
+  EXPECT_LT(standing, -0.1) << "standing still, the team would have kept clear";
+  EXPECT_GT(moving, standing + 0.1) << "standing " << standing << " m, escaping " << moving << " m";
+}
+
 }  // namespace
 }  // namespace coopmmr

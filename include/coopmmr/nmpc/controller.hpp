@@ -90,6 +90,11 @@ struct ControllerOptions {
   /// rather than of its constant-velocity prediction only: the executed
   /// part then holds whatever the obstacle turns to or stops. Default true.
   bool guard_executed_part = true;
+  /// After the executed part, each obstacle's constant-velocity prediction
+  /// keeps a margin growing by this fraction of its measured speed per s
+  /// (HorizonData::prediction_spread): 0.5 covers turns of up to 29 degrees
+  /// and slowing to half speed. Default 0 (the paper's prediction).
+  double prediction_spread = 0.0;
   /// When no program gives a plan that may run, execute the next T_e of the
   /// last plan that ran (its planned steps, not its standing tail) if those
   /// steps keep clear of every place each obstacle can reach at its measured
@@ -97,6 +102,18 @@ struct ControllerOptions {
   /// and plan again from rest, whose uncapped-by-T_e solve is what broke the
   /// real-time budget when re-planning every control period. Default true.
   bool backup_from_remainder = true;
+  /// When no program (nor the backup) gives a plan that may run, and the
+  /// formation standing still would meet an obstacle's prediction within the
+  /// horizon, try the escape program before stopping: the evasive program
+  /// with the executed T_e kept clear of the predictions (the paper's rule)
+  /// instead of the obstacles' whole reach. It gives up a guarantee that no
+  /// motion could keep, since the evasive program was infeasible; standing,
+  /// the team would be run into if the obstacle goes on as predicted.
+  /// Off when evasive_slack_weight is 0 (the paper's policy). Default false:
+  /// on 40 random runs (seeds 300001..300040, bench/stress campaign) it
+  /// reached 35 and 34 where off reached 34 and 36 (prediction_spread 0 and
+  /// 0.5), and each failing run took up to 50 % longer.
+  bool escape_when_standing_is_struck = false;
   bool IsValid(std::string* error) const;
 };
 
@@ -135,6 +152,9 @@ struct HorizonPlan {
   /// m^2 of squared distance (0 when it avoided every obstacle after all).
   bool evasive = false;
   double predicted_intrusion = 0.0;
+  /// This executable plan is the escape program's
+  /// (ControllerOptions::escape_when_standing_is_struck); evasive too.
+  bool escape = false;
   /// No program's plan could run; this is the last executed plan shifted by
   /// T_e (ControllerOptions::backup_from_remainder). `solve` is the failed
   /// solve's; `backup_violation` the largest violation of the plan that runs.
@@ -187,7 +207,7 @@ class NmpcController {
   HorizonPlan Solve(const FormationState& x0, const std::vector<PredictedObstacle>& obstacles,
                     const std::vector<FormationState>& states, const std::vector<std::vector<Eigen::VectorXd>>& inputs,
                     const std::vector<int>& region_of_step, double prune_distance, double max_cpu_time,
-                    double slack_weight = 0.0);
+                    double slack_weight = 0.0, bool guard_executed_part = true);
   /// The region of each step, from where the guess is (docs/algorithms.md
   /// §11): step 0 takes the region the executed state was planned in (or
   /// the nearest one it fits); every later step keeps its predecessor's
@@ -215,6 +235,10 @@ class NmpcController {
   /// backup: its next T_e are planned steps, and each of their states keeps
   /// clear of every obstacle's reach r + d_safe_dyn + |v| t at its time.
   bool BackupMayRun(const std::vector<FormationState>& states, const std::vector<PredictedObstacle>& obstacles) const;
+  /// Whether the formation held still at x0 meets some obstacle's
+  /// constant-velocity prediction (as the NLP's rows widen it) at a step of
+  /// the horizon.
+  bool StandingIsStruck(const FormationState& x0, const std::vector<PredictedObstacle>& obstacles) const;
   /// Yaw reference of each step: the route's yaw at the sample nearest to
   /// where the guess's object is (searched forward from lambda, monotone),
   /// moved by whole turns to stay continuous from the guess's first yaw.

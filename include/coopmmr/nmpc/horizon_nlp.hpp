@@ -57,6 +57,13 @@ struct HorizonData {
   /// its position at the start of radius r + |v| t. Later steps take the
   /// paper's constant-velocity prediction. Default 0 (the paper throughout).
   int reachable_set_steps = 0;
+  /// The constant-velocity prediction's margin grows along the horizon:
+  /// at step k its disc has radius r + d_safe_dyn + prediction_spread |v| k dt.
+  /// The true obstacle stays inside that disc if it turns by at most
+  /// 2 asin(spread / 2) or slows to no less than (1 - spread) |v| (it is
+  /// then off the prediction by at most spread |v| t). >= 0; default 0 (the
+  /// paper's prediction).
+  double prediction_spread = 0.0;
   /// When not empty (a full point of the program, e.g. the warm start):
   /// inequality rows with g <= -prune_distance there are left out of the
   /// program; FullViolation still checks them.

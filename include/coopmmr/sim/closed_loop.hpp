@@ -38,6 +38,10 @@ struct HorizonRecord {
   /// The hard plan could not run; the evasive one did (controller option
   /// evasive_slack_weight), keeping every guarantee over what was executed.
   bool evasive = false;
+  /// Of those, the escape program's: the executed T_e kept clear of the
+  /// predictions, not of the obstacles' whole reach
+  /// (ControllerOptions::escape_when_standing_is_struck).
+  bool escape = false;
   /// Every program failed; the last executed plan's next T_e ran instead
   /// (ControllerOptions::backup_from_remainder).
   bool backup = false;
