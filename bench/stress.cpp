@@ -3,11 +3,18 @@
 // rate and every failure mode counted (tests/support/stress.hpp).
 //   ./build/bench/stress [PLANS] [RUNS] [ROOM_SIDE_M]
 //   ./build/bench/stress --yaml SEED [ROOM_SIDE_M]   prints one run case's scenario
+//   ./build/bench/stress campaign [RUNS] [FIRST_SEED] [ROOM_SIDE_M] [spread=S] [escape=0|1]
+//       the closed-loop campaign (issue 14): default 200 runs from seed
+//       200001, each run alone on the machine with the scenario's real-time
+//       solve caps, reported by verdict, team size, base model and movers,
+//       with every miss's seed and cause
 // defaults 2000 plans, 100 runs in 5.5 m rooms with 2-4 obstacles (0: rooms
 // scaled with 3-10 obstacles, as the plan batch).
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -33,6 +40,34 @@ int main(int argc, char** argv) {
   using namespace coopmmr;
   if (argc > 2 && std::string(argv[1]) == "--yaml") {
     std::printf("%s", scenario::RandomScenarioYaml(std::strtoull(argv[2], nullptr, 10), RunOptions(argc > 3 ? std::atof(argv[3]) : 5.5)).c_str());
+    return 0;
+  }
+  if (argc > 1 && std::string(argv[1]) == "campaign") {
+    const int runs = argc > 2 ? std::atoi(argv[2]) : 200;
+    const unsigned long long first = argc > 3 ? std::strtoull(argv[3], nullptr, 10) : 200001ULL;
+    const double room = argc > 4 ? std::atof(argv[4]) : 5.5;
+    // The controller's defaults unless given: spread= (prediction_spread),
+    // escape= (escape_when_standing_is_struck).
+    std::vector<std::string> settings(argv + std::min(argc, 5), argv + argc);
+    std::function<void(nmpc::ControllerOptions&)> adjust = [settings](nmpc::ControllerOptions& o) {
+      for (const std::string& s : settings) {
+        if (s.rfind("spread=", 0) == 0) o.prediction_spread = std::atof(s.c_str() + 7);
+        else if (s.rfind("escape=", 0) == 0) o.escape_when_standing_is_struck = std::atoi(s.c_str() + 7) != 0;
+        else std::fprintf(stderr, "unknown setting %s (spread=S, escape=0|1)\n", s.c_str()), std::exit(2);
+      }
+    };
+    std::vector<testing::StressCase> ran;
+    for (unsigned long long seed = first; seed < first + static_cast<unsigned long long>(runs); ++seed) {
+      ran.push_back(testing::StressRun(seed, RunOptions(room), 0.0, adjust));
+      const auto& c = ran.back();
+      std::fprintf(stderr, "[%zu/%d] seed %llu: %d robots (%s), %d movers: %s (%s) in %.1f s\n", ran.size(), runs, seed,
+                   c.robots, c.holonomic ? "holonomic" : "diff. drive", c.dynamic_obstacles, testing::Verdict(c).c_str(),
+                   c.outcome.c_str(), c.seconds);
+    }
+    std::string given;
+    for (const std::string& s : settings) given += " " + s;
+    std::printf("## Closed-loop campaign, seeds %llu..%llu (room %.1f m, 2-4 obstacles, real-time caps%s)\n\n%s", first,
+                first + static_cast<unsigned long long>(runs) - 1, room, given.c_str(), testing::CampaignReport(ran).c_str());
     return 0;
   }
   const int plans = argc > 1 ? std::atoi(argv[1]) : 2000;

@@ -61,13 +61,34 @@ double Radius(const VertexList& poly) {
   return r;
 }
 
-// A disc crossing the room's middle band up and down at constant speed.
-std::string DynamicObstacle(Rng& rng, int index, double side, double max_time) {
+// How long a mover keeps clear of the start at first: the first plan is made
+// from rest and the first T_e executed meanwhile (s).
+constexpr double kMoverClearAtStart = 5.0;
+
+// A disc crossing the room's middle band up and down at constant speed,
+// its phase drawn again until it stays `clearance` + its radius away from
+// `start` over the first kMoverClearAtStart seconds (a mover on the team
+// at t = 0 leaves no plan anything to do).
+std::string DynamicObstacle(Rng& rng, int index, double side, double max_time, const Vec2& start, double clearance) {
   const double x = rng.Uniform(0.35, 0.65) * side, radius = rng.Uniform(0.15, 0.3);
   const double y0 = 0.1 * side, y1 = 0.9 * side, speed = rng.Uniform(0.08, 0.25);
   const double leg = (y1 - y0) / speed;
-  const double t = rng.Uniform(0.0, leg);  // phase: how long it has been on its current leg
-  bool up = rng.Uniform(0, 1) < 0.5;
+  double t = 0.0;  // phase: how long it has been on its current leg
+  bool up = true;
+  auto clear_at_start = [&] {
+    for (double s = 0.0; s <= kMoverClearAtStart; s += 0.1) {
+      const double on_leg = std::fmod(t + s, 2 * leg);  // the first leg's direction for on_leg < leg
+      const double along = on_leg < leg ? on_leg : 2 * leg - on_leg;
+      const double y = up ? y0 + along * speed : y1 - along * speed;
+      if ((Vec2(x, y) - start).norm() < clearance + radius) return false;
+    }
+    return true;
+  };
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    t = rng.Uniform(0.0, leg);
+    up = rng.Uniform(0, 1) < 0.5;
+    if (clear_at_start()) break;
+  }
   std::string w = fmt::format("[[0.0, {:.4f}, {:.4f}]", x, up ? y0 + t * speed : y1 - t * speed);
   double clock = leg - t;  // when it reaches the end of that leg
   while (clock < max_time + leg) {
@@ -118,7 +139,8 @@ std::string RandomScenarioYaml(std::uint64_t seed, const RandomScenarioOptions& 
   for (const auto& poly : map.obstacles) y += "  - " + Points(poly) + "\n";
   const int dynamic = rng.Int(0, std::max(0, o.max_dynamic_obstacles));
   y += dynamic == 0 ? "dynamic_obstacles: []\n" : "dynamic_obstacles:\n";
-  for (int i = 0; i < dynamic; ++i) y += DynamicObstacle(rng, i, side, max_time);
+  // d_safe_dyn (below) and the start's own margin.
+  for (int i = 0; i < dynamic; ++i) y += DynamicObstacle(rng, i, side, max_time, map.start, map_options.start_clearance + 0.1);
   y += fmt::format("object:\n  footprint: {}\n  start: [{:.4f}, {:.4f}, 0.20, {:.4f}]\n  goal: [{:.4f}, {:.4f}, 0.20, {:.4f}]\n",
                    Points(object), map.start.x(), map.start.y(), start_yaw, map.goal.x(), map.goal.y(), goal_yaw);
   y += fmt::format("robot:\n  base: {{model: {}, length: 0.28, width: 0.22}}\n", holonomic ? "holonomic" : "differential_drive");

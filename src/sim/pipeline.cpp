@@ -39,6 +39,7 @@ RunResult RunScenario(const scenario::Scenario& s, const PlannedScenario& planne
   nmpc::ControllerOptions controller_options = MakeControllerOptions(s);
   if (options.solve_time_cap > 0)
     controller_options.solver.max_cpu_time = controller_options.cold_start_max_cpu_time = options.solve_time_cap;
+  if (options.adjust_controller) options.adjust_controller(controller_options);
   nmpc::NmpcController controller(model, MakeRoute(planned.plan), controller_options, solver::MakeSolver(s.planner.solver));
   RunOptions run_options;
   run_options.on_horizon = options.on_horizon;

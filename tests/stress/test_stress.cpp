@@ -83,6 +83,36 @@ INSTANTIATE_TEST_SUITE_P(Shards, StressRunShard, ::testing::Range(0, 4));
 namespace coopmmr::testing {
 namespace {
 
+TEST(StressCampaign, VerdictsTakeTheWorstAndEveryMissIsListedWithItsCause) {
+  StressCase reached, stopped;
+  reached.seed = 1;
+  reached.robots = 2;
+  reached.outcome = "reached";
+  stopped.seed = 2;
+  stopped.robots = 3;
+  stopped.dynamic_obstacles = 1;
+  stopped.holonomic = true;
+  stopped.outcome = "not reached: failed";
+  stopped.detail = "20 plans failed";
+  StressCase struck = stopped;
+  struck.seed = 3;
+  struck.struck_while_standing = true;
+  StressCase unsafe = struck;
+  unsafe.seed = 4;
+  unsafe.unsafe = true;
+  EXPECT_EQ(Verdict(reached), "reached");
+  EXPECT_EQ(Verdict(stopped), "failed safely");
+  EXPECT_EQ(Verdict(struck), "struck while standing");
+  EXPECT_EQ(Verdict(unsafe), "unsafe while moving");
+  const std::string report = CampaignReport({reached, stopped, struck, unsafe});
+  EXPECT_NE(report.find("| reached | 1 | 25.0 % |"), std::string::npos) << report;
+  EXPECT_NE(report.find("| unsafe while moving | 1 | 25.0 % |"), std::string::npos) << report;
+  EXPECT_NE(report.find("| 3 | 3 | 0 | 0.0 % |"), std::string::npos) << report;  // three robots, none reached
+  for (const char* miss : {"| 2 | 3 | holonomic | 1 | failed safely |", "| 3 |", "| 4 |"})
+    EXPECT_NE(report.find(miss), std::string::npos) << miss << "\n" << report;
+  EXPECT_EQ(report.find("| 1 | 2 |"), std::string::npos) << "a reached run listed as a miss";
+}
+
 TEST(RandomScenario, ValidFilesWithTeamsObjectsAndObstaclesSlowerThanTheRobots) {
   std::set<std::size_t> teams, dynamic_counts;
   for (std::uint64_t seed = 1; seed <= 200; ++seed) {
@@ -91,6 +121,16 @@ TEST(RandomScenario, ValidFilesWithTeamsObjectsAndObstaclesSlowerThanTheRobots) 
     const scenario::Scenario s = scenario::ParseScenario(yaml, "random.yaml");
     teams.insert(s.robots.size());
     dynamic_counts.insert(s.dynamic_obstacles.size());
+    // The formation's estimate (object + 0.55 m), the start's margin and
+    // d_safe_dyn: no mover is on the team while it makes its first plan.
+    double object = 0.0;
+    for (const auto& p : s.object.footprint) object = std::max(object, p.norm());
+    const Eigen::Vector2d start(s.object.start.x, s.object.start.y);
+    for (const auto& d : s.dynamic_obstacles)
+      for (double t = 0.0; t <= 5.0; t += 0.25) {
+        EXPECT_GE((d.PositionAt(t) - start).norm(), object + 0.55 + 0.15 + s.planner.d_safe_dyn + d.radius - 1e-3)
+            << "seed " << seed << " " << d.name << " at t = " << t;
+      }
     for (const auto& d : s.dynamic_obstacles)
       for (std::size_t k = 1; k < d.waypoints.size(); ++k) {
         const auto& a = d.waypoints[k - 1];

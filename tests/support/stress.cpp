@@ -27,6 +27,7 @@ bool Prepare(std::uint64_t seed, const scenario::RandomScenarioOptions& options,
     s = scenario::ParseScenario(scenario::RandomScenarioYaml(seed, options), fmt::format("random_{}.yaml", seed));
     c.robots = static_cast<int>(s.robots.size());
     c.dynamic_obstacles = static_cast<int>(s.dynamic_obstacles.size());
+    c.holonomic = !s.robots.empty() && s.robots.front().type.base_model == scenario::BaseModel::kHolonomic;
     planned = sim::PlanScenario(s);
   } catch (const scenario::ScenarioError& e) {
     c.outcome = "invalid: " + e.message().substr(0, e.message().find(':'));
@@ -79,7 +80,8 @@ StressCase StressPlan(std::uint64_t seed, const scenario::RandomScenarioOptions&
   return c;
 }
 
-StressCase StressRun(std::uint64_t seed, const scenario::RandomScenarioOptions& options, double solve_time_cap) {
+StressCase StressRun(std::uint64_t seed, const scenario::RandomScenarioOptions& options, double solve_time_cap,
+                     const std::function<void(nmpc::ControllerOptions&)>& adjust_controller) {
   const auto t0 = Clock::now();
   StressCase c;
   scenario::Scenario s;
@@ -87,6 +89,7 @@ StressCase StressRun(std::uint64_t seed, const scenario::RandomScenarioOptions& 
   if (Prepare(seed, options, c, s, planned)) {
     sim::RunScenarioOptions run_options;
     run_options.solve_time_cap = solve_time_cap;
+    run_options.adjust_controller = adjust_controller;
     const sim::RunResult run = sim::RunScenario(s, planned, run_options);
     const io::MeasuredRun m = io::MeasureRun(s, run, planned.plan.path_length);
     c.horizons = static_cast<int>(run.horizons.size());
@@ -137,6 +140,56 @@ std::string StressReport(const std::vector<StressCase>& cases) {
   for (const auto& c : cases)
     if (c.unsafe || c.struck_while_standing)
       out += fmt::format("\n{} seed {}: {}\n", c.unsafe ? "UNSAFE" : "STRUCK", c.seed, c.detail);
+  return out;
+}
+
+std::string Verdict(const StressCase& c) {
+  if (c.unsafe) return "unsafe while moving";
+  if (c.struck_while_standing) return "struck while standing";
+  if (c.outcome == "reached") return "reached";
+  return "failed safely";
+}
+
+namespace {
+
+// "| key | runs | reached | share |" rows of the cases grouped by key(c).
+template <class Key>
+std::string ReachedBy(const std::vector<StressCase>& cases, const std::string& title, Key key) {
+  std::map<std::string, std::pair<int, int>> rows;  // runs, reached
+  for (const auto& c : cases) {
+    auto& [runs, reached] = rows[key(c)];
+    ++runs;
+    reached += c.outcome == "reached";
+  }
+  std::string out = fmt::format("| {} | runs | reached | share |\n|---|---|---|---|\n", title);
+  for (const auto& [k, v] : rows)
+    out += fmt::format("| {} | {} | {} | {:.1f} % |\n", k, v.first, v.second, 100.0 * v.second / std::max(1, v.first));
+  return out + "\n";
+}
+
+}  // namespace
+
+std::string CampaignReport(const std::vector<StressCase>& cases) {
+  std::map<std::string, int> verdicts{{"reached", 0}, {"failed safely", 0}, {"struck while standing", 0}, {"unsafe while moving", 0}};
+  double seconds = 0.0;
+  for (const auto& c : cases) {
+    ++verdicts[Verdict(c)];
+    seconds += c.seconds;
+  }
+  const double n = static_cast<double>(std::max<std::size_t>(1, cases.size()));
+  std::string out = fmt::format("{} runs, {:.0f} s of wall time in all\n\n| verdict | runs | share |\n|---|---|---|\n",
+                                cases.size(), seconds);
+  for (const char* v : {"reached", "failed safely", "struck while standing", "unsafe while moving"})
+    out += fmt::format("| {} | {} | {:.1f} % |\n", v, verdicts[v], 100.0 * verdicts[v] / n);
+  out += "\n";
+  out += ReachedBy(cases, "robots", [](const StressCase& c) { return std::to_string(c.robots); });
+  out += ReachedBy(cases, "base", [](const StressCase& c) { return std::string(c.holonomic ? "holonomic" : "differential drive"); });
+  out += ReachedBy(cases, "movers", [](const StressCase& c) { return std::to_string(c.dynamic_obstacles); });
+  out += "| seed | robots | base | movers | verdict | outcome | why |\n|---|---|---|---|---|---|---|\n";
+  for (const auto& c : cases)
+    if (Verdict(c) != "reached")
+      out += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", c.seed, c.robots, c.holonomic ? "holonomic" : "diff. drive",
+                         c.dynamic_obstacles, Verdict(c), c.outcome, c.detail.empty() ? "(no reason given)" : c.detail);
   return out;
 }
 

@@ -5,9 +5,11 @@
 // trajectory written breaks a constraint the verifier checks.
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
+#include "coopmmr/nmpc/controller.hpp"
 #include "coopmmr/scenario/random_scenario.hpp"
 
 namespace coopmmr::testing {
@@ -15,6 +17,7 @@ namespace coopmmr::testing {
 struct StressCase {
   std::uint64_t seed = 0;
   int robots = 0, dynamic_obstacles = 0;
+  bool holonomic = false;  ///< the team's base model
   /// "reached", "plan solved", "invalid: ...", "no plan: <status>",
   /// "not reached: <run status>": the failure modes counted in reports.
   std::string outcome;
@@ -37,9 +40,21 @@ StressCase StressPlan(std::uint64_t seed, const scenario::RandomScenarioOptions&
 /// Plans and runs seed's scenario, then verifies the trajectory: every
 /// check but arrival must hold and no number may be NaN. `solve_time_cap`
 /// as `coopmmr run --solve-time-cap` (<= 0: the scenario's).
-StressCase StressRun(std::uint64_t seed, const scenario::RandomScenarioOptions& options, double solve_time_cap = 0.0);
+/// `adjust_controller` as sim::RunScenarioOptions's.
+StressCase StressRun(std::uint64_t seed, const scenario::RandomScenarioOptions& options, double solve_time_cap = 0.0,
+                     const std::function<void(nmpc::ControllerOptions&)>& adjust_controller = {});
 
 /// Counts per outcome, unsafe cases listed with their seeds (Markdown).
 std::string StressReport(const std::vector<StressCase>& cases);
+
+/// The four ways a run ends (issue 14's campaign), worst first:
+/// "unsafe while moving" (a guarantee broke), "struck while standing",
+/// "failed safely" (not reached, or no plan, nothing broken), "reached".
+std::string Verdict(const StressCase& c);
+
+/// The campaign's report (Markdown): runs per verdict, reached by team
+/// size, base model and number of movers, and every run that did not reach
+/// its goal with its seed, its team and why.
+std::string CampaignReport(const std::vector<StressCase>& cases);
 
 }  // namespace coopmmr::testing

@@ -25,8 +25,9 @@ struct RandomScenarioOptions {
 
 /// The same seed and options give the same text on every platform. The
 /// start and goal are clear of obstacles and walls by the formation's
-/// estimated radius plus a margin; that a path joins them is likely but not
-/// guaranteed (the planner says when not).
+/// estimated radius plus a margin, and so is the start of every mover over
+/// its first 5 s (plus its radius and d_safe_dyn); that a path joins them is
+/// likely but not guaranteed (the planner says when not).
 std::string RandomScenarioYaml(std::uint64_t seed, const RandomScenarioOptions& options = {});
 
 }  // namespace coopmmr::scenario

@@ -31,6 +31,10 @@ struct RunScenarioOptions {
   /// Called after every horizon with its record, the time reached and the
   /// horizon's number (from 1). Default: none.
   std::function<void(const HorizonRecord&, double t, int horizon)> on_horizon;
+  /// Called with the controller's options as made from the scenario (and
+  /// the cap above) before the run, to change them: benches comparing a
+  /// setting on the same scenarios. Default: none.
+  std::function<void(nmpc::ControllerOptions&)> adjust_controller;
 };
 
 /// About how many horizons the run takes: the reference's duration over T_e.
