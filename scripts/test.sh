@@ -30,7 +30,11 @@ if [ "${COOPMMR_SKIP_FUZZ:-0}" != 1 ]; then
 fi
 
 if [ "${COOPMMR_SKIP_SANITIZE:-0}" != 1 ]; then
-  cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCOOPMMR_SANITIZE=ON -DCOOPMMR_BUILD_BENCH=OFF -DCOOPMMR_BUILD_PYTHON=OFF
+  # -O1 -g1 (line tables: the reports still name file and line): half the
+  # compile time of -O2 -g (horizon_nlp.cpp: 125 s of CPU against 246 s),
+  # and the build was CI's longest phase.
+  cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" \
+    -DCOOPMMR_SANITIZE=ON -DCOOPMMR_BUILD_BENCH=OFF -DCOOPMMR_BUILD_PYTHON=OFF
   cmake --build build-sanitize -j "$jobs"
   phase "sanitizer build"
   # The closed-loop stress shards stay in the Release pass: under ASan they
