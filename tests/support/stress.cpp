@@ -110,7 +110,7 @@ StressCase StressRun(std::uint64_t seed, const scenario::RandomScenarioOptions& 
       const std::string what = fmt::format("{}: {} ({}, {})", check.name, check.value, check.limit, check.where);
       if (check.name.rfind("dynamic margin", 0) == 0 && StandingWhenFirstStruck(run, m.measured)) {
         c.struck_while_standing = true;
-        c.detail = "struck while standing: " + what;
+        c.detail = "struck while standing: " + what + (run.reason.empty() ? "" : "; " + run.reason);
       } else {
         c.unsafe = true;
         c.detail = what;
