@@ -3,7 +3,7 @@
 // rate and every failure mode counted (tests/support/stress.hpp).
 //   ./build/bench/stress [PLANS] [RUNS] [ROOM_SIDE_M]
 //   ./build/bench/stress --yaml SEED [ROOM_SIDE_M]   prints one run case's scenario
-//   ./build/bench/stress campaign [RUNS] [FIRST_SEED] [ROOM_SIDE_M] [spread=S] [escape=0|1]
+//   ./build/bench/stress campaign [RUNS] [FIRST_SEED] [ROOM_SIDE_M] [spread=S] [escape=0|1] [standing_safe=SECONDS]
 //       the closed-loop campaign (issue 14): default 200 runs from seed
 //       200001, each run alone on the machine with the scenario's real-time
 //       solve caps, reported by verdict, team size, base model and movers,
@@ -53,16 +53,17 @@ int main(int argc, char** argv) {
       for (const std::string& s : settings) {
         if (s.rfind("spread=", 0) == 0) o.prediction_spread = std::atof(s.c_str() + 7);
         else if (s.rfind("escape=", 0) == 0) o.escape_when_standing_is_struck = std::atoi(s.c_str() + 7) != 0;
-        else std::fprintf(stderr, "unknown setting %s (spread=S, escape=0|1)\n", s.c_str()), std::exit(2);
+        else if (s.rfind("standing_safe=", 0) == 0) o.standing_safe_seconds = std::atof(s.c_str() + 14);
+        else std::fprintf(stderr, "unknown setting %s (spread=S, escape=0|1, standing_safe=SECONDS)\n", s.c_str()), std::exit(2);
       }
     };
     std::vector<testing::StressCase> ran;
     for (unsigned long long seed = first; seed < first + static_cast<unsigned long long>(runs); ++seed) {
       ran.push_back(testing::StressRun(seed, RunOptions(room), 0.0, adjust));
       const auto& c = ran.back();
-      std::fprintf(stderr, "[%zu/%d] seed %llu: %d robots (%s), %d movers: %s (%s) in %.1f s\n", ran.size(), runs, seed,
+      std::fprintf(stderr, "[%zu/%d] seed %llu: %d robots (%s), %d movers: %s (%s) in %.1f s%s%s\n", ran.size(), runs, seed,
                    c.robots, c.holonomic ? "holonomic" : "diff. drive", c.dynamic_obstacles, testing::Verdict(c).c_str(),
-                   c.outcome.c_str(), c.seconds);
+                   c.outcome.c_str(), c.seconds, c.outcome == "reached" ? "" : ": ", c.outcome == "reached" ? "" : c.detail.c_str());
     }
     std::string given;
     for (const std::string& s : settings) given += " " + s;

@@ -37,6 +37,8 @@ bool ControllerOptions::IsValid(std::string* error) const {
   if (!yaw_reference.IsValid(error)) return false;
   if (!(pull_weight >= 0) || !std::isfinite(pull_weight)) return fail("pull_weight must be >= 0 and finite");
   if (!(parked_speed >= 0) || !std::isfinite(parked_speed)) return fail("parked_speed must be >= 0 and finite");
+  if (!(standing_safe_seconds >= 0) || !std::isfinite(standing_safe_seconds))
+    return fail("standing_safe_seconds must be >= 0 and finite");
   if (!(prediction_spread >= 0) || !std::isfinite(prediction_spread)) return fail("prediction_spread must be >= 0 and finite");
   if (evaluation_threads < 1) return fail("evaluation_threads must be >= 1");
   if (!(evasive_slack_weight >= 0) || !std::isfinite(evasive_slack_weight))
@@ -270,6 +272,8 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
   data.obstacles = obstacles;
   data.reachable_set_steps = options_.guard_executed_part && guard_executed_part ? options_.execute_steps : 0;
   data.prediction_spread = options_.prediction_spread;
+  data.standing_safe_seconds = options_.standing_safe_seconds;
+  data.standing_safe_step = options_.execute_steps;
   data.evaluation_threads = options_.evaluation_threads;
   data.region_of_step = region_of_step;
   data.dynamic_slack_weight = slack_weight;

@@ -69,6 +69,8 @@ HorizonNlp::HorizonNlp(const FormationModel& model, HorizonData data)
     throw std::invalid_argument("HorizonNlp: pull_weight must be >= 0 and finite");
   if (!(data_.prediction_spread >= 0) || !std::isfinite(data_.prediction_spread))
     throw std::invalid_argument("HorizonNlp: prediction_spread must be >= 0 and finite");
+  if (!(data_.standing_safe_seconds >= 0) || !std::isfinite(data_.standing_safe_seconds))
+    throw std::invalid_argument("HorizonNlp: standing_safe_seconds must be >= 0 and finite");
   if (data_.pull_weight > 0 && !data_.pull_faces.empty()) pull_index_ = num_variables_++;
   BuildBlocks();
   BuildPatterns();
@@ -168,6 +170,13 @@ void HorizonNlp::BuildBlocks() {
     for (const PredictedObstacle& o : data_.obstacles)
       obstacles.push_back(k <= data_.reachable_set_steps ? ObstacleDisc{o.position, o.radius + model_.d_safe_dyn + o.velocity.norm() * k * dt}
                                                          : ObstacleDisc{o.At(k * dt), o.radius + model_.d_safe_dyn + data_.prediction_spread * o.velocity.norm() * k * dt});
+    if (k == data_.standing_safe_step && data_.standing_safe_seconds > 0)
+      for (const PredictedObstacle& o : data_.obstacles) {
+        const double radius = o.radius + model_.d_safe_dyn, path = o.velocity.norm() * data_.standing_safe_seconds;
+        const int samples = std::min(48, static_cast<int>(std::ceil(path / (0.5 * radius))));
+        for (int j = 1; j <= samples; ++j)
+          obstacles.push_back({o.At(k * dt + data_.standing_safe_seconds * j / samples), radius});
+      }
     const int o = ObjectIndex(k);
     const bool soft = slack_index_ >= 0 && k > data_.hard_dynamic_steps && !obstacles.empty();
     auto add = [&](std::vector<int> vars, auto rows, RowTag tag) {

@@ -3,7 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
+#include <set>
 
 #include "coopmmr/global/from_scenario.hpp"
 #include "coopmmr/nmpc/horizon_nlp.hpp"
@@ -36,9 +38,12 @@ Fixture Make(const std::string& name) {
 // `evasive`: the evasive program (dynamic rows after step 2 softened by a
 // slack, the last variable).
 std::unique_ptr<HorizonNlp> MakeNlp(const Fixture& f, int steps, std::vector<double>& x, unsigned seed,
-                                    bool pruned_threaded = false, bool evasive = false, double prediction_spread = 0.0) {
+                                    bool pruned_threaded = false, bool evasive = false, double prediction_spread = 0.0,
+                                    double standing_safe_seconds = 0.0) {
   HorizonData d;
   d.prediction_spread = prediction_spread;
+  d.standing_safe_seconds = standing_safe_seconds;
+  d.standing_safe_step = 2;
   d.steps = steps;
   d.initial = sim::StartState(f.s, f.formation.robots);
   for (int k = 0; k <= steps; ++k) {
@@ -218,6 +223,32 @@ TEST(HorizonNlp, PredictionSpreadTightensExactlyTheDynamicRows) {
   bad.prediction_spread = -0.1;
   EXPECT_FALSE(bad.IsValid(&why));
   EXPECT_NE(why.find("prediction_spread"), std::string::npos) << why;
+}
+
+// Standing safety adds, at its step only, one row per body disc for each
+// disc along each obstacle's path, the discs at most half their radius
+// apart; at the obstacles' later positions a formation standing there is
+// clear exactly when those rows hold.
+TEST(HorizonNlp, StandingSafetyAddsTheObstaclesLaterPathAtItsStepOnly) {
+  const Fixture f = Make("compare");
+  std::vector<double> x, x_plain;
+  const auto plain = MakeNlp(f, 4, x_plain, 7);
+  const double seconds = 4.0;
+  const auto safe = MakeNlp(f, 4, x, 7, false, false, 0.0, seconds);
+  int per_step = static_cast<int>(f.model.object_discs.size());
+  for (const auto& r : f.model.robots) per_step += 1 + static_cast<int>(r.collision.link_discs.size());
+  int samples = 0;
+  for (const auto& [speed, radius] : {std::pair{Vec2(-0.1, 0.05).norm(), 0.2}, std::pair{0.1, 0.3}})
+    samples += static_cast<int>(std::ceil(speed * seconds / (0.5 * (radius + f.model.d_safe_dyn))));
+  EXPECT_EQ(safe->num_constraints() - plain->num_constraints(), per_step * samples);
+  // Every row of the plain program keeps its value: the rows are added.
+  std::vector<double> g(static_cast<std::size_t>(safe->num_constraints())), g_plain(static_cast<std::size_t>(plain->num_constraints()));
+  safe->Constraints(x.data(), g.data());
+  plain->Constraints(x_plain.data(), g_plain.data());
+  std::multiset<long long> plain_values, safe_values;
+  for (double v : g_plain) plain_values.insert(std::llround(v * 1e9));
+  for (double v : g) safe_values.insert(std::llround(v * 1e9));
+  EXPECT_TRUE(std::includes(safe_values.begin(), safe_values.end(), plain_values.begin(), plain_values.end()));
 }
 
 }  // namespace

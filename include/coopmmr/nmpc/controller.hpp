@@ -93,8 +93,19 @@ struct ControllerOptions {
   /// After the executed part, each obstacle's constant-velocity prediction
   /// keeps a margin growing by this fraction of its measured speed per s
   /// (HorizonData::prediction_spread): 0.5 covers turns of up to 29 degrees
-  /// and slowing to half speed. Default 0 (the paper's prediction).
+  /// and slowing to half speed. Default 0 (the paper's prediction): on 40
+  /// random runs (seeds 300001..300040, bench/stress campaign) 0.5 reached
+  /// 36 where 0 reached 34, but it grows with the obstacle's speed and the
+  /// horizon: compare's 1 m/s sprinter gets 4.5 m more at T_h = 9 s, every
+  /// plan near its sweep fails, and the team never arrives
+  /// (FailurePaths.ADynamicObstacleFasterThanTheRobotsIsWaitedFor).
   double prediction_spread = 0.0;
+  /// > 0: every plan ends its executed T_e where the formation, standing,
+  /// keeps clear of each obstacle's constant-velocity path over this many
+  /// seconds more (HorizonData::standing_safe_seconds): a team stopped there
+  /// by failed plans is not run into by an obstacle going on as predicted.
+  /// Default 0 (off).
+  double standing_safe_seconds = 0.0;
   /// When no program gives a plan that may run, execute the next T_e of the
   /// last plan that ran (its planned steps, not its standing tail) if those
   /// steps keep clear of every place each obstacle can reach at its measured

@@ -64,6 +64,13 @@ struct HorizonData {
   /// then off the prediction by at most spread |v| t). >= 0; default 0 (the
   /// paper's prediction).
   double prediction_spread = 0.0;
+  /// > 0: at step standing_safe_step the formation also keeps clear of each
+  /// obstacle's constant-velocity prediction over the standing_safe_seconds
+  /// after that step (discs r + d_safe_dyn along its path, at most half
+  /// their radius apart), so that a team stopped there by failed plans is
+  /// not run into while the obstacle goes on as predicted. Default 0 (off).
+  double standing_safe_seconds = 0.0;
+  int standing_safe_step = 0;
   /// When not empty (a full point of the program, e.g. the warm start):
   /// inequality rows with g <= -prune_distance there are left out of the
   /// program; FullViolation still checks them.
