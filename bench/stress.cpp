@@ -63,7 +63,8 @@ int main(int argc, char** argv) {
       const auto& c = ran.back();
       std::fprintf(stderr, "[%zu/%d] seed %llu: %d robots (%s), %d movers: %s (%s) in %.1f s%s%s\n", ran.size(), runs, seed,
                    c.robots, c.holonomic ? "holonomic" : "diff. drive", c.dynamic_obstacles, testing::Verdict(c).c_str(),
-                   c.outcome.c_str(), c.seconds, c.outcome == "reached" ? "" : ": ", c.outcome == "reached" ? "" : c.detail.c_str());
+                   c.outcome.c_str(), c.seconds, testing::Verdict(c) == "reached" ? "" : ": ",
+                   testing::Verdict(c) == "reached" ? "" : c.detail.c_str());
     }
     std::string given;
     for (const std::string& s : settings) given += " " + s;

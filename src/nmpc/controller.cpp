@@ -350,20 +350,15 @@ bool NmpcController::BackupMayRun(const std::vector<FormationState>& states,
   const int ne = options_.execute_steps;
   if (last_->planned_steps - ne < ne) return false;  // it would run into the standing tail
   for (int k = 1; k <= ne; ++k)
-    for (const PredictedObstacle& o : obstacles) {
-      const double reach = o.radius + model_.d_safe_dyn + o.velocity.norm() * k * model_.dt;
-      if (ClearObstacleRadius(model_, states[At(k)], o.position, reach) < reach) return false;
-    }
+    for (const PredictedObstacle& o : obstacles)
+      if (!KeepsClearOf(model_, states[At(k)], o.Reach(k * model_.dt, model_.d_safe_dyn))) return false;
   return true;
 }
 
 bool NmpcController::StandingIsStruck(const FormationState& x0, const std::vector<PredictedObstacle>& obstacles) const {
   for (int k = 1; k <= options_.horizon_steps; ++k)
-    for (const PredictedObstacle& o : obstacles) {
-      const double t = k * model_.dt;
-      const double reach = o.radius + model_.d_safe_dyn + options_.prediction_spread * o.velocity.norm() * t;
-      if (ClearObstacleRadius(model_, x0, o.At(t), reach) < reach) return true;
-    }
+    for (const PredictedObstacle& o : obstacles)
+      if (!KeepsClearOf(model_, x0, o.Predicted(k * model_.dt, model_.d_safe_dyn, options_.prediction_spread))) return true;
   return false;
 }
 

@@ -168,14 +168,13 @@ void HorizonNlp::BuildBlocks() {
     const std::vector<Face>& faces = data_.faces[At(k)];
     std::vector<ObstacleDisc> obstacles;
     for (const PredictedObstacle& o : data_.obstacles)
-      obstacles.push_back(k <= data_.reachable_set_steps ? ObstacleDisc{o.position, o.radius + model_.d_safe_dyn + o.velocity.norm() * k * dt}
-                                                         : ObstacleDisc{o.At(k * dt), o.radius + model_.d_safe_dyn + data_.prediction_spread * o.velocity.norm() * k * dt});
+      obstacles.push_back(k <= data_.reachable_set_steps ? o.Reach(k * dt, model_.d_safe_dyn)
+                                                         : o.Predicted(k * dt, model_.d_safe_dyn, data_.prediction_spread));
     if (k == data_.standing_safe_step && data_.standing_safe_seconds > 0)
       for (const PredictedObstacle& o : data_.obstacles) {
         const double radius = o.radius + model_.d_safe_dyn, path = o.velocity.norm() * data_.standing_safe_seconds;
         const int samples = std::min(48, static_cast<int>(std::ceil(path / (0.5 * radius))));
-        for (int j = 1; j <= samples; ++j)
-          obstacles.push_back({o.At(k * dt + data_.standing_safe_seconds * j / samples), radius});
+        for (int j = 1; j <= samples; ++j) obstacles.push_back(o.Predicted(k * dt + data_.standing_safe_seconds * j / samples, model_.d_safe_dyn));
       }
     const int o = ObjectIndex(k);
     const bool soft = slack_index_ >= 0 && k > data_.hard_dynamic_steps && !obstacles.empty();

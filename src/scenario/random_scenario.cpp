@@ -4,8 +4,10 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <numbers>
+#include <vector>
 
 #include "coopmmr/scenario/random_map.hpp"
+#include "coopmmr/scenario/scenario.hpp"
 #include "rng.hpp"
 
 namespace coopmmr::scenario {
@@ -65,37 +67,38 @@ double Radius(const VertexList& poly) {
 // from rest and the first T_e executed meanwhile (s).
 constexpr double kMoverClearAtStart = 5.0;
 
+// A sweep along x between y0 and y1 at `speed`, `phase` s into its current
+// leg (going up or down at t = 0), until a leg past `until`.
+std::vector<Waypoint> Sweep(double x, double y0, double y1, double speed, double phase, bool up, double until) {
+  const double leg = (y1 - y0) / speed;
+  std::vector<Waypoint> w{{0.0, Vec2(x, up ? y0 + phase * speed : y1 - phase * speed)}};
+  for (double clock = leg - phase; clock < until + leg; clock += leg, up = !up) w.push_back({clock, Vec2(x, up ? y1 : y0)});
+  return w;
+}
+
 // A disc crossing the room's middle band up and down at constant speed,
 // its phase drawn again until it stays `clearance` + its radius away from
 // `start` over the first kMoverClearAtStart seconds (a mover on the team
 // at t = 0 leaves no plan anything to do).
-std::string DynamicObstacle(Rng& rng, int index, double side, double max_time, const Vec2& start, double clearance) {
+std::string MoverYaml(Rng& rng, int index, double side, double max_time, const Vec2& start, double clearance) {
   const double x = rng.Uniform(0.35, 0.65) * side, radius = rng.Uniform(0.15, 0.3);
   const double y0 = 0.1 * side, y1 = 0.9 * side, speed = rng.Uniform(0.08, 0.25);
   const double leg = (y1 - y0) / speed;
-  double t = 0.0;  // phase: how long it has been on its current leg
-  bool up = true;
+  DynamicObstacle mover{"", radius, {}};
   auto clear_at_start = [&] {
-    for (double s = 0.0; s <= kMoverClearAtStart; s += 0.1) {
-      const double on_leg = std::fmod(t + s, 2 * leg);  // the first leg's direction for on_leg < leg
-      const double along = on_leg < leg ? on_leg : 2 * leg - on_leg;
-      const double y = up ? y0 + along * speed : y1 - along * speed;
-      if ((Vec2(x, y) - start).norm() < clearance + radius) return false;
-    }
+    for (double t = 0.0; t <= kMoverClearAtStart; t += 0.1)
+      if ((mover.PositionAt(t) - start).norm() < clearance + radius) return false;
     return true;
   };
   for (int attempt = 0; attempt < 100; ++attempt) {
-    t = rng.Uniform(0.0, leg);
-    up = rng.Uniform(0, 1) < 0.5;
+    const double phase = rng.Uniform(0.0, leg);  // how long it has been on its current leg
+    const bool up = rng.Uniform(0, 1) < 0.5;
+    mover.waypoints = Sweep(x, y0, y1, speed, phase, up, max_time);
     if (clear_at_start()) break;
   }
-  std::string w = fmt::format("[[0.0, {:.4f}, {:.4f}]", x, up ? y0 + t * speed : y1 - t * speed);
-  double clock = leg - t;  // when it reaches the end of that leg
-  while (clock < max_time + leg) {
-    w += fmt::format(", [{:.4f}, {:.4f}, {:.4f}]", clock, x, up ? y1 : y0);
-    up = !up;
-    clock += leg;
-  }
+  std::string w = fmt::format("[[0.0, {:.4f}, {:.4f}]", x, mover.waypoints.front().p.y());
+  for (std::size_t k = 1; k < mover.waypoints.size(); ++k)
+    w += fmt::format(", [{:.4f}, {:.4f}, {:.4f}]", mover.waypoints[k].t, x, mover.waypoints[k].p.y());
   return fmt::format("  - name: mover{}\n    radius: {:.4f}\n    waypoints: {}]\n", index + 1, radius, w);
 }
 
@@ -140,7 +143,7 @@ std::string RandomScenarioYaml(std::uint64_t seed, const RandomScenarioOptions& 
   const int dynamic = rng.Int(0, std::max(0, o.max_dynamic_obstacles));
   y += dynamic == 0 ? "dynamic_obstacles: []\n" : "dynamic_obstacles:\n";
   // d_safe_dyn (below) and the start's own margin.
-  for (int i = 0; i < dynamic; ++i) y += DynamicObstacle(rng, i, side, max_time, map.start, map_options.start_clearance + 0.1);
+  for (int i = 0; i < dynamic; ++i) y += MoverYaml(rng, i, side, max_time, map.start, map_options.start_clearance + 0.1);
   y += fmt::format("object:\n  footprint: {}\n  start: [{:.4f}, {:.4f}, 0.20, {:.4f}]\n  goal: [{:.4f}, {:.4f}, 0.20, {:.4f}]\n",
                    Points(object), map.start.x(), map.start.y(), start_yaw, map.goal.x(), map.goal.y(), goal_yaw);
   y += fmt::format("robot:\n  base: {{model: {}, length: 0.28, width: 0.22}}\n", holonomic ? "holonomic" : "differential_drive");

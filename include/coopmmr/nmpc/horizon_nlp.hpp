@@ -34,6 +34,13 @@ struct PredictedObstacle {
   Vec2 velocity = Vec2::Zero();
   double radius = 0.0;
   Vec2 At(double t) const { return position + velocity * t; }
+  /// Everywhere it can be t s on at its measured speed, whatever it turns
+  /// to or stops, widened by `margin`: radius r + margin + |v| t about position.
+  ObstacleDisc Reach(double t, double margin) const { return {position, radius + margin + velocity.norm() * t}; }
+  /// Its constant-velocity prediction t s on, widened by margin + spread |v| t.
+  ObstacleDisc Predicted(double t, double margin, double spread = 0.0) const {
+    return {At(t), radius + margin + spread * velocity.norm() * t};
+  }
 };
 
 /// Everything one horizon needs beyond the model.

@@ -2,6 +2,7 @@
 // How much room a formation leaves a dynamic obstacle where it stands.
 
 #include "coopmmr/nmpc/formation_model.hpp"
+#include "coopmmr/nmpc/stage_functions.hpp"
 
 namespace coopmmr::nmpc {
 
@@ -12,5 +13,11 @@ namespace coopmmr::nmpc {
 /// touches the centre: min(nominal, min over discs of |c - p| - r), clamped at 0.
 /// @pre nominal >= 0.
 double ClearObstacleRadius(const FormationModel& model, const FormationState& s, const Vec2& centre, double nominal);
+
+/// Whether the formation in state s keeps clear of the disc: every dynamic
+/// row of the NMPC at s holds for it.
+inline bool KeepsClearOf(const FormationModel& model, const FormationState& s, const ObstacleDisc& disc) {
+  return ClearObstacleRadius(model, s, disc.centre, disc.radius) >= disc.radius;
+}
 
 }  // namespace coopmmr::nmpc
