@@ -15,4 +15,5 @@ configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/coopmmrConfig.cmake.in
                               ${CMAKE_BINARY_DIR}/coopmmrConfig.cmake INSTALL_DESTINATION ${COOPMMR_CMAKE_DIR})
 write_basic_package_version_file(${CMAKE_BINARY_DIR}/coopmmrConfigVersion.cmake COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_BINARY_DIR}/coopmmrConfig.cmake ${CMAKE_BINARY_DIR}/coopmmrConfigVersion.cmake
+              ${PROJECT_SOURCE_DIR}/cmake/FindCoopmmrOpenCV.cmake
         DESTINATION ${COOPMMR_CMAKE_DIR})

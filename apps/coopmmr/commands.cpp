@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <fmt/format.h>
 #include <iostream>
 
@@ -16,6 +18,7 @@
 #include "coopmmr/io/snapshot_png.hpp"
 #include "coopmmr/sim/pipeline.hpp"
 #include "coopmmr/verify/verify.hpp"
+#include "coopmmr/scenario/import_map.hpp"
 #include "coopmmr/scenario/load.hpp"
 
 namespace coopmmr::app {
@@ -177,6 +180,63 @@ int VerifyCommand(const std::string& scenario_arg, const std::string& dir, const
   }
   if (!v.quiet || !report.ok()) std::cout << report.Table();
   return report.ok() ? kExitOk : kExitNoSolution;
+}
+
+namespace {
+
+// The text of a scenario file, or else of a built-in scenario; `source` names it.
+std::string ScenarioText(const std::string& what, std::string& source) {
+  if (!fs::exists(what)) {
+    for (const auto& b : BuiltinScenarios())
+      if (what == b.name) {
+        source = std::string("<built-in ") + b.name + ">";
+        return b.yaml;
+      }
+  }
+  source = what;
+  scenario::LoadScenario(what);  // the loader's own message for a missing or invalid file
+  std::ifstream in(what, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+}  // namespace
+
+int ImportMapCommand(const std::string& map_yaml, const ImportMapFlags& f, const Verbosity& v) {
+  scenario::ImportedMap imported;
+  try {
+    std::string source;
+    const std::string template_text = ScenarioText(f.template_scenario, source);
+    const scenario::OccupancyMap map = scenario::LoadOccupancyMap(map_yaml);
+    scenario::ImportMapOptions o;
+    o.start = {f.start.at(0), f.start.at(1)};
+    o.goal = {f.goal.at(0), f.goal.at(1)};
+    o.unknown_is_free = f.unknown_free;
+    o.tolerance = f.tolerance;
+    o.output_path = f.out;
+    imported = scenario::ImportMap(map, template_text, source, o);
+  } catch (const scenario::ScenarioError& e) {
+    std::cerr << "coopmmr: invalid input: " << e.what() << "\n";
+    return kExitInvalid;
+  }
+  try {
+    const fs::path parent = fs::path(f.out).parent_path();
+    if (!parent.empty()) PrepareOutDir(parent.string());
+    io::WriteFileAtomically(f.out, imported.yaml);
+  } catch (const std::exception& e) {
+    std::cerr << "coopmmr: " << e.what() << "\n";
+    return kExitInvalid;
+  }
+  const scenario::ImportStats& st = imported.stats;
+  if (!v.quiet)
+    std::cerr << fmt::format(
+        "coopmmr: {} x {} cells ({} free, {} occupied, {} unknown, treated as {}) -> {} polygons, {} vertices; "
+        "{:.2f} % of the free area inside them; {:.3f} s\ncoopmmr: wrote {}; next: coopmmr run {} --out DIR\n",
+        st.cols, st.rows, st.free_cells, st.occupied_cells,
+        st.unknown_cells, f.unknown_free ? "free" : "obstacles", st.polygons, st.vertices, 100.0 * st.free_area_lost,
+        st.seconds, f.out, f.out);
+  return kExitOk;
 }
 
 int ListScenariosCommand() {

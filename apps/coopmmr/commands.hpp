@@ -40,6 +40,18 @@ std::string SnapshotName(double t);
 /// `coopmmr verify SCENARIO DIR`: exit 0 when every check holds.
 int VerifyCommand(const std::string& scenario, const std::string& dir, const Verbosity& v);
 
+struct ImportMapFlags {
+  std::string template_scenario;  ///< file or built-in name. Required.
+  std::vector<double> start, goal;  ///< x, y each. Required.
+  std::string out;                  ///< the scenario file to write. Required.
+  bool unknown_free = false;        ///< `--unknown free`. Default: unknown cells are obstacles.
+  double tolerance = -1.0;          ///< m; < 0: one cell. Default -1.
+};
+
+/// `coopmmr import-map MAP_YAML --template SCENARIO --start X,Y --goal X,Y --out FILE`:
+/// a scenario from a ROS map_server map; exit 2 (nothing written) for bad input.
+int ImportMapCommand(const std::string& map_yaml, const ImportMapFlags& flags, const Verbosity& v);
+
 /// `coopmmr scenarios`: the built-in scenario names.
 int ListScenariosCommand();
 

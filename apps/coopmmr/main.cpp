@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
       "  coopmmr run compare --out out/c --snapshots 0,20   a built-in scenario, with PNG top views\n"
       "  coopmmr verify compare out/c                       independent check of a run\n"
       "  coopmmr scenarios                                  the built-in scenarios\n"
+      "  coopmmr import-map map.yaml --template compare --start 2,2 --goal 27,12 --out s.yaml   a SLAM map\n"
       "Run `coopmmr SUBCOMMAND --help` for each one's options.");
   app.require_subcommand(1);
   Verbosity verbosity;
@@ -78,6 +79,36 @@ int main(int argc, char** argv) {
   verify->add_option("dir", verify_dir, "Run directory holding trajectory.csv")->required();
   verify->add_flag("-q,--quiet", verbosity.quiet, "Print the table only when a check fails");
 
+  std::string map_yaml, unknown = "obstacle";
+  ImportMapFlags import_flags;
+  auto* import_map = app.add_subcommand(
+      "import-map",
+      "A scenario from a ROS map_server occupancy map (image + YAML): every non-free cell (occupied,\n"
+      "scale-mode partial, and unknown unless --unknown free) is covered by simple polygons that hug the\n"
+      "cells within --tolerance; the workspace is the map's extent; robots, object, planner and dynamic\n"
+      "obstacles come from the template; the object's start and goal x, y from the flags (z, yaw from the\n"
+      "template). Cells are read as map_server reads them (mode trinary by default, scale or raw).\n"
+      "The report of a run on the result draws the map's cells faintly under the polygons.\n"
+      "Exit 2, nothing written: unreadable map or image, a missing or bad field, origin yaw not 0,\n"
+      "start or goal outside the map or in a blocked cell.\n"
+      "Example: coopmmr import-map maps/depot.yaml --template compare --start 2,2 --goal 27,12 --out depot.yaml");
+  import_map->add_option("map", map_yaml, "The map_server YAML file (its `image` is read relative to it)")->required();
+  import_map->add_option("--template", import_flags.template_scenario,
+                         "Scenario file or built-in name giving robots, object, planner and dynamic obstacles")
+      ->required();
+  import_map->add_option("--start", import_flags.start, "The object's start X,Y in the map frame (m)")
+      ->required()->delimiter(',')->expected(2);
+  import_map->add_option("--goal", import_flags.goal, "The object's goal X,Y in the map frame (m)")
+      ->required()->delimiter(',')->expected(2);
+  import_map->add_option("--out", import_flags.out, "The scenario YAML file to write (folders created if missing)")
+      ->required();
+  import_map->add_option("--unknown", unknown, "Unknown cells are obstacles (default) or free")
+      ->check(CLI::IsMember({"obstacle", "free"}));
+  import_map->add_option("--tolerance", import_flags.tolerance,
+                         "How far (m) a polygon may reach beyond its cells to save vertices (default: one cell)")
+      ->check(CLI::NonNegativeNumber);
+  import_map->add_flag("-q,--quiet", verbosity.quiet, "Print nothing but errors");
+
   auto* list = app.add_subcommand("scenarios", "List the built-in scenarios.\nExample: coopmmr scenarios");
 
   try {
@@ -91,6 +122,10 @@ int main(int argc, char** argv) {
     if (*run) return RunCommand(run_scenario, run_dir, verbosity, run_flags);
     if (*verify) return VerifyCommand(verify_scenario, verify_dir, verbosity);
     if (*list) return ListScenariosCommand();
+    if (*import_map) {
+      import_flags.unknown_free = unknown == "free";
+      return ImportMapCommand(map_yaml, import_flags, verbosity);
+    }
   } catch (const std::exception& e) {
     std::cerr << "coopmmr: internal error: " << e.what() << "\n";
     return kExitNoSolution;

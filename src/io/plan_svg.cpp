@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "coopmmr/geometry/polygon.hpp"
+#include "coopmmr/io/map_underlay.hpp"
 #include "coopmmr/robot/kinematics.hpp"
 
 namespace coopmmr::io {
@@ -118,6 +119,14 @@ std::string ScaleBar(const Canvas& c, double world_width) {
       x0, y, c.S(len), x0 + c.S(len) + 8, y + 5, len);
 }
 
+// One pixel per cell, not smoothed: the user compares cells with polygons.
+std::string MapImage(const Canvas& c, const MapUnderlay& u) {
+  const Vec2 lo = u.extent.min_corner(), hi = u.extent.max_corner();
+  return fmt::format("<image href=\"data:image/png;base64,{}\" x=\"{:.2f}\" y=\"{:.2f}\" width=\"{:.2f}\" "
+                     "height=\"{:.2f}\" preserveAspectRatio=\"none\" style=\"image-rendering:pixelated\"/>\n",
+                     u.png_base64, c.X(lo.x()), c.Y(hi.y()), c.S(hi.x() - lo.x()), c.S(hi.y() - lo.y()));
+}
+
 }  // namespace
 
 std::string PlanToSvg(const scenario::Scenario& s, const global::GlobalPlan& plan,
@@ -134,6 +143,8 @@ std::string PlanToSvg(const scenario::Scenario& s, const global::GlobalPlan& pla
   out += fmt::format("<defs><clipPath id=\"room\"><path d=\"{}\"/></clipPath></defs>\n", c.PathData(border, true));
   out += c.Shape(border, "fill=\"#fafafa\" stroke=\"#222\" stroke-width=\"3\"");
   out += "<g clip-path=\"url(#room)\">\n";
+  const auto underlay = LoadMapUnderlay(s);
+  if (underlay) out += MapImage(c, *underlay);
   // The border dilated by r_f: the band a formation centre cannot enter.
   const double band = plan.dilation_radius;
   out += fmt::format("<path d=\"{}{}\" fill-rule=\"evenodd\" fill=\"#ef6c00\" fill-opacity=\"0.18\"/>\n",
@@ -146,7 +157,10 @@ std::string PlanToSvg(const scenario::Scenario& s, const global::GlobalPlan& pla
   out += MultiPolygonPath(c, plan.dilated_obstacles, "fill=\"#ef6c00\" fill-opacity=\"0.18\" stroke=\"#ef6c00\" "
                                                      "stroke-opacity=\"0.5\" stroke-width=\"0.8\"");
   out += "</g>\n";
-  for (const auto& o : s.static_obstacles) out += c.Shape(o, "fill=\"#555\" stroke=\"#222\" stroke-width=\"1\"");
+  // Over a map's cells the polygons are translucent, so the cells show through.
+  const std::string obstacle_style = underlay ? "fill=\"#555\" fill-opacity=\"0.45\" stroke=\"#222\" stroke-width=\"0.6\""
+                                              : "fill=\"#555\" stroke=\"#222\" stroke-width=\"1\"";
+  for (const auto& o : s.static_obstacles) out += c.Shape(o, obstacle_style);
   for (const auto& d : s.dynamic_obstacles) {
     out += c.Dot(d.PositionAt(0.0), c.S(d.radius), "fill=\"#e53935\" fill-opacity=\"0.5\" stroke=\"#b71c1c\"");
     std::vector<Vec2> trace;

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "coopmmr/geometry/polygon.hpp"
+#include "coopmmr/io/map_underlay.hpp"
 #include "coopmmr/io/run_outputs.hpp"
 #include "coopmmr/io/scene.hpp"
 #include "embedded_report.hpp"
@@ -39,6 +40,9 @@ json SceneJson(const scenario::Scenario& s, const global::GlobalPlan& plan) {
     for (const auto& hole : poly.inners()) j["dilated"].push_back(Points(geometry::OpenVertices(hole)));
   }
   j["dilation_radius"] = Round(plan.dilation_radius);
+  if (const auto underlay = LoadMapUnderlay(s))
+    j["map"] = {{"png", "data:image/png;base64," + underlay->png_base64},
+                {"extent", {Point(underlay->extent.min_corner()), Point(underlay->extent.max_corner())}}};
   j["regions"] = json::array();
   for (const auto& r : plan.regions) j["regions"].push_back(Points(r.polygon.vertices()));
   j["path"] = Points(plan.path);

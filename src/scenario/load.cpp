@@ -321,9 +321,23 @@ void CheckPose(const Reader& r, const YAML::Node& at, const std::string& path, c
   }
 }
 
+// `map: {yaml: PATH, unknown: obstacle|free}`, PATH relative to the scenario's folder.
+void ParseSourceMap(const Reader& r, const YAML::Node& map, const std::string& file, Scenario& s) {
+  r.AllowOnly(map, "map", {"yaml", "unknown"});
+  const YAML::Node yaml = r.Require(map, "map", "yaml");
+  if (!yaml.IsScalar()) r.Fail("map.yaml", yaml, "must be the path of a map_server YAML file");
+  const std::filesystem::path path = yaml.Scalar();
+  s.map_yaml = (path.is_absolute() ? path : std::filesystem::path(file).parent_path() / path).string();
+  if (const YAML::Node unknown = map["unknown"]; unknown.IsDefined()) {
+    const std::string u = unknown.IsScalar() ? unknown.Scalar() : "";
+    if (u != "obstacle" && u != "free") r.Fail("map.unknown", unknown, "must be obstacle or free");
+    s.map_unknown_free = u == "free";
+  }
+}
+
 Scenario Parse(const Reader& r, const YAML::Node& root, const std::string& file) {
   r.AllowOnly(root, "", {"name", "workspace", "static_obstacles", "dynamic_obstacles", "object", "robot", "robots",
-                         "planner"});
+                         "planner", "map"});
   Scenario s;
   s.source = file;
   if (const auto name = root["name"]; name.IsDefined()) {
@@ -381,6 +395,7 @@ Scenario Parse(const Reader& r, const YAML::Node& root, const std::string& file)
   }
   s.planner = ParsePlanner(r, r.Require(root, "", "planner"), s.robots);
 
+  if (const YAML::Node map = root["map"]; map.IsDefined() && !map.IsNull()) ParseSourceMap(r, map, file, s);
   CheckPose(r, obj["start"], "object.start", s, s.object.start);
   CheckPose(r, obj["goal"], "object.goal", s, s.object.goal);
   return s;

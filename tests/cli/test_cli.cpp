@@ -267,4 +267,66 @@ TEST(Cli, RunHelpTeachesTheDefault) {
   EXPECT_NE(r.output.find("paper_sim"), std::string::npos) << r.output;
 }
 
+std::string MapYaml(const std::string& name) { return std::string(COOPMMR_SOURCE_DIR) + "/scenarios/maps/" + name + ".yaml"; }
+
+TEST(Cli, ImportMapWritesAScenarioThatPlansAndTheReportDrawsTheCells) {
+  const fs::path d = FreshDir("import_map");
+  const fs::path out = d / "depot_compare.yaml";
+  const Result r = RunCli("import-map " + MapYaml("depot") + " --template compare --start 3,4 --goal 12,4.2 --out " +
+                          out.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("polygons"), std::string::npos) << r.output;
+  ASSERT_TRUE(fs::exists(out));
+  const std::string text = ReadAll(out);
+  EXPECT_NE(text.find("map:"), std::string::npos);
+  const Result plan = RunCli("plan " + out.string() + " --out " + (d / "plan").string());
+  EXPECT_EQ(plan.status, 0) << plan.output;
+  // The map's cells are drawn under the polygons: the picture is embedded.
+  EXPECT_NE(ReadAll(d / "plan" / "plan.svg").find("data:image/png;base64,"), std::string::npos);
+}
+
+TEST(Cli, ImportMapBadInputExitsTwoAndWritesNothing) {
+  const fs::path d = FreshDir("import_map_bad");
+  fs::create_directories(d);
+  const fs::path out = d / "s.yaml";
+  std::ofstream(d / "nomap.yaml") << "image: gone.pgm\nresolution: 0.05\norigin: [0, 0, 0]\nnegate: 0\n"
+                                     "occupied_thresh: 0.65\nfree_thresh: 0.25\n";
+  Result r = RunCli("import-map " + (d / "nomap.yaml").string() + " --template compare --start 3,4 --goal 12,4 --out " +
+                    out.string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("image"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+  // The start on the pillar at (7.6, 4.0).
+  r = RunCli("import-map " + MapYaml("depot") + " --template compare --start 7.6,4.0 --goal 12,4 --out " + out.string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("start"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+  r = RunCli("import-map " + MapYaml("depot") + " --template compare --start 3,4 --goal 12,40 --out " + out.string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("outside the map"), std::string::npos) << r.output;
+  r = RunCli("import-map " + MapYaml("depot") + " --template compare --start 3 --goal 12,4 --out " + out.string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(Cli, ImportedStartAndGoalThatAreNotConnectedPlanToExitOne) {
+  // With unknown space free, a goal outside the TurtleBot3 arena's wall is
+  // a valid scenario that no path reaches.
+  const fs::path d = FreshDir("import_map_apart");
+  const fs::path out = d / "apart.yaml";
+  const Result r = RunCli("import-map " + MapYaml("tb3_sandbox") +
+                          " --template compare --unknown free --start -1.1,-0.5 --goal -7,-7 --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const Result plan = RunCli("plan " + out.string() + " --out " + (d / "plan").string());
+  EXPECT_EQ(plan.status, 1) << plan.output;
+  EXPECT_NE(ReadAll(d / "plan" / "plan.json").find("\"path\""), std::string::npos);
+}
+
+TEST(Cli, ImportMapHelpTeachesTheFlags) {
+  const Result r = RunCli("import-map --help");
+  EXPECT_EQ(r.status, 0);
+  for (const char* flag : {"--template", "--start", "--goal", "--out", "--unknown", "--tolerance", "map_server"})
+    EXPECT_NE(r.output.find(flag), std::string::npos) << flag;
+}
+
 }  // namespace

@@ -111,6 +111,13 @@ struct Scenario {
   ObjectSpec object;
   std::vector<RobotSpec> robots;
   PlannerSpec planner;
+  /// The occupancy map the static obstacles were imported from (optional
+  /// `map: {yaml, unknown}`, written by `coopmmr import-map`), resolved
+  /// against the scenario file's folder; empty when none. Only the report
+  /// reads it, to draw the cells under the polygons: planning uses
+  /// static_obstacles alone.
+  std::string map_yaml;
+  bool map_unknown_free = false;  ///< `map.unknown: free`
   /// 1-based YAML line of some fields by path (`robots[1].grasp`), for
   /// messages about them found after loading; 0 when not known.
   std::map<std::string, int> field_lines;
