@@ -8,6 +8,7 @@
 #include <pybind11/stl.h>
 
 #include "coopmmr/io/run_outputs.hpp"
+#include "coopmmr/scenario/import_map.hpp"
 #include "coopmmr/scenario/load.hpp"
 #include "coopmmr/sim/pipeline.hpp"
 
@@ -104,6 +105,29 @@ PYBIND11_MODULE(_coopmmr, m) {
         const auto& t = p.planned.plan.timing;
         return std::map<std::string, double>{{"path", t.path}, {"regions", t.regions}, {"reference", t.reference}};
       });
+
+  m.def(
+      "import_map",
+      [](const std::string& map_yaml, const std::string& template_text, const std::string& template_source,
+         const Eigen::Vector2d& start, const Eigen::Vector2d& goal, bool unknown_free, double tolerance,
+         const std::string& output_path) {
+        scenario::ImportMapOptions o;
+        o.start = start;
+        o.goal = goal;
+        o.unknown_is_free = unknown_free;
+        o.tolerance = tolerance;
+        o.output_path = output_path;
+        const auto imported = scenario::ImportMap(scenario::LoadOccupancyMap(map_yaml), template_text, template_source, o);
+        const auto& st = imported.stats;
+        const std::map<std::string, double> stats{
+            {"cols", st.cols}, {"rows", st.rows}, {"free_cells", st.free_cells}, {"occupied_cells", st.occupied_cells},
+            {"unknown_cells", st.unknown_cells}, {"blocked_cells", st.blocked_cells}, {"polygons", st.polygons},
+            {"vertices", st.vertices}, {"free_area_lost", st.free_area_lost}, {"seconds", st.seconds}};
+        return py::make_tuple(imported.scenario, imported.yaml, stats);
+      },
+      py::arg("map_yaml"), py::arg("template_text"), py::arg("template_source"), py::arg("start"), py::arg("goal"),
+      py::arg("unknown_free"), py::arg("tolerance"), py::arg("output_path"),
+      "A scenario from a ROS map_server map: (Scenario, YAML text, statistics).");
 
   m.def(
       "plan", [](const scenario::Scenario& s) { return PyPlan{sim::PlanScenario(s)}; }, py::arg("scenario"),

@@ -20,7 +20,7 @@ import numpy as np
 from . import _coopmmr
 from ._coopmmr import ScenarioError
 
-__all__ = ["Scenario", "Plan", "Reference", "Trajectory", "RunResult", "ScenarioError", "plan", "run"]
+__all__ = ["Scenario", "Plan", "Reference", "Trajectory", "RunResult", "ScenarioError", "plan", "run", "import_map"]
 
 
 class Scenario:
@@ -135,6 +135,34 @@ def _planned(native):
     if p.status == "invalid_problem":  # sizes the planner refuses: invalid input, as on the command line
         raise ScenarioError(f"invalid scenario: {native.source}: planner: {p.reason}")
     return Plan(p)
+
+
+def import_map(map_yaml, template, start, goal, unknown="obstacle", tolerance=None, out=None):
+    """A scenario from a ROS map_server map (image + YAML), as `coopmmr import-map` makes it.
+
+    Every non-free cell (unknown ones too unless unknown="free") is covered by simple
+    polygons that reach at most `tolerance` metres (default: one cell) beyond the cells;
+    the workspace is the map's extent; robots, object, planner and dynamic obstacles come
+    from `template` (a scenario file); the object's start and goal x, y from `start` and
+    `goal`. With `out`, the scenario is also written there. The result's `import_stats`
+    holds cell counts, polygons, vertices and the share of free area lost.
+    Raises ScenarioError (a ValueError) for a bad map, template, start or goal.
+    """
+    if unknown not in ("obstacle", "free"):
+        raise ValueError(f"unknown must be 'obstacle' or 'free', not {unknown!r}")
+    template = os.fspath(template)
+    with open(template, encoding="utf-8") as f:
+        text = f.read()
+    native, yaml_text, stats = _coopmmr.import_map(
+        os.fspath(map_yaml), text, template, np.asarray(start, dtype=float), np.asarray(goal, dtype=float),
+        unknown == "free", -1.0 if tolerance is None else float(tolerance), "" if out is None else os.fspath(out))
+    if out is not None:
+        with open(out, "w", encoding="utf-8") as f:
+            f.write(yaml_text)
+    scenario = Scenario(native)
+    scenario.import_stats = stats
+    scenario.yaml = yaml_text
+    return scenario
 
 
 def plan(scenario):

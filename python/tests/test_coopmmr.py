@@ -123,3 +123,17 @@ def test_run_reports_progress_and_returns_the_trajectory_and_summary():
     assert abs(t["obj_x"][-1] - 2.4) < 0.06 and abs(t["obj_y"][-1] - 1.7) < 0.06
     assert np.all(np.isfinite(np.asarray(t)))
     assert r.summary["time_to_goal"] == pytest.approx(t["t"][-1])
+
+
+def test_import_map_covers_the_depot_and_plans(tmp_path):
+    maps = SCENARIOS / "maps"
+    out = tmp_path / "depot.yaml"
+    s = coopmmr.import_map(maps / "depot.yaml", SCENARIOS / "compare.yaml",
+                           start=(3.0, 4.0), goal=(12.0, 4.2), out=out)
+    assert s.import_stats["blocked_cells"] == 5947
+    assert s.import_stats["free_area_lost"] < 0.03
+    assert out.exists() and "static_obstacles" in out.read_text()
+    assert coopmmr.plan(s).ok
+    with pytest.raises(coopmmr.ScenarioError, match="start"):
+        coopmmr.import_map(maps / "depot.yaml", SCENARIOS / "compare.yaml",
+                           start=(7.6, 4.0), goal=(12.0, 4.2))

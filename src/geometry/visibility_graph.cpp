@@ -1,8 +1,9 @@
 #include "coopmmr/geometry/visibility_graph.hpp"
 
 #include <algorithm>
-#include <boost/graph/adjacency_list.hpp>
-#include <boost/graph/dijkstra_shortest_paths.hpp>
+#include <boost/function_output_iterator.hpp>
+#include <boost/geometry/index/rtree.hpp>
+#include <queue>
 #include <cmath>
 
 #include "coopmmr/geometry/polygon.hpp"
@@ -21,34 +22,49 @@ const char* ToString(PathStatus status) {
 
 namespace {
 
+namespace bgi = boost::geometry::index;
+
 constexpr double kTouch = 1e-10;  // m: closer than this to a line counts as on it
 
-// The region's rings with their bounding boxes, so a segment test skips
-// every ring its own box misses.
+// The region's boundary edges in an R-tree (Boost.Geometry), so a segment
+// test meets only the edges near the segment, not every edge of each large
+// ring whose box it crosses.
 struct IndexedRegion {
+  using Edge = std::pair<Box, std::pair<Vec2, Vec2>>;
   const MultiPolygon* region = nullptr;
-  std::vector<const Ring*> rings;
-  std::vector<Box> boxes;
+  bgi::rtree<Edge, bgi::rstar<16>> edges;
 
   explicit IndexedRegion(const MultiPolygon& r) : region(&r) {
+    std::vector<Edge> all;
+    const auto add = [&](const Ring& ring) {
+      for (std::size_t i = 0; i + 1 < ring.size(); ++i) {
+        Box b;
+        bg::envelope(Segment(ring[i], ring[i + 1]), b);
+        all.push_back({b, {ring[i], ring[i + 1]}});
+      }
+    };
     for (const Polygon& poly : r) {
-      Add(poly.outer());
-      for (const Ring& hole : poly.inners()) Add(hole);
+      add(poly.outer());
+      for (const Ring& hole : poly.inners()) add(hole);
     }
+    edges = decltype(edges)(all.begin(), all.end());  // packed: faster queries than one insert at a time
   }
-  void Add(const Ring& ring) {
-    rings.push_back(&ring);
-    Box b;
-    bg::envelope(ring, b);
-    boxes.push_back(b);
-  }
+  // Every edge within kTouch of the segment [a, b] (and maybe a few more):
+  // the query is the segment's thin rectangle, whose sides are kTouch away.
   template <typename F>
-  void ForEachEdgeNear(const Box& query, F&& f) const {
-    for (std::size_t k = 0; k < rings.size(); ++k) {
-      if (bg::disjoint(boxes[k], query)) continue;
-      const Ring& ring = *rings[k];
-      for (std::size_t i = 0; i + 1 < ring.size(); ++i) f(ring[i], ring[i + 1]);
+  void ForEachEdgeNear(const Vec2& a, const Vec2& b, double touch, F&& f) const {
+    const Vec2 d = b - a;
+    const double len = d.norm();
+    const auto visit = [&](const Edge& e) { f(e.second.first, e.second.second); };
+    if (len < 1e-9) {
+      const Box around(a.cwiseMin(b) - Vec2(touch, touch), a.cwiseMax(b) + Vec2(touch, touch));
+      edges.query(bgi::intersects(around), boost::make_function_output_iterator(visit));
+      return;
     }
+    const Vec2 t = d / len * touch, n(-t.y(), t.x());
+    Polygon band;
+    band.outer() = {a - t - n, b + t - n, b + t + n, a - t + n, a - t - n};
+    edges.query(bgi::intersects(band), boost::make_function_output_iterator(visit));
   }
 };
 
@@ -78,7 +94,7 @@ bool SegmentInIndexedRegion(const IndexedRegion& index, const Vec2& a, const Vec
   };
   cuts.assign({0.0, 1.0});
   bool blocked = false;
-  index.ForEachEdgeNear(Box(lo, hi), [&](const Vec2& p, const Vec2& q) {
+  index.ForEachEdgeNear(a, b, kTouch, [&](const Vec2& p, const Vec2& q) {
     if (blocked) return;
     if (std::max(p.x(), q.x()) < lo.x() || std::min(p.x(), q.x()) > hi.x() || std::max(p.y(), q.y()) < lo.y() ||
         std::min(p.y(), q.y()) > hi.y())
@@ -166,26 +182,41 @@ ShortestPathResult ShortestPath(const MultiPolygon& free_space, const Vec2& star
   nodes.push_back({goal, {}, {}, false});
   const int g = s + 1;
 
-  using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::undirectedS, boost::no_property,
-                                      boost::property<boost::edge_weight_t, double>>;
-  Graph graph(nodes.size());
+  // A* on the visibility graph, its edges tested only when they would
+  // shorten a node's path: the Euclidean distance to the goal is a
+  // consistent heuristic, so the first time the goal is popped its distance
+  // is the graph's shortest, as Dijkstra's over every edge would give.
+  const std::size_t n = nodes.size();
+  const auto start_node = static_cast<std::size_t>(s), goal_node = static_cast<std::size_t>(g);
+  std::vector<double> dist(n, std::numeric_limits<double>::infinity());
+  std::vector<std::size_t> pred(n, n);
+  std::vector<char> closed(n, 0);
+  using Entry = std::pair<double, std::size_t>;  // f = g + h, node
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
+  dist[start_node] = 0.0;
+  open.push({(goal - start).norm(), start_node});
   int edges = 0;
-  for (std::size_t i = 0; i < nodes.size(); ++i) {
-    for (std::size_t j = i + 1; j < nodes.size(); ++j) {
-      if (!TangentAt(nodes[i], nodes[j].p) || !TangentAt(nodes[j], nodes[i].p)) continue;
-      if (!SegmentInIndexedRegion(index, nodes[i].p, nodes[j].p, scratch)) continue;
-      boost::add_edge(i, j, (nodes[i].p - nodes[j].p).norm(), graph);
+  while (!open.empty()) {
+    const std::size_t u = open.top().second;
+    open.pop();
+    if (closed[u]) continue;
+    closed[u] = 1;
+    if (u == goal_node) break;
+    for (std::size_t v = 0; v < n; ++v) {
+      if (closed[v]) continue;
+      const double through_u = dist[u] + (nodes[u].p - nodes[v].p).norm();
+      if (through_u >= dist[v]) continue;
+      if (!TangentAt(nodes[u], nodes[v].p) || !TangentAt(nodes[v], nodes[u].p)) continue;
+      if (!SegmentInIndexedRegion(index, nodes[u].p, nodes[v].p, scratch)) continue;
       ++edges;
+      dist[v] = through_u;
+      pred[v] = u;
+      open.push({through_u + (goal - nodes[v].p).norm(), v});
     }
   }
-  std::vector<double> dist(nodes.size());
-  std::vector<std::size_t> pred(nodes.size());
-  boost::dijkstra_shortest_paths(graph, static_cast<std::size_t>(s),
-                                 boost::predecessor_map(pred.data()).distance_map(dist.data()));
-  result.graph_nodes = static_cast<int>(nodes.size());
+  result.graph_nodes = static_cast<int>(n);
   result.graph_edges = edges;
-  if (!std::isfinite(dist[static_cast<std::size_t>(g)]) ||
-      dist[static_cast<std::size_t>(g)] == std::numeric_limits<double>::max()) {
+  if (!closed[goal_node]) {
     result.status = PathStatus::kDisconnected;
     return result;
   }

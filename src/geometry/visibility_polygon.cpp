@@ -1,6 +1,8 @@
 #include "coopmmr/geometry/visibility_polygon.hpp"
 
 #include <algorithm>
+#include <boost/function_output_iterator.hpp>
+#include <boost/geometry/index/rtree.hpp>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -10,6 +12,8 @@
 
 namespace coopmmr::geometry {
 namespace {
+
+namespace bgi = boost::geometry::index;
 
 constexpr double kOnPoint = 1e-10;  // m: a vertex this close to o is at o
 
@@ -63,6 +67,10 @@ struct Scene {
   std::vector<BoundaryEdge> edges;
   std::vector<Vec2> vertices;
   BoundaryCones cones;
+  // The edges' boxes (a nanometre wider than the edges, so every edge the
+  // ray test accepts is found) by index, and how far any edge is from o.
+  bgi::rtree<std::pair<Box, std::size_t>, bgi::rstar<16>> index;
+  double farthest = 0.0;
 };
 
 Scene Collect(const MultiPolygon& region, const Vec2& o) {
@@ -86,6 +94,14 @@ Scene Collect(const MultiPolygon& region, const Vec2& o) {
     ring(p.outer());
     for (const Ring& h : p.inners()) ring(h);
   }
+  std::vector<std::pair<Box, std::size_t>> boxes;
+  const Vec2 widen(1e-9, 1e-9);
+  for (std::size_t i = 0; i < s.edges.size(); ++i) {
+    const auto& [a, b] = s.edges[i];
+    boxes.push_back({Box(a.cwiseMin(b) - widen, a.cwiseMax(b) + widen), i});
+    s.farthest = std::max({s.farthest, (a - o).norm(), (b - o).norm()});
+  }
+  s.index = decltype(s.index)(boxes.begin(), boxes.end());
   return s;
 }
 
@@ -117,6 +133,27 @@ Vec2 OnEdgeLine(const Vec2& o, const Vec2& d, const BoundaryEdge& e) {
   return x;
 }
 
+// The first edge the ray o + t d (|d| = 1) meets: probes of growing length
+// query the R-tree, and a hit within a probe's length is the nearest, since
+// every edge met that early crosses the probe. Ties go to the lower edge
+// index, as a scan of all edges in order would.
+const BoundaryEdge* FirstHit(const Scene& scene, const Vec2& o, const Vec2& d) {
+  double best = std::numeric_limits<double>::infinity();
+  std::size_t hit = scene.edges.size();
+  for (double reach = std::min(1.0, scene.farthest + 1.0);; reach *= 4.0) {
+    const Segment probe(o, Vec2(o + reach * d));
+    scene.index.query(bgi::intersects(probe), boost::make_function_output_iterator([&](const auto& value) {
+                        const std::size_t i = value.second;
+                        if (const auto t = RayHit(o, d, scene.edges[i]); t && (*t < best || (*t == best && i < hit))) {
+                          best = *t;
+                          hit = i;
+                        }
+                      }));
+    if (best <= reach) return &scene.edges[hit];
+    if (reach > scene.farthest + 1.0) return nullptr;
+  }
+}
+
 }  // namespace
 
 Polygon VisibilityPolygon(const MultiPolygon& region, const Vec2& o) {
@@ -145,14 +182,7 @@ Polygon VisibilityPolygon(const MultiPolygon& region, const Vec2& o) {
       boundary.push_back(o);
       continue;
     }
-    double best = std::numeric_limits<double>::infinity();
-    const BoundaryEdge* hit = nullptr;
-    for (const BoundaryEdge& e : scene.edges) {
-      if (const auto t = RayHit(o, mid, e); t && *t < best) {
-        best = *t;
-        hit = &e;
-      }
-    }
+    const BoundaryEdge* hit = FirstHit(scene, o, mid);
     if (hit == nullptr) continue;  // unbounded wedge: o is not inside a bounded region
     boundary.push_back(OnEdgeLine(o, Direction(a0), *hit));
     boundary.push_back(OnEdgeLine(o, Direction(a1), *hit));

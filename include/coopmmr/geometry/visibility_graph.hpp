@@ -27,7 +27,7 @@ struct ShortestPathResult {
   std::vector<Vec2> path;  ///< start, bend points, goal (when kFound)
   double length = 0.0;
   int graph_nodes = 0;
-  int graph_edges = 0;
+  int graph_edges = 0;  ///< edges the search tested and found visible (not the whole graph's)
 };
 
 /// Shortest path from start to goal inside the closed region `free_space`.
@@ -36,7 +36,10 @@ struct ShortestPathResult {
 /// > 180 degrees; no shortest path bends anywhere else). Edges: node pairs
 /// that see each other and whose line is tangent to the boundary at each
 /// ring vertex end (both neighbours on one side), the only edges a shortest
-/// path can use. Dijkstra (Boost.Graph) on Euclidean weights.
+/// path can use. A* with the straight-line distance to the goal, testing an
+/// edge only when it would shorten its far node's path, segment tests on an
+/// R-tree of the boundary edges: the same shortest length as Dijkstra's
+/// over the whole graph, at a fraction of its O(V^2) segment tests.
 ShortestPathResult ShortestPath(const MultiPolygon& free_space, const Vec2& start, const Vec2& goal);
 
 }  // namespace coopmmr::geometry
