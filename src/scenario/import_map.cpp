@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fmt/format.h>
 
+#include "coopmmr/geometry/dilation.hpp"
 #include "coopmmr/geometry/polygon.hpp"
 #include "coopmmr/scenario/load.hpp"
 
@@ -68,21 +69,10 @@ void Count(const OccupancyMap& m, const geometry::CellGrid& blocked, ImportStats
   st.blocked_cells = blocked.CountBlocked();
 }
 
-// Pairwise, so that no union grows one polygon at a time.
 double UnionArea(const std::vector<VertexList>& polygons) {
-  std::vector<geometry::MultiPolygon> parts;
-  for (const auto& p : polygons) parts.push_back({geometry::ToPolygon(p)});
-  while (parts.size() > 1) {
-    std::vector<geometry::MultiPolygon> merged;
-    for (std::size_t i = 0; i + 1 < parts.size(); i += 2) {
-      geometry::MultiPolygon u;
-      bg::union_(parts[i], parts[i + 1], u);
-      merged.push_back(std::move(u));
-    }
-    if (parts.size() % 2) merged.push_back(std::move(parts.back()));
-    parts = std::move(merged);
-  }
-  return parts.empty() ? 0.0 : bg::area(parts.front());
+  std::vector<geometry::Polygon> all;
+  for (const auto& p : polygons) all.push_back(geometry::ToPolygon(p));
+  return bg::area(geometry::UniteObstacles(all));
 }
 
 // The map's YAML relative to the written scenario's folder, or absolute.

@@ -8,6 +8,7 @@
 #include <random>
 
 #include "coopmmr/geometry/cell_cover.hpp"
+#include "coopmmr/geometry/dilation.hpp"
 #include "coopmmr/geometry/polygon.hpp"
 
 namespace {
@@ -15,13 +16,9 @@ namespace {
 using namespace coopmmr::geometry;
 
 MultiPolygon Union(const std::vector<VertexList>& polygons) {
-  MultiPolygon u;
-  for (const auto& p : polygons) {
-    MultiPolygon next;
-    bg::union_(u, MultiPolygon{ToPolygon(p)}, next);
-    u = std::move(next);
-  }
-  return u;
+  std::vector<Polygon> all;
+  for (const auto& p : polygons) all.push_back(ToPolygon(p));
+  return UniteObstacles(all);
 }
 
 // The blocked area the union leaves out, summed over the blocked cells

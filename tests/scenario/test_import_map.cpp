@@ -7,6 +7,7 @@
 #include <fstream>
 #include <unistd.h>
 
+#include "coopmmr/geometry/dilation.hpp"
 #include "coopmmr/geometry/polygon.hpp"
 #include "coopmmr/scenario/import_map.hpp"
 #include "coopmmr/scenario/load.hpp"
@@ -124,12 +125,9 @@ TEST(OccupancyMap, NamesTheFieldOfEveryBadInput) {
 // Every non-free cell of the map lies inside the scenario's obstacles
 // (cell corners and centre, with the union taken exactly).
 void ExpectEveryBlockedCellCovered(const scenario::OccupancyMap& m, const scenario::Scenario& s, bool unknown_free) {
-  geometry::MultiPolygon u;
-  for (const auto& o : s.static_obstacles) {
-    geometry::MultiPolygon next;
-    boost::geometry::union_(u, geometry::MultiPolygon{geometry::ToPolygon(o)}, next);
-    u = std::move(next);
-  }
+  std::vector<geometry::Polygon> all;
+  for (const auto& o : s.static_obstacles) all.push_back(geometry::ToPolygon(o));
+  const geometry::MultiPolygon u = geometry::UniteObstacles(all);
   const geometry::CellGrid g = m.Blocked(unknown_free);
   long outside = 0;
   for (int r = 0; r < g.rows; ++r)
