@@ -244,7 +244,7 @@ INSTANTIATE_TEST_SUITE_P(Shipped, ScenarioRunTest,
                                            std::pair{"switchback", false}, std::pair{"corridor_mouth_parked", false},
                                            std::pair{"hairpin_five", false}, std::pair{"paper_sim", false},
                                            std::pair{"maze", false}, std::pair{"warehouse_beam", false},
-                                           std::pair{"eight_robots", false}),
+                                           std::pair{"eight_robots", false}, std::pair{"depot", false}),
                          [](const auto& param_info) { return std::string(param_info.param.first); });
 
 }  // namespace
