@@ -44,3 +44,10 @@ target_link_libraries(import_map PRIVATE coopmmr coopmmr::opencv fmt::fmt)
 target_compile_definitions(import_map PRIVATE COOPMMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(import_map PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 coopmmr_warnings(import_map)
+
+# The offline stage's scaling with the map, beside OMPL.
+add_executable(offline_scaling offline_scaling.cpp)
+target_include_directories(offline_scaling SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+target_link_libraries(offline_scaling PRIVATE coopmmr ${OMPL_LIBRARIES})
+set_target_properties(offline_scaling PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+coopmmr_warnings(offline_scaling)

@@ -36,11 +36,11 @@ struct IndexedRegion {
 
   explicit IndexedRegion(const MultiPolygon& r) : region(&r) {
     std::vector<Edge> all;
+    const Vec2 widen(kTouch, kTouch);
     const auto add = [&](const Ring& ring) {
       for (std::size_t i = 0; i + 1 < ring.size(); ++i) {
-        Box b;
-        bg::envelope(Segment(ring[i], ring[i + 1]), b);
-        all.push_back({b, {ring[i], ring[i + 1]}});
+        const Vec2 &p = ring[i], &q = ring[i + 1];
+        all.push_back({Box(p.cwiseMin(q) - widen, p.cwiseMax(q) + widen), {p, q}});
       }
     };
     for (const Polygon& poly : r) {
@@ -49,22 +49,12 @@ struct IndexedRegion {
     }
     edges = decltype(edges)(all.begin(), all.end());  // packed: faster queries than one insert at a time
   }
-  // Every edge within kTouch of the segment [a, b] (and maybe a few more):
-  // the query is the segment's thin rectangle, whose sides are kTouch away.
+  // Every edge within kTouch of the segment [a, b] (and a few more): the
+  // boxes are kTouch wider than their edges.
   template <typename F>
-  void ForEachEdgeNear(const Vec2& a, const Vec2& b, double touch, F&& f) const {
-    const Vec2 d = b - a;
-    const double len = d.norm();
-    const auto visit = [&](const Edge& e) { f(e.second.first, e.second.second); };
-    if (len < 1e-9) {
-      const Box around(a.cwiseMin(b) - Vec2(touch, touch), a.cwiseMax(b) + Vec2(touch, touch));
-      edges.query(bgi::intersects(around), boost::make_function_output_iterator(visit));
-      return;
-    }
-    const Vec2 t = d / len * touch, n(-t.y(), t.x());
-    Polygon band;
-    band.outer() = {a - t - n, b + t - n, b + t + n, a - t + n, a - t - n};
-    edges.query(bgi::intersects(band), boost::make_function_output_iterator(visit));
+  void ForEachEdgeNear(const Vec2& a, const Vec2& b, F&& f) const {
+    edges.query(bgi::intersects(Segment(a, b)),
+                boost::make_function_output_iterator([&](const Edge& e) { f(e.second.first, e.second.second); }));
   }
 };
 
@@ -94,7 +84,7 @@ bool SegmentInIndexedRegion(const IndexedRegion& index, const Vec2& a, const Vec
   };
   cuts.assign({0.0, 1.0});
   bool blocked = false;
-  index.ForEachEdgeNear(a, b, kTouch, [&](const Vec2& p, const Vec2& q) {
+  index.ForEachEdgeNear(a, b, [&](const Vec2& p, const Vec2& q) {
     if (blocked) return;
     if (std::max(p.x(), q.x()) < lo.x() || std::min(p.x(), q.x()) > hi.x() || std::max(p.y(), q.y()) < lo.y() ||
         std::min(p.y(), q.y()) > hi.y())
@@ -146,6 +136,19 @@ bool TangentAt(const Node& n, const Vec2& other) {
   const int s1 = Side(n.p, other, n.prev);
   const int s2 = Side(n.p, other, n.next);
   return s1 * s2 >= 0;
+}
+
+// A shortest path bends at a vertex only around it: turning left at n
+// (from `from` to `to`), the corner's ring neighbours lie left of (or on)
+// both lines, so the bend hugs the obstacle; otherwise cutting the corner
+// is shorter and free. Going straight on passes.
+bool WrapsAround(const Node& n, const Vec2& from, const Vec2& to) {
+  if (!n.on_ring) return true;
+  const int turn = Side(from, n.p, to);
+  if (turn == 0) return true;
+  for (const Vec2& q : {n.prev, n.next})
+    if (Side(from, n.p, q) * turn < 0 || Side(n.p, to, q) * turn < 0) return false;
+  return true;
 }
 
 std::vector<Node> CollectNodes(const MultiPolygon& region) {
@@ -206,6 +209,9 @@ ShortestPathResult ShortestPath(const MultiPolygon& free_space, const Vec2& star
       if (closed[v]) continue;
       const double through_u = dist[u] + (nodes[u].p - nodes[v].p).norm();
       if (through_u >= dist[v]) continue;
+      // No path through v can beat the goal's current one.
+      if (through_u + (goal - nodes[v].p).norm() >= dist[goal_node]) continue;
+      if (pred[u] != n && !WrapsAround(nodes[u], nodes[pred[u]].p, nodes[v].p)) continue;
       if (!TangentAt(nodes[u], nodes[v].p) || !TangentAt(nodes[v], nodes[u].p)) continue;
       if (!SegmentInIndexedRegion(index, nodes[u].p, nodes[v].p, scratch)) continue;
       ++edges;

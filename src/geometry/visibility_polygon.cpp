@@ -134,13 +134,13 @@ Vec2 OnEdgeLine(const Vec2& o, const Vec2& d, const BoundaryEdge& e) {
 }
 
 // The first edge the ray o + t d (|d| = 1) meets: probes of growing length
-// query the R-tree, and a hit within a probe's length is the nearest, since
+// (from an eighth of the farthest edge, at least 1 m) query the R-tree, and a hit within a probe's length is the nearest, since
 // every edge met that early crosses the probe. Ties go to the lower edge
 // index, as a scan of all edges in order would.
 const BoundaryEdge* FirstHit(const Scene& scene, const Vec2& o, const Vec2& d) {
   double best = std::numeric_limits<double>::infinity();
   std::size_t hit = scene.edges.size();
-  for (double reach = std::min(1.0, scene.farthest + 1.0);; reach *= 4.0) {
+  for (double reach = std::max(1.0, scene.farthest / 8.0);; reach *= 4.0) {
     const Segment probe(o, Vec2(o + reach * d));
     scene.index.query(bgi::intersects(probe), boost::make_function_output_iterator([&](const auto& value) {
                         const std::size_t i = value.second;
