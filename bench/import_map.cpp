@@ -58,9 +58,9 @@ std::string DrawWarehouse(const fs::path& dir) {
       if ((near_wall && u(rng) < 0.15) || u(rng) < 0.0001) m.at<std::uint8_t>(r, col) = 0;
     }
   fs::create_directories(dir);
-  cv::imwrite((dir / "warehouse.pgm").string(), m);
-  std::ofstream(dir / "warehouse.yaml") << "image: warehouse.pgm\nmode: trinary\nresolution: 0.05\n"
-                                           "origin: [0.0, 0.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.25\n";
+  cv::imwrite((dir / "warehouse.png").string(), m);
+  std::ofstream(dir / "warehouse.yaml") << "image: warehouse.png\nmode: trinary\nresolution: 0.05\n"
+                                           "origin: [0.0, 0.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
   return (dir / "warehouse.yaml").string();
 }
 

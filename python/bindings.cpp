@@ -122,7 +122,7 @@ PYBIND11_MODULE(_coopmmr, m) {
         const std::map<std::string, double> stats{
             {"cols", st.cols}, {"rows", st.rows}, {"free_cells", st.free_cells}, {"occupied_cells", st.occupied_cells},
             {"unknown_cells", st.unknown_cells}, {"blocked_cells", st.blocked_cells}, {"polygons", st.polygons},
-            {"vertices", st.vertices}, {"free_area_lost", st.free_area_lost}, {"seconds", st.seconds}};
+            {"vertices", st.vertices}, {"free_area_lost", st.free_area_lost}, {"free_cells_lost", st.free_cells_lost}, {"seconds", st.seconds}};
         return py::make_tuple(imported.scenario, imported.yaml, stats);
       },
       py::arg("map_yaml"), py::arg("template_text"), py::arg("template_source"), py::arg("start"), py::arg("goal"),

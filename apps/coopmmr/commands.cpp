@@ -1,5 +1,6 @@
 #include "commands.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -201,6 +202,11 @@ std::string ScenarioText(const std::string& what, std::string& source) {
   return text.str();
 }
 
+// Cells the import had to keep free: what the lost shares are of.
+double FreeByRule(const scenario::ImportStats& st) {
+  return static_cast<double>(st.cols) * st.rows - static_cast<double>(st.blocked_cells);
+}
+
 }  // namespace
 
 int ImportMapCommand(const std::string& map_yaml, const ImportMapFlags& f, const Verbosity& v) {
@@ -232,9 +238,11 @@ int ImportMapCommand(const std::string& map_yaml, const ImportMapFlags& f, const
   if (!v.quiet)
     std::cerr << fmt::format(
         "coopmmr: {} x {} cells ({} free, {} occupied, {} unknown, treated as {}) -> {} polygons, {} vertices; "
-        "{:.2f} % of the free area inside them; {:.3f} s\ncoopmmr: wrote {}; next: coopmmr run {} --out DIR\n",
+        "{:.2f} % of the free area inside them ({} free cells, {:.2f} %, by centre); {:.3f} s\n"
+        "coopmmr: wrote {}; next: coopmmr run {} --out DIR\n",
         st.cols, st.rows, st.free_cells, st.occupied_cells,
         st.unknown_cells, f.unknown_free ? "free" : "obstacles", st.polygons, st.vertices, 100.0 * st.free_area_lost,
+        st.free_cells_lost, 100.0 * static_cast<double>(st.free_cells_lost) / std::max(1.0, FreeByRule(st)),
         st.seconds, f.out, f.out);
   return kExitOk;
 }

@@ -5,7 +5,9 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <boost/geometry/index/rtree.hpp>
 #include <fmt/format.h>
+#include <opencv2/imgproc.hpp>
 
 #include "coopmmr/geometry/dilation.hpp"
 #include "coopmmr/geometry/polygon.hpp"
@@ -67,6 +69,44 @@ void Count(const OccupancyMap& m, const geometry::CellGrid& blocked, ImportStats
     else ++st.occupied_cells;
   }
   st.blocked_cells = blocked.CountBlocked();
+}
+
+// Free cells whose centre lies strictly inside an obstacle. OpenCV's
+// fillPoly marks every pixel whose centre is inside, and also the pixels its
+// edges pass through; each marked free cell is then tested exactly
+// (Boost within, on the polygons whose boxes hold its centre).
+long FreeCellsCovered(const OccupancyMap& m, const geometry::CellGrid& blocked, const std::vector<VertexList>& polygons) {
+  namespace bgi = bg::index;
+  constexpr int kShift = 8;  // fillPoly's fixed point: 1/256 pixel
+  cv::Mat marked(m.rows, m.cols, CV_8U, cv::Scalar(0));
+  std::vector<std::vector<cv::Point>> rings;
+  std::vector<std::pair<geometry::Box, std::size_t>> boxes;
+  std::vector<geometry::Polygon> shapes;
+  for (std::size_t i = 0; i < polygons.size(); ++i) {
+    std::vector<cv::Point> ring;
+    for (const Vec2& v : polygons[i]) {
+      const Vec2 q = (v - m.origin) / m.resolution - Vec2(0.5, 0.5);  // pixel centres at integers
+      ring.emplace_back(static_cast<int>(std::lround(q.x() * (1 << kShift))),
+                        static_cast<int>(std::lround(q.y() * (1 << kShift))));
+    }
+    rings.push_back(std::move(ring));
+    shapes.push_back(geometry::ToPolygon(polygons[i]));
+    boxes.push_back({bg::return_envelope<geometry::Box>(shapes.back()), i});
+  }
+  cv::fillPoly(marked, rings, cv::Scalar(1), cv::LINE_8, kShift);
+  const bgi::rtree<std::pair<geometry::Box, std::size_t>, bgi::rstar<16>> index(boxes.begin(), boxes.end());
+  long lost = 0;
+  for (int r = 0; r < m.rows; ++r)
+    for (int c = 0; c < m.cols; ++c) {
+      if (blocked.Blocked(c, r) || !marked.at<std::uint8_t>(r, c)) continue;
+      const Vec2 centre = m.origin + m.resolution * Vec2(c + 0.5, r + 0.5);
+      for (auto it = index.qbegin(bgi::contains(centre)); it != index.qend(); ++it)
+        if (bg::within(centre, shapes[it->second])) {
+          ++lost;
+          break;
+        }
+    }
+  return lost;
 }
 
 double UnionArea(const std::vector<VertexList>& polygons) {
@@ -136,6 +176,7 @@ ImportedMap ImportMap(const OccupancyMap& m, const std::string& template_yaml, c
     st.free_area_lost = (UnionArea(obstacles) - st.blocked_cells * cell_area) /
                         ((static_cast<double>(m.occupancy.size()) - st.blocked_cells) * cell_area);
 
+  st.free_cells_lost = FreeCellsCovered(m, blocked, obstacles);
   result.yaml = ScenarioText(m, template_yaml, template_source, obstacles, o);
   try {
     result.scenario = ParseScenario(result.yaml, o.output_path.empty() ? "<imported " + m.yaml_path + ">" : o.output_path);

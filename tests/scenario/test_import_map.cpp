@@ -145,6 +145,8 @@ TEST(ImportMap, TheDepotBecomesAScenarioThatCoversEveryBlockedCellAndLosesLittle
   const auto& s = imported.scenario;
   ExpectEveryBlockedCellCovered(map, s, false);
   EXPECT_LT(imported.stats.free_area_lost, 0.03);
+  EXPECT_LT(imported.stats.free_cells_lost, 0.03 * imported.stats.free_cells);
+  EXPECT_GT(imported.stats.free_cells_lost, 0);  // the cover is not exact: simplification costs some cells
   EXPECT_EQ(imported.stats.blocked_cells, 5947);
   // The exact trace has 3428 vertices; one cell of tolerance saves a third.
   EXPECT_LT(imported.stats.vertices, 2400);
@@ -176,6 +178,7 @@ TEST(ImportMap, UnknownSpaceIsAnObstacleUnlessToldOtherwise) {
   const auto cautious = scenario::ImportMap(map, CompareTemplate(), "compare.yaml", o);
   ExpectEveryBlockedCellCovered(map, cautious.scenario, false);
   EXPECT_LT(cautious.stats.free_area_lost, 0.03);
+  EXPECT_LT(cautious.stats.free_cells_lost, 0.03 * cautious.stats.free_cells);
   o.unknown_is_free = true;
   const auto bold = scenario::ImportMap(map, CompareTemplate(), "compare.yaml", o);
   ExpectEveryBlockedCellCovered(map, bold.scenario, true);

@@ -31,6 +31,9 @@ struct ImportStats {
   /// Free area inside the obstacles over the whole free area (exact, from
   /// the union of the polygons): what the cover costs the planner.
   double free_area_lost = 0.0;
+  /// Free cells whose centre lies strictly inside an obstacle: what a
+  /// cell-by-cell comparison would call lost.
+  long free_cells_lost = 0;
   geometry::CellCoverStats cover;
   double seconds = 0.0;     ///< wall time of the cover and the checks
 };
