@@ -10,6 +10,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <boost/geometry/index/rtree.hpp>
+
 #include "coopmmr/geometry/polygon.hpp"
 
 namespace coopmmr::verify {
@@ -17,6 +19,7 @@ namespace coopmmr::verify {
 namespace {
 
 namespace bg = boost::geometry;
+namespace bgi = boost::geometry::index;
 using geometry::Polygon;
 using geometry::Vec2;
 using Linestring = bg::model::linestring<Vec2>;
@@ -153,6 +156,39 @@ double Gap(const A& a, const B& b) {
   return bg::intersects(a, b) ? 0.0 : bg::distance(a, b);
 }
 
+// The static obstacles' boxes in an R-tree, visited nearest first: a body's
+// gap to the obstacles is the least over them, and no obstacle whose box is
+// farther than the least gap found so far can be nearer (a polygon is never
+// nearer than its box). Exact; ties go to the lower obstacle index, as a scan
+// in order would.
+class NearestObstacles {
+ public:
+  explicit NearestObstacles(const std::vector<Polygon>& obstacles) : obstacles_(obstacles) {
+    std::vector<std::pair<geometry::Box, std::size_t>> boxes;
+    for (std::size_t i = 0; i < obstacles.size(); ++i) boxes.push_back({bg::return_envelope<geometry::Box>(obstacles[i]), i});
+    index_ = decltype(index_)(boxes.begin(), boxes.end());
+  }
+  template <typename Body>
+  double Gap(const Body& body, std::size_t& which) const {
+    double best = kInf;
+    which = obstacles_.size();
+    const auto box = bg::return_envelope<geometry::Box>(body);
+    for (auto it = index_.qbegin(bgi::nearest(box, static_cast<unsigned>(obstacles_.size()))); it != index_.qend(); ++it) {
+      if (bg::distance(box, it->first) > best) break;
+      const double g = verify::Gap(body, obstacles_[it->second]);
+      if (g < best || (g == best && it->second < which)) {
+        best = g;
+        which = it->second;
+      }
+    }
+    return best;
+  }
+
+ private:
+  const std::vector<Polygon>& obstacles_;
+  bgi::rtree<std::pair<geometry::Box, std::size_t>, bgi::rstar<16>> index_;
+};
+
 struct Worst {
   double value = kInf;
   std::string where;
@@ -271,6 +307,7 @@ VerifyReport VerifyRun(const Scenario& s, const TrajectoryTable& table, const Ve
   Worst time, rk4, limits, grasp, approach, statics, dynamics, bases;
   std::vector<Polygon> obstacles;
   for (const auto& o : s.static_obstacles) obstacles.push_back(geometry::ToPolygon(o));
+  const NearestObstacles nearest(obstacles);
 
   for (std::size_t k = 0; k < rows.size(); ++k) {
     const Sample& m = rows[k];
@@ -324,10 +361,11 @@ VerifyReport VerifyRun(const Scenario& s, const TrajectoryTable& table, const Ve
         dynamics.Update(v, where);
         measure.dynamic_margin = std::min(measure.dynamic_margin, v);
       };
+      std::size_t o = 0;
       for (std::size_t p = 0; p < b.polygons.size(); ++p) {
         static_at(BorderMargin(s.workspace, b.polygons[p].outer()), body_name(p) + " to border, " + when);
-        for (std::size_t o = 0; o < obstacles.size(); ++o)
-          static_at(Gap(b.polygons[p], obstacles[o]), fmt::format("{} to obstacle {}, {}", body_name(p), o + 1, when));
+        if (const double g = nearest.Gap(b.polygons[p], o); o < obstacles.size())
+          static_at(g, fmt::format("{} to obstacle {}, {}", body_name(p), o + 1, when));
         for (const auto& d : s.dynamic_obstacles)
           dynamic_at(bg::distance(d.PositionAt(here.t), b.polygons[p]) - d.radius,
                           fmt::format("{} to {}, {}", body_name(p), d.name, when));
@@ -335,8 +373,8 @@ VerifyReport VerifyRun(const Scenario& s, const TrajectoryTable& table, const Ve
       for (std::size_t a = 0; a < b.arms.size(); ++a) {
         const std::string arm = fmt::format("arm {}", a + 1);
         static_at(BorderMargin(s.workspace, b.arms[a]), arm + " to border, " + when);
-        for (std::size_t o = 0; o < obstacles.size(); ++o)
-          static_at(Gap(b.arms[a], obstacles[o]), fmt::format("{} to obstacle {}, {}", arm, o + 1, when));
+        if (const double g = nearest.Gap(b.arms[a], o); o < obstacles.size())
+          static_at(g, fmt::format("{} to obstacle {}, {}", arm, o + 1, when));
         for (const auto& d : s.dynamic_obstacles)
           dynamic_at(bg::distance(d.PositionAt(here.t), b.arms[a]) - d.radius, fmt::format("{} to {}, {}", arm, d.name, when));
       }
