@@ -35,7 +35,8 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
-find_package(CoopmmrOpenCV REQUIRED)  # map import: images and contours
+find_package(CoopmmrOpenCV REQUIRED)  # map import: contours, morphology, rasters
+find_package(PNG REQUIRED)            # map images in and the report's map picture out
 
 if(COOPMMR_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")

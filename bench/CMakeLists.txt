@@ -40,7 +40,7 @@ endif()
 
 # Map import at scale: the navigation2 maps and a drawn 1000 x 1700-cell warehouse.
 add_executable(import_map import_map.cpp)
-target_link_libraries(import_map PRIVATE coopmmr coopmmr::opencv fmt::fmt)
+target_link_libraries(import_map PRIVATE coopmmr coopmmr::opencv PNG::PNG fmt::fmt)
 target_compile_definitions(import_map PRIVATE COOPMMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(import_map PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 coopmmr_warnings(import_map)

@@ -14,7 +14,7 @@
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
-#include <opencv2/imgcodecs.hpp>
+#include <png.h>
 #include <opencv2/imgproc.hpp>
 #include <random>
 #include <unistd.h>
@@ -58,7 +58,12 @@ std::string DrawWarehouse(const fs::path& dir) {
       if ((near_wall && u(rng) < 0.15) || u(rng) < 0.0001) m.at<std::uint8_t>(r, col) = 0;
     }
   fs::create_directories(dir);
-  cv::imwrite((dir / "warehouse.png").string(), m);
+  png_image image{};
+  image.version = PNG_IMAGE_VERSION;
+  image.width = cols;
+  image.height = rows;
+  image.format = PNG_FORMAT_GRAY;
+  png_image_write_to_file(&image, (dir / "warehouse.png").string().c_str(), 0, m.data, 0, nullptr);
   std::ofstream(dir / "warehouse.yaml") << "image: warehouse.png\nmode: trinary\nresolution: 0.05\n"
                                            "origin: [0.0, 0.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
   return (dir / "warehouse.yaml").string();

@@ -16,7 +16,7 @@ packages=(
   libompl-dev              # sampling-based baseline (bench only); its CMake config
   libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libode-dev  # names these
   libcairo2-dev            # PNG snapshots
-  libopencv-imgproc-dev libopencv-imgcodecs-dev  # map import: images, contours
+  libopencv-imgproc-dev libpng-dev  # map import: contours; map images
   pybind11-dev python3-dev python3-numpy python3-pytest  # the Python module and its tests
   chromium                 # the browser test of report.html (headless)
   clang libclang-rt-14-dev # libFuzzer targets

@@ -44,6 +44,7 @@ set(COOPMMR_RUN_SOURCES
   sim/closed_loop.cpp
   verify/verify.cpp
   geometry/cell_cover.cpp
+  scenario/raster_image.cpp
   scenario/occupancy_map.cpp
   scenario/import_map.cpp
   io/map_underlay.cpp
@@ -83,7 +84,7 @@ target_include_directories(coopmmr PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(coopmmr PUBLIC Eigen3::Eigen Boost::boost fmt::fmt Threads::Threads
-                      PRIVATE yaml-cpp nlohmann_json::nlohmann_json PkgConfig::CAIRO coopmmr::opencv)
+                      PRIVATE yaml-cpp nlohmann_json::nlohmann_json PkgConfig::CAIRO coopmmr::opencv PNG::PNG)
 target_include_directories(coopmmr PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/io)
 # Boost.Geometry default-constructs points; Eigen would leave them
 # uninitialised. Zeroing costs nothing measurable here and removes that UB.

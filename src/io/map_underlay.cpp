@@ -2,7 +2,7 @@
 
 #include <boost/archive/iterators/base64_from_binary.hpp>
 #include <boost/archive/iterators/transform_width.hpp>
-#include <opencv2/imgcodecs.hpp>
+#include <png.h>
 
 #include "coopmmr/scenario/occupancy_map.hpp"
 
@@ -28,16 +28,29 @@ std::optional<MapUnderlay> LoadMapUnderlay(const scenario::Scenario& s) {
   } catch (const std::exception&) {
     return std::nullopt;
   }
-  cv::Mat picture(m.rows, m.cols, CV_8UC4, cv::Scalar(0, 0, 0, 0));
+  std::vector<unsigned char> rgba(static_cast<std::size_t>(m.rows) * m.cols * 4, 0);
   for (int row = 0; row < m.rows; ++row) {
     for (int col = 0; col < m.cols; ++col) {
-      auto& px = picture.at<cv::Vec4b>(m.rows - 1 - row, col);  // image rows run north to south
-      if (m.IsUnknown(col, row)) px = s.map_unknown_free ? cv::Vec4b(160, 160, 160, 40) : cv::Vec4b(120, 120, 120, 90);
-      else if (!m.IsFree(col, row)) px = cv::Vec4b(20, 20, 20, 170);
+      // Image rows run north to south.
+      unsigned char* px = &rgba[(static_cast<std::size_t>(m.rows - 1 - row) * m.cols + col) * 4];
+      const auto paint = [px](unsigned char grey, unsigned char alpha) {
+        px[0] = px[1] = px[2] = grey;
+        px[3] = alpha;
+      };
+      if (m.IsUnknown(col, row)) s.map_unknown_free ? paint(160, 40) : paint(120, 90);
+      else if (!m.IsFree(col, row)) paint(20, 170);
     }
   }
-  std::vector<unsigned char> png;
-  if (!cv::imencode(".png", picture, png)) return std::nullopt;
+  png_image image{};
+  image.version = PNG_IMAGE_VERSION;
+  image.width = static_cast<png_uint_32>(m.cols);
+  image.height = static_cast<png_uint_32>(m.rows);
+  image.format = PNG_FORMAT_RGBA;
+  png_alloc_size_t size = 0;
+  if (!png_image_write_to_memory(&image, nullptr, &size, 0, rgba.data(), 0, nullptr)) return std::nullopt;
+  std::vector<unsigned char> png(size);
+  if (!png_image_write_to_memory(&image, png.data(), &size, 0, rgba.data(), 0, nullptr)) return std::nullopt;
+  png.resize(size);
   return MapUnderlay{Base64(png), m.Extent()};
 }
 

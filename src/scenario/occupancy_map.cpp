@@ -5,9 +5,9 @@
 #include <cmath>
 #include <filesystem>
 #include <fmt/format.h>
-#include <opencv2/imgcodecs.hpp>
 
 #include "coopmmr/scenario/load.hpp"
+#include "raster_image.hpp"
 
 namespace coopmmr::scenario {
 
@@ -115,29 +115,24 @@ void ReadImage(const MapYaml& y, OccupancyMap& m) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(m.image_path, ec))
     y.Fail("image", fmt::format("cannot open the image '{}' (missing or not a file)", m.image_path));
-  const cv::Mat image = cv::imread(m.image_path, cv::IMREAD_UNCHANGED);
-  if (image.empty()) y.Fail("image", fmt::format("cannot read the image '{}' (not an image OpenCV reads)", m.image_path));
-  if (image.depth() != CV_8U && image.depth() != CV_16U)
-    y.Fail("image", fmt::format("'{}' has neither 8- nor 16-bit channels", m.image_path));
-  const int channels = image.channels();
-  const bool has_alpha = channels == 2 || channels == 4;
-  const int colours = has_alpha ? channels - 1 : channels;
-  const double full = image.depth() == CV_8U ? 255.0 : 65535.0;
+  RasterImage image;
+  try {
+    image = ReadRasterImage(m.image_path);
+  } catch (const std::exception& e) {
+    y.Fail("image", fmt::format("cannot read the image '{}': {}", m.image_path, e.what()));
+  }
+  const int colours = image.HasAlpha() ? image.channels - 1 : image.channels;
+  const double full = image.maxval;
   m.cols = image.cols;
   m.rows = image.rows;
   m.occupancy.assign(static_cast<std::size_t>(m.cols) * m.rows, 0);
   for (int r = 0; r < image.rows; ++r) {
     for (int c = 0; c < image.cols; ++c) {
-      double sum = 0.0, alpha = full;
-      for (int k = 0; k < channels; ++k) {
-        const double v = image.depth() == CV_8U ? image.ptr<std::uint8_t>(r)[c * channels + k]
-                                                : image.ptr<std::uint16_t>(r)[c * channels + k];
-        if (k < colours) sum += v;
-        else alpha = v;
-      }
+      double sum = 0.0;
+      for (int k = 0; k < colours; ++k) sum += image.At(r, c, k);
+      const bool opaque = !image.HasAlpha() || image.At(r, c, colours) == image.maxval;
       const int row_from_bottom = image.rows - 1 - r;
-      m.occupancy[static_cast<std::size_t>(row_from_bottom) * m.cols + c] =
-          Occupancy(m, sum / colours / full, alpha == full);
+      m.occupancy[static_cast<std::size_t>(row_from_bottom) * m.cols + c] = Occupancy(m, sum / colours / full, opaque);
     }
   }
 }

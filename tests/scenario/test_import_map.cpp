@@ -69,6 +69,39 @@ TEST(OccupancyMap, ReadsTheRealMapsCellByCellAsMapServerDoes) {
   EXPECT_EQ(free, 7903);
 }
 
+TEST(OccupancyMap, ReadsPngAndEveryNetpbmVariantTheSameWay) {
+  // The drawn warehouse is a PNG; these counts are what OpenCV's imread gave
+  // for the same file (map_saver thresholds: 205 is unknown).
+  const auto wh = scenario::LoadOccupancyMap(std::string(COOPMMR_SOURCE_DIR) + "/bench/maps/warehouse.yaml");
+  EXPECT_EQ(wh.cols, 1700);
+  EXPECT_EQ(wh.rows, 1000);
+  long occupied = 0, unknown = 0;
+  for (auto v : wh.occupancy) {
+    if (v < 0) ++unknown;
+    if (v > 0) ++occupied;
+  }
+  EXPECT_EQ(occupied, 56970);
+  EXPECT_EQ(unknown, 39843);
+
+  // Text P2 and 16-bit P5 of the same two pixels: black and white.
+  const fs::path dir = fs::temp_directory_path() / ("coopmmr_pnm_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "text.pgm") << "P2\n# a comment\n2 1\n255\n0 255\n";
+  std::ofstream wide(dir / "wide.pgm", std::ios::binary);
+  wide << "P5\n2 1\n65535\n";
+  for (int b : {0, 0, 255, 255}) wide.put(static_cast<char>(b));
+  wide.close();
+  for (const char* image : {"text.pgm", "wide.pgm"}) {
+    std::ofstream(dir / "m.yaml") << "image: " << image << "\n" << kFields;
+    const auto m = scenario::LoadOccupancyMap((dir / "m.yaml").string());
+    EXPECT_EQ(m.At(0, 0), 100) << image;
+    EXPECT_EQ(m.At(1, 0), 0) << image;
+  }
+  std::ofstream(dir / "short.pgm", std::ios::binary) << "P5\n4 4\n255\nab";
+  std::ofstream(dir / "m.yaml") << "image: short.pgm\n" << kFields;
+  EXPECT_THROW(scenario::LoadOccupancyMap((dir / "m.yaml").string()), scenario::ScenarioError);
+}
+
 TEST(OccupancyMap, RowZeroIsTheImagesBottomRowAndModesFollowMapServer) {
   // Top row: black, white, mid grey (occ 0.5); bottom row: white, white, near black.
   const auto m = WriteMap("modes", {{0, 255, 128}, {255, 255, 10}}, kFields);
