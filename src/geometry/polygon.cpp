@@ -105,24 +105,30 @@ std::vector<Corner> ReflexCorners(const MultiPolygon& region, double tolerance) 
 
 void RemoveCollinear(Ring& ring, double tolerance) {
   VertexList v = OpenVertices(ring);
+  // Each pass walks the ring once, keeping vertices in `kept` and reading
+  // the rest from v[j..]: a vertex is judged against the last kept one and
+  // the next unread one (around the ring at either end), the same decisions
+  // as erasing in place, without the quadratic shifting of a long ring.
   bool changed = true;
   while (changed && v.size() > 3) {
     changed = false;
-    for (std::size_t i = 0; i < v.size() && v.size() > 3; ++i) {
-      const std::size_t n = v.size();
-      const Vec2& p = v[(i + n - 1) % n];
-      const Vec2& q = v[(i + 1) % n];
-      const bool duplicate = (v[i] - p).norm() <= tolerance;
+    VertexList kept;
+    kept.reserve(v.size());
+    const std::size_t n = v.size();
+    std::size_t j = 0;
+    for (; j < n && kept.size() + (n - j) > 3; ++j) {
+      const Vec2& p = kept.empty() ? v[n - 1] : kept.back();
+      const Vec2& q = j + 1 < n ? v[j + 1] : kept.front();
+      const bool duplicate = (v[j] - p).norm() <= tolerance;
       const double chord = (q - p).norm();
       // On the line through its neighbours: going straight on, or doubling
       // back (a spike); either way the triangle it spans has no area.
-      const bool straight = chord > 0.0 && std::abs(Orient(p, q, v[i])) <= tolerance * chord;
-      if (duplicate || straight) {
-        v.erase(v.begin() + static_cast<std::ptrdiff_t>(i));
-        changed = true;
-        --i;
-      }
+      const bool straight = chord > 0.0 && std::abs(Orient(p, q, v[j])) <= tolerance * chord;
+      if (duplicate || straight) changed = true;
+      else kept.push_back(v[j]);
     }
+    kept.insert(kept.end(), v.begin() + static_cast<std::ptrdiff_t>(j), v.end());
+    v = std::move(kept);
   }
   ring.assign(v.begin(), v.end());
   if (!v.empty()) ring.push_back(v.front());

@@ -1,6 +1,7 @@
 #include "coopmmr/global/planner.hpp"
 
 #include <algorithm>
+#include <boost/geometry/index/rtree.hpp>
 #include <chrono>
 #include <cmath>
 #include <fmt/format.h>
@@ -14,6 +15,7 @@
 namespace coopmmr::global {
 
 namespace bg = boost::geometry;
+namespace bgi = boost::geometry::index;
 using geometry::MultiPolygon;
 using geometry::Polygon;
 
@@ -178,19 +180,48 @@ Polygon UnionAroundSegment(const Polygon& a, const Polygon& b, const Vec2& p0, c
 // clipping each against it. This catches an overlay that silently lost a
 // hole (an obstacle touching the segment at a vertex becomes a hole pinned to
 // the boundary of the union).
-bool IsFree(const geometry::HPolygon& region, const geometry::Box& workspace,
-            const std::vector<geometry::VertexList>& obstacles) {
+// The obstacles' boxes in an R-tree: a region's freeness check clips only
+// the obstacles whose boxes meet the region's box (the others cannot overlap
+// it), not all of them, which on a map of 1786 obstacles was most of the
+// regions' time.
+class ObstacleIndex {
+ public:
+  explicit ObstacleIndex(const std::vector<geometry::VertexList>& obstacles) : obstacles_(obstacles) {
+    std::vector<std::pair<geometry::Box, std::size_t>> boxes;
+    for (std::size_t i = 0; i < obstacles.size(); ++i)
+      boxes.push_back({bg::return_envelope<geometry::Box>(geometry::ToPolygon(obstacles[i])), i});
+    index_ = decltype(index_)(boxes.begin(), boxes.end());
+  }
+  template <typename F>
+  bool AnyNear(const geometry::Box& box, F&& overlaps) const {
+    for (auto it = index_.qbegin(bgi::intersects(box)); it != index_.qend(); ++it)
+      if (overlaps(obstacles_[it->second])) return true;
+    return false;
+  }
+
+ private:
+  const std::vector<geometry::VertexList>& obstacles_;
+  bgi::rtree<std::pair<geometry::Box, std::size_t>, bgi::rstar<16>> index_;
+};
+
+bool IsFree(const geometry::HPolygon& region, const geometry::Box& workspace, const ObstacleIndex& obstacles) {
   const Vec2 tolerance(1e-9, 1e-9);  // m
   const geometry::Box room(workspace.min_corner() - tolerance, workspace.max_corner() + tolerance);
   for (const Vec2& v : region.vertices())
     if (!bg::covered_by(v, room)) return false;
-  for (const auto& o : obstacles)
-    if (region.OverlapArea(o) > kOverlapTolerance) return false;
-  return true;
+  Vec2 lo = region.vertices().front(), hi = lo;
+  for (const Vec2& v : region.vertices()) {
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+  }
+  return !obstacles.AnyNear(geometry::Box(lo - tolerance, hi + tolerance), [&](const geometry::VertexList& o) {
+    return region.OverlapArea(o) > kOverlapTolerance;
+  });
 }
 
 std::optional<geometry::ConvexifyResult> ConvexRegionAround(const Polygon& a, const Polygon& b, const Vec2& p0,
                                                             const Vec2& p1, const GlobalProblem& p,
+                                                            const ObstacleIndex& obstacles,
                                                             const geometry::ConvexifyOptions& options) {
   const double r_f = p.formation_radius;
   std::vector<Polygon> candidates{UnionAroundSegment(a, b, p0, p1), a, b};
@@ -202,7 +233,7 @@ std::optional<geometry::ConvexifyResult> ConvexRegionAround(const Polygon& a, co
   for (const Polygon& candidate : candidates) {
     try {
       geometry::ConvexifyResult c = geometry::ConvexifyAroundSegment(candidate, p0, p1, r_f, options);
-      if (IsFree(c.region, p.workspace, p.obstacles)) return c;
+      if (IsFree(c.region, p.workspace, obstacles)) return c;
     } catch (const std::exception&) {
     }
     // else the next, smaller candidate
@@ -217,6 +248,7 @@ std::vector<ConvexRegion> BuildRegions(const GlobalProblem& p, const std::vector
   MultiPolygon free0;
   bg::difference(geometry::ToPolygon(p.workspace), geometry::UniteObstacles(obstacles), free0);
   std::vector<std::optional<Polygon>> views(path.size());  // built when a region needs them
+  const ObstacleIndex index(p.obstacles);
   auto view = [&](std::size_t k) -> const Polygon& {
     if (!views[k]) views[k] = geometry::VisibilityPolygon(free0, path[k]);
     return *views[k];
@@ -234,7 +266,7 @@ std::vector<ConvexRegion> BuildRegions(const GlobalProblem& p, const std::vector
       continue;
     }
     std::optional<geometry::ConvexifyResult> c =
-        ConvexRegionAround(view(i), view(i + 1), path[i], path[i + 1], p, o.convexify);
+        ConvexRegionAround(view(i), view(i + 1), path[i], path[i + 1], p, index, o.convexify);
     if (!c) throw std::runtime_error(fmt::format("no convex region could be built around path segment {}", i));
     regions.push_back({static_cast<int>(i), c->region, c->base_ellipse, static_cast<int>(c->cuts.size())});
   }
@@ -243,7 +275,7 @@ std::vector<ConvexRegion> BuildRegions(const GlobalProblem& p, const std::vector
   // leaving no room there for the whole formation (measured on
   // concave_clutter: 0.16 m about the goal with r_f = 0.75 m).
   auto around_point = [&](std::size_t k) -> std::optional<ConvexRegion> {
-    const auto c = ConvexRegionAround(view(k), view(k), path[k], path[k], p, o.convexify);
+    const auto c = ConvexRegionAround(view(k), view(k), path[k], path[k], p, index, o.convexify);
     if (!c) return std::nullopt;
     return ConvexRegion{-1, c->region, c->base_ellipse, static_cast<int>(c->cuts.size())};
   };
