@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <boost/function_output_iterator.hpp>
-#include <boost/geometry/index/rtree.hpp>
 #include <queue>
 #include <cmath>
 
+#include "coopmmr/geometry/box_tree.hpp"
 #include "coopmmr/geometry/polygon.hpp"
 
 namespace coopmmr::geometry {
@@ -30,31 +30,26 @@ constexpr double kTouch = 1e-10;  // m: closer than this to a line counts as on 
 // test meets only the edges near the segment, not every edge of each large
 // ring whose box it crosses.
 struct IndexedRegion {
-  using Edge = std::pair<Box, std::pair<Vec2, Vec2>>;
   const MultiPolygon* region = nullptr;
-  bgi::rtree<Edge, bgi::rstar<16>> edges;
+  std::vector<std::pair<Vec2, Vec2>> edges;
+  BoxTree tree;
 
   explicit IndexedRegion(const MultiPolygon& r) : region(&r) {
-    std::vector<Edge> all;
-    const Vec2 widen(kTouch, kTouch);
     const auto add = [&](const Ring& ring) {
-      for (std::size_t i = 0; i + 1 < ring.size(); ++i) {
-        const Vec2 &p = ring[i], &q = ring[i + 1];
-        all.push_back({Box(p.cwiseMin(q) - widen, p.cwiseMax(q) + widen), {p, q}});
-      }
+      for (std::size_t i = 0; i + 1 < ring.size(); ++i) edges.push_back({ring[i], ring[i + 1]});
     };
     for (const Polygon& poly : r) {
       add(poly.outer());
       for (const Ring& hole : poly.inners()) add(hole);
     }
-    edges = decltype(edges)(all.begin(), all.end());  // packed: faster queries than one insert at a time
+    tree = EdgeBoxTree(edges, kTouch);
   }
-  // Every edge within kTouch of the segment [a, b] (and a few more): the
-  // boxes are kTouch wider than their edges.
+  // Every edge within kTouch of the segment [a, b] (and a few more).
   template <typename F>
   void ForEachEdgeNear(const Vec2& a, const Vec2& b, F&& f) const {
-    edges.query(bgi::intersects(Segment(a, b)),
-                boost::make_function_output_iterator([&](const Edge& e) { f(e.second.first, e.second.second); }));
+    tree.query(bgi::intersects(Segment(a, b)), boost::make_function_output_iterator([&](const auto& value) {
+                 f(edges[value.second].first, edges[value.second].second);
+               }));
   }
 };
 

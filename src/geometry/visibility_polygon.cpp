@@ -2,12 +2,12 @@
 
 #include <algorithm>
 #include <boost/function_output_iterator.hpp>
-#include <boost/geometry/index/rtree.hpp>
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <optional>
 
+#include "coopmmr/geometry/box_tree.hpp"
 #include "coopmmr/geometry/polygon.hpp"
 
 namespace coopmmr::geometry {
@@ -69,7 +69,7 @@ struct Scene {
   BoundaryCones cones;
   // The edges' boxes (a nanometre wider than the edges, so every edge the
   // ray test accepts is found) by index, and how far any edge is from o.
-  bgi::rtree<std::pair<Box, std::size_t>, bgi::rstar<16>> index;
+  BoxTree index;
   double farthest = 0.0;
 };
 
@@ -94,14 +94,12 @@ Scene Collect(const MultiPolygon& region, const Vec2& o) {
     ring(p.outer());
     for (const Ring& h : p.inners()) ring(h);
   }
-  std::vector<std::pair<Box, std::size_t>> boxes;
-  const Vec2 widen(1e-9, 1e-9);
-  for (std::size_t i = 0; i < s.edges.size(); ++i) {
-    const auto& [a, b] = s.edges[i];
-    boxes.push_back({Box(a.cwiseMin(b) - widen, a.cwiseMax(b) + widen), i});
+  std::vector<std::pair<Vec2, Vec2>> segments;
+  for (const auto& [a, b] : s.edges) {
+    segments.push_back({a, b});
     s.farthest = std::max({s.farthest, (a - o).norm(), (b - o).norm()});
   }
-  s.index = decltype(s.index)(boxes.begin(), boxes.end());
+  s.index = EdgeBoxTree(segments, 1e-9);
   return s;
 }
 

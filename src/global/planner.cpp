@@ -1,13 +1,13 @@
 #include "coopmmr/global/planner.hpp"
 
 #include <algorithm>
-#include <boost/geometry/index/rtree.hpp>
 #include <chrono>
 #include <cmath>
 #include <fmt/format.h>
 #include <optional>
 #include <stdexcept>
 
+#include "coopmmr/geometry/box_tree.hpp"
 #include "coopmmr/geometry/polygon.hpp"
 #include "coopmmr/geometry/visibility_graph.hpp"
 #include "coopmmr/geometry/visibility_polygon.hpp"
@@ -186,12 +186,8 @@ Polygon UnionAroundSegment(const Polygon& a, const Polygon& b, const Vec2& p0, c
 // regions' time.
 class ObstacleIndex {
  public:
-  explicit ObstacleIndex(const std::vector<geometry::VertexList>& obstacles) : obstacles_(obstacles) {
-    std::vector<std::pair<geometry::Box, std::size_t>> boxes;
-    for (std::size_t i = 0; i < obstacles.size(); ++i)
-      boxes.push_back({bg::return_envelope<geometry::Box>(geometry::ToPolygon(obstacles[i])), i});
-    index_ = decltype(index_)(boxes.begin(), boxes.end());
-  }
+  explicit ObstacleIndex(const std::vector<geometry::VertexList>& obstacles)
+      : obstacles_(obstacles), index_(geometry::PolygonBoxTree(obstacles)) {}
   template <typename F>
   bool AnyNear(const geometry::Box& box, F&& overlaps) const {
     for (auto it = index_.qbegin(bgi::intersects(box)); it != index_.qend(); ++it)
@@ -201,7 +197,7 @@ class ObstacleIndex {
 
  private:
   const std::vector<geometry::VertexList>& obstacles_;
-  bgi::rtree<std::pair<geometry::Box, std::size_t>, bgi::rstar<16>> index_;
+  geometry::BoxTree index_;
 };
 
 bool IsFree(const geometry::HPolygon& region, const geometry::Box& workspace, const ObstacleIndex& obstacles) {

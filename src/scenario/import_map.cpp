@@ -5,10 +5,10 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
-#include <boost/geometry/index/rtree.hpp>
 #include <fmt/format.h>
 #include <opencv2/imgproc.hpp>
 
+#include "coopmmr/geometry/box_tree.hpp"
 #include "coopmmr/geometry/dilation.hpp"
 #include "coopmmr/geometry/polygon.hpp"
 #include "coopmmr/scenario/load.hpp"
@@ -80,7 +80,6 @@ long FreeCellsCovered(const OccupancyMap& m, const geometry::CellGrid& blocked, 
   constexpr int kShift = 8;  // fillPoly's fixed point: 1/256 pixel
   cv::Mat marked(m.rows, m.cols, CV_8U, cv::Scalar(0));
   std::vector<std::vector<cv::Point>> rings;
-  std::vector<std::pair<geometry::Box, std::size_t>> boxes;
   std::vector<geometry::Polygon> shapes;
   for (std::size_t i = 0; i < polygons.size(); ++i) {
     std::vector<cv::Point> ring;
@@ -91,10 +90,9 @@ long FreeCellsCovered(const OccupancyMap& m, const geometry::CellGrid& blocked, 
     }
     rings.push_back(std::move(ring));
     shapes.push_back(geometry::ToPolygon(polygons[i]));
-    boxes.push_back({bg::return_envelope<geometry::Box>(shapes.back()), i});
   }
   cv::fillPoly(marked, rings, cv::Scalar(1), cv::LINE_8, kShift);
-  const bgi::rtree<std::pair<geometry::Box, std::size_t>, bgi::rstar<16>> index(boxes.begin(), boxes.end());
+  const geometry::BoxTree index = geometry::PolygonBoxTree(polygons);
   long lost = 0;
   for (int r = 0; r < m.rows; ++r)
     for (int c = 0; c < m.cols; ++c) {
