@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "coopmmr/geometry/dilation.hpp"
 #include "coopmmr/geometry/polygon.hpp"
 
 namespace coopmmr::geometry {
@@ -58,12 +59,11 @@ Polygon OneRing(const Ring& ring) {
 }
 
 // The exact union of the blocked cells in [x0, x1) x [y0, y1) (corner
-// units), row runs merged pairwise: for a component whose traced boundary
+// units), from their rows' runs: for a component whose traced boundary
 // touches itself, which Boost would not take as a polygon.
 MultiPolygon CellsIn(const CellGrid& g, int x0, int y0, int x1, int y1) {
-  std::vector<MultiPolygon> rows;
+  std::vector<Polygon> runs;
   for (int row = std::max(0, y0); row < std::min(g.rows, y1); ++row) {
-    MultiPolygon runs;
     for (int col = std::max(0, x0); col < std::min(g.cols, x1);) {
       if (!g.Blocked(col, row)) {
         ++col;
@@ -73,19 +73,8 @@ MultiPolygon CellsIn(const CellGrid& g, int x0, int y0, int x1, int y1) {
       while (col < std::min(g.cols, x1) && g.Blocked(col, row)) ++col;
       runs.push_back(ToPolygon(Box(Vec2(start, row), Vec2(col, row + 1))));
     }
-    if (!runs.empty()) rows.push_back(std::move(runs));
   }
-  while (rows.size() > 1) {
-    std::vector<MultiPolygon> merged;
-    for (std::size_t i = 0; i + 1 < rows.size(); i += 2) {
-      MultiPolygon u;
-      bg::union_(rows[i], rows[i + 1], u);
-      merged.push_back(std::move(u));
-    }
-    if (rows.size() % 2) merged.push_back(std::move(rows.back()));
-    rows = std::move(merged);
-  }
-  return rows.empty() ? MultiPolygon{} : rows.front();
+  return UniteObstacles(runs);
 }
 
 // Douglas-Peucker that only ever moves the boundary onto free cells. The

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "coopmmr/geometry/box_tree.hpp"
 #include "coopmmr/geometry/polygon.hpp"
 
 namespace coopmmr::geometry {
@@ -60,36 +61,60 @@ bool HoldsEdges(const MultiPolygon& dilated, const Polygon& o, double radius) {
 
 }  // namespace
 
+namespace {
+
+// Union-find over obstacle indices.
+std::size_t Root(std::vector<std::size_t>& parent, std::size_t i) {
+  while (parent[i] != i) i = parent[i] = parent[parent[i]];
+  return i;
+}
+
+// The union of a group, merged in pairs (balanced), so that no overlay
+// grows one obstacle at a time against an ever larger blob.
+MultiPolygon UnitePairwise(std::vector<MultiPolygon> parts) {
+  while (parts.size() > 1) {
+    std::vector<MultiPolygon> merged;
+    for (std::size_t i = 0; i + 1 < parts.size(); i += 2) {
+      MultiPolygon u;
+      bg::union_(parts[i], parts[i + 1], u);
+      merged.push_back(std::move(u));
+    }
+    if (parts.size() % 2) merged.push_back(std::move(parts.back()));
+    parts = std::move(merged);
+  }
+  return parts.empty() ? MultiPolygon{} : std::move(parts.front());
+}
+
+}  // namespace
+
 MultiPolygon UniteObstacles(const std::vector<Polygon>& obstacles) {
-  // Most obstacles touch no other: only those that do go through an overlay.
+  // Most obstacles touch no other: only groups that touch go through an
+  // overlay. Groups are the connected components of "intersects", found
+  // through an R-tree of the boxes.
+  const std::size_t n = obstacles.size();
+  std::vector<std::pair<Box, std::size_t>> boxes;
+  for (std::size_t i = 0; i < n; ++i) boxes.push_back({bg::return_envelope<Box>(obstacles[i]), i});
+  const BoxTree tree(boxes.begin(), boxes.end());
+  std::vector<std::size_t> parent(n);
+  for (std::size_t i = 0; i < n; ++i) parent[i] = i;
+  for (std::size_t i = 0; i < n; ++i)
+    for (auto it = tree.qbegin(bg::index::intersects(boxes[i].first)); it != tree.qend(); ++it) {
+      const std::size_t j = it->second;
+      if (j <= i || Root(parent, i) == Root(parent, j)) continue;
+      if (bg::intersects(obstacles[i], obstacles[j])) parent[Root(parent, j)] = Root(parent, i);
+    }
+  std::vector<std::vector<std::size_t>> groups(n);
+  for (std::size_t i = 0; i < n; ++i) groups[Root(parent, i)].push_back(i);
   MultiPolygon united;
-  std::vector<Box> boxes;
-  for (const Polygon& o : obstacles) {
-    Box box;
-    bg::envelope(o, box);
-    std::vector<std::size_t> touching;
-    for (std::size_t k = 0; k < united.size(); ++k)
-      if (!bg::disjoint(box, boxes[k]) && bg::intersects(o, united[k])) touching.push_back(k);
-    if (touching.empty()) {
-      united.push_back(o);
-      boxes.push_back(box);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (groups[i].empty()) continue;
+    if (groups[i].size() == 1) {
+      united.push_back(obstacles[groups[i].front()]);
       continue;
     }
-    MultiPolygon merged{o};
-    for (std::size_t k : touching) {
-      MultiPolygon next;
-      bg::union_(merged, united[k], next);
-      merged = std::move(next);
-    }
-    for (auto it = touching.rbegin(); it != touching.rend(); ++it) {
-      united.erase(united.begin() + static_cast<std::ptrdiff_t>(*it));
-      boxes.erase(boxes.begin() + static_cast<std::ptrdiff_t>(*it));
-    }
-    for (const Polygon& m : merged) {
-      united.push_back(m);
-      bg::envelope(m, box);
-      boxes.push_back(box);
-    }
+    std::vector<MultiPolygon> parts;
+    for (std::size_t k : groups[i]) parts.push_back({obstacles[k]});
+    for (Polygon& p : UnitePairwise(std::move(parts))) united.push_back(std::move(p));
   }
   return united;
 }
