@@ -7,7 +7,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev            # linear algebra
   coinor-libipopt-dev      # NLP solver (with MUMPS)
-  libboost-dev libboost-graph-dev   # Boost.Geometry, Boost.Graph (header-only parts)
+  libboost-dev libboost-graph-dev   # Boost.Geometry; Boost.Graph for OMPL's headers (bench)
   libyaml-cpp-dev          # scenarios
   nlohmann-json3-dev       # outputs
   libcli11-dev             # command line

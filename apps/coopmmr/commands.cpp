@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <fmt/format.h>
 #include <iostream>
 
@@ -28,13 +26,23 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// A path to a file, or else the name of a built-in scenario.
-scenario::Scenario Load(const std::string& what) {
+// The text of a scenario file, or else of a built-in scenario, and the
+// name messages give it.
+struct ScenarioSource {
+  std::string text, name;
+};
+
+ScenarioSource Source(const std::string& what) {
   if (!fs::exists(what)) {
     for (const auto& b : BuiltinScenarios())
-      if (what == b.name) return scenario::ParseScenario(b.yaml, std::string("<built-in ") + b.name + ">");
+      if (what == b.name) return {b.yaml, std::string("<built-in ") + b.name + ">"};
   }
-  return scenario::LoadScenario(what);
+  return {scenario::ReadScenarioText(what), what};
+}
+
+scenario::Scenario Load(const std::string& what) {
+  const ScenarioSource source = Source(what);
+  return scenario::ParseScenario(source.text, source.name);
 }
 
 void PrepareOutDir(const std::string& dir) {
@@ -185,22 +193,6 @@ int VerifyCommand(const std::string& scenario_arg, const std::string& dir, const
 
 namespace {
 
-// The text of a scenario file, or else of a built-in scenario; `source` names it.
-std::string ScenarioText(const std::string& what, std::string& source) {
-  if (!fs::exists(what)) {
-    for (const auto& b : BuiltinScenarios())
-      if (what == b.name) {
-        source = std::string("<built-in ") + b.name + ">";
-        return b.yaml;
-      }
-  }
-  source = what;
-  scenario::LoadScenario(what);  // the loader's own message for a missing or invalid file
-  std::ifstream in(what, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 // Cells the import had to keep free: what the lost shares are of.
 double FreeByRule(const scenario::ImportStats& st) {
@@ -212,8 +204,7 @@ double FreeByRule(const scenario::ImportStats& st) {
 int ImportMapCommand(const std::string& map_yaml, const ImportMapFlags& f, const Verbosity& v) {
   scenario::ImportedMap imported;
   try {
-    std::string source;
-    const std::string template_text = ScenarioText(f.template_scenario, source);
+    const ScenarioSource source = Source(f.template_scenario);
     const scenario::OccupancyMap map = scenario::LoadOccupancyMap(map_yaml);
     scenario::ImportMapOptions o;
     o.start = {f.start.at(0), f.start.at(1)};
@@ -221,7 +212,7 @@ int ImportMapCommand(const std::string& map_yaml, const ImportMapFlags& f, const
     o.unknown_is_free = f.unknown_free;
     o.tolerance = f.tolerance;
     o.output_path = f.out;
-    imported = scenario::ImportMap(map, template_text, source, o);
+    imported = scenario::ImportMap(map, source.text, source.name, o);
   } catch (const scenario::ScenarioError& e) {
     std::cerr << "coopmmr: invalid input: " << e.what() << "\n";
     return kExitInvalid;

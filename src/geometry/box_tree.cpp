@@ -29,4 +29,11 @@ BoxTree PolygonBoxTree(const std::vector<VertexList>& polygons) {
   return BoxTree(boxes.begin(), boxes.end());
 }
 
+BoxTree PolygonBoxTree(const std::vector<Polygon>& polygons) {
+  std::vector<std::pair<Box, std::size_t>> boxes;
+  boxes.reserve(polygons.size());
+  for (std::size_t i = 0; i < polygons.size(); ++i) boxes.push_back({bg::return_envelope<Box>(polygons[i]), i});
+  return BoxTree(boxes.begin(), boxes.end());
+}
+
 }  // namespace coopmmr::geometry

@@ -92,13 +92,11 @@ MultiPolygon UniteObstacles(const std::vector<Polygon>& obstacles) {
   // overlay. Groups are the connected components of "intersects", found
   // through an R-tree of the boxes.
   const std::size_t n = obstacles.size();
-  std::vector<std::pair<Box, std::size_t>> boxes;
-  for (std::size_t i = 0; i < n; ++i) boxes.push_back({bg::return_envelope<Box>(obstacles[i]), i});
-  const BoxTree tree(boxes.begin(), boxes.end());
+  const BoxTree tree = PolygonBoxTree(obstacles);
   std::vector<std::size_t> parent(n);
   for (std::size_t i = 0; i < n; ++i) parent[i] = i;
   for (std::size_t i = 0; i < n; ++i)
-    for (auto it = tree.qbegin(bg::index::intersects(boxes[i].first)); it != tree.qend(); ++it) {
+    for (auto it = tree.qbegin(bg::index::intersects(bg::return_envelope<Box>(obstacles[i]))); it != tree.qend(); ++it) {
       const std::size_t j = it->second;
       if (j <= i || Root(parent, i) == Root(parent, j)) continue;
       if (bg::intersects(obstacles[i], obstacles[j])) parent[Root(parent, j)] = Root(parent, i);

@@ -71,8 +71,6 @@ bool SegmentInIndexedRegion(const IndexedRegion& index, const Vec2& a, const Vec
   const Vec2 ab = b - a;
   const double len2 = ab.squaredNorm();
   const double touch_ab = kTouch * std::sqrt(len2);  // |Orient(a, b, c)| below this: c on the line
-  const Vec2 lo = a.cwiseMin(b) - Vec2(kTouch, kTouch);
-  const Vec2 hi = a.cwiseMax(b) + Vec2(kTouch, kTouch);
   auto side_ab = [&](const Vec2& c) {
     const double o = Orient(a, b, c);
     return std::abs(o) <= touch_ab ? 0 : (o > 0 ? 1 : -1);
@@ -81,9 +79,6 @@ bool SegmentInIndexedRegion(const IndexedRegion& index, const Vec2& a, const Vec
   bool blocked = false;
   index.ForEachEdgeNear(a, b, [&](const Vec2& p, const Vec2& q) {
     if (blocked) return;
-    if (std::max(p.x(), q.x()) < lo.x() || std::min(p.x(), q.x()) > hi.x() || std::max(p.y(), q.y()) < lo.y() ||
-        std::min(p.y(), q.y()) > hi.y())
-      return;
     const int sp = side_ab(p), sq = side_ab(q);
     if (sp * sq < 0 && Side(p, q, a) * Side(p, q, b) < 0) {
       blocked = true;  // proper crossing

@@ -75,24 +75,23 @@ void Count(const OccupancyMap& m, const geometry::CellGrid& blocked, ImportStats
 // fillPoly marks every pixel whose centre is inside, and also the pixels its
 // edges pass through; each marked free cell is then tested exactly
 // (Boost within, on the polygons whose boxes hold its centre).
-long FreeCellsCovered(const OccupancyMap& m, const geometry::CellGrid& blocked, const std::vector<VertexList>& polygons) {
+long FreeCellsCovered(const OccupancyMap& m, const geometry::CellGrid& blocked, const std::vector<VertexList>& polygons,
+                      const std::vector<geometry::Polygon>& shapes) {
   namespace bgi = bg::index;
   constexpr int kShift = 8;  // fillPoly's fixed point: 1/256 pixel
   cv::Mat marked(m.rows, m.cols, CV_8U, cv::Scalar(0));
   std::vector<std::vector<cv::Point>> rings;
-  std::vector<geometry::Polygon> shapes;
-  for (std::size_t i = 0; i < polygons.size(); ++i) {
+  for (const VertexList& polygon : polygons) {
     std::vector<cv::Point> ring;
-    for (const Vec2& v : polygons[i]) {
+    for (const Vec2& v : polygon) {
       const Vec2 q = (v - m.origin) / m.resolution - Vec2(0.5, 0.5);  // pixel centres at integers
       ring.emplace_back(static_cast<int>(std::lround(q.x() * (1 << kShift))),
                         static_cast<int>(std::lround(q.y() * (1 << kShift))));
     }
     rings.push_back(std::move(ring));
-    shapes.push_back(geometry::ToPolygon(polygons[i]));
   }
   cv::fillPoly(marked, rings, cv::Scalar(1), cv::LINE_8, kShift);
-  const geometry::BoxTree index = geometry::PolygonBoxTree(polygons);
+  const geometry::BoxTree index = geometry::PolygonBoxTree(shapes);
   long lost = 0;
   for (int r = 0; r < m.rows; ++r)
     for (int c = 0; c < m.cols; ++c) {
@@ -105,12 +104,6 @@ long FreeCellsCovered(const OccupancyMap& m, const geometry::CellGrid& blocked, 
         }
     }
   return lost;
-}
-
-double UnionArea(const std::vector<VertexList>& polygons) {
-  std::vector<geometry::Polygon> all;
-  for (const auto& p : polygons) all.push_back(geometry::ToPolygon(p));
-  return bg::area(geometry::UniteObstacles(all));
 }
 
 // The map's YAML relative to the written scenario's folder, or absolute.
@@ -169,12 +162,13 @@ ImportedMap ImportMap(const OccupancyMap& m, const std::string& template_yaml, c
   const std::vector<VertexList> obstacles = geometry::CoverBlockedCells(blocked, tolerance, &st.cover);
   st.polygons = static_cast<int>(obstacles.size());
   for (const auto& p : obstacles) st.vertices += static_cast<int>(p.size());
+  std::vector<geometry::Polygon> shapes;
+  for (const auto& p : obstacles) shapes.push_back(geometry::ToPolygon(p));
   const double cell_area = m.resolution * m.resolution;
   if (st.blocked_cells < static_cast<long>(m.occupancy.size()))
-    st.free_area_lost = (UnionArea(obstacles) - st.blocked_cells * cell_area) /
+    st.free_area_lost = (bg::area(geometry::UniteObstacles(shapes)) - st.blocked_cells * cell_area) /
                         ((static_cast<double>(m.occupancy.size()) - st.blocked_cells) * cell_area);
-
-  st.free_cells_lost = FreeCellsCovered(m, blocked, obstacles);
+  st.free_cells_lost = FreeCellsCovered(m, blocked, obstacles, shapes);
   result.yaml = ScenarioText(m, template_yaml, template_source, obstacles, o);
   try {
     result.scenario = ParseScenario(result.yaml, o.output_path.empty() ? "<imported " + m.yaml_path + ">" : o.output_path);

@@ -419,7 +419,7 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& file_nam
   }
 }
 
-Scenario LoadScenario(const std::string& path) {
+std::string ReadScenarioText(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw ScenarioError(path, "", 0, "is a directory, not a scenario file");
   std::ifstream in(path, std::ios::binary);
@@ -427,7 +427,9 @@ Scenario LoadScenario(const std::string& path) {
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) throw ScenarioError(path, "", 0, "cannot read the file");
-  return ParseScenario(text.str(), path);
+  return text.str();
 }
+
+Scenario LoadScenario(const std::string& path) { return ParseScenario(ReadScenarioText(path), path); }
 
 }  // namespace coopmmr::scenario

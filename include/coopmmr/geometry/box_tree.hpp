@@ -21,5 +21,6 @@ BoxTree EdgeBoxTree(const std::vector<std::pair<Vec2, Vec2>>& edges, double wide
 
 /// The polygons' bounding boxes as a packed tree.
 BoxTree PolygonBoxTree(const std::vector<VertexList>& polygons);
+BoxTree PolygonBoxTree(const std::vector<Polygon>& polygons);
 
 }  // namespace coopmmr::geometry

@@ -30,6 +30,10 @@ class ScenarioError : public std::runtime_error {
 /// @throws ScenarioError naming the first problem found.
 Scenario ParseScenario(const std::string& yaml_text, const std::string& file_name);
 
+/// The file's text, unparsed (for tools that edit a scenario, as import-map does).
+/// @throws ScenarioError for a missing, unreadable or directory path.
+std::string ReadScenarioText(const std::string& path);
+
 /// Reads the file and parses it.
 /// @throws ScenarioError, also for a missing or unreadable file.
 Scenario LoadScenario(const std::string& path);
