@@ -355,6 +355,15 @@ bool NmpcController::BackupMayRun(const std::vector<FormationState>& states,
   return true;
 }
 
+bool NmpcController::StandsClear(const FormationState& s, const std::vector<PredictedObstacle>& obstacles) const {
+  if (!(options_.standing_safe_seconds > 0)) return true;
+  const double until = options_.execute_steps * model_.dt + options_.standing_safe_seconds;
+  for (const PredictedObstacle& o : obstacles)
+    for (const ObstacleDisc& d : o.AlongItsLine(until, model_.d_safe_dyn))
+      if (!KeepsClearOf(model_, s, d)) return false;
+  return true;
+}
+
 bool NmpcController::StandingIsStruck(const FormationState& x0, const std::vector<PredictedObstacle>& obstacles) const {
   for (int k = 1; k <= options_.horizon_steps; ++k)
     for (const PredictedObstacle& o : obstacles)
@@ -395,7 +404,10 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
   auto time_left = [&] { return std::max(0.05 * cap, cap - plan.solve.timing.total - plan.setup_seconds); };
   // Out of time with a backup at hand: the other programs would get only the
   // 5 % floor each, and at T_e = T_c that floor alone breaks the period.
-  const bool backup_may_run = !plan.executable && last_ && options_.backup_from_remainder && BackupMayRun(backup.states, obstacles);
+  // Where the team ends the backup it stands if the next plan fails too.
+  const bool backup_may_run = !plan.executable && last_ && options_.backup_from_remainder &&
+                              BackupMayRun(backup.states, obstacles) &&
+                              StandsClear(backup.states[At(ne)], obstacles);
   const bool backup_ready = backup_may_run && plan.solve.status == solver::SolveStatus::kTimeLimit;
   const double kept_margin = KeptDynamicMargin(measured, obstacles);
   if (!plan.executable && !backup_ready && plan.full_region_violation > options_.feasibility_tolerance &&

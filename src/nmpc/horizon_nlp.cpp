@@ -8,6 +8,15 @@
 
 namespace coopmmr::nmpc {
 
+std::vector<ObstacleDisc> PredictedObstacle::AlongItsLine(double seconds, double margin) const {
+  const double disc = radius + margin, reach = velocity.norm() * seconds;
+  if (!(reach > 0)) return {};
+  const int samples = std::min(64, static_cast<int>(std::ceil(2 * reach / (0.5 * disc))));
+  std::vector<ObstacleDisc> discs;
+  for (int j = 0; j <= samples; ++j) discs.push_back({At(seconds * (2.0 * j / samples - 1.0)), disc});
+  return discs;
+}
+
 namespace {
 
 std::vector<int> Range(int first, int count) {
@@ -170,12 +179,8 @@ void HorizonNlp::BuildBlocks() {
     for (const PredictedObstacle& o : data_.obstacles)
       obstacles.push_back(k <= data_.reachable_set_steps ? o.Reach(k * dt, model_.d_safe_dyn)
                                                          : o.Predicted(k * dt, model_.d_safe_dyn, data_.prediction_spread));
-    if (k == data_.standing_safe_step && data_.standing_safe_seconds > 0)
-      for (const PredictedObstacle& o : data_.obstacles) {
-        const double radius = o.radius + model_.d_safe_dyn, path = o.velocity.norm() * data_.standing_safe_seconds;
-        const int samples = std::min(48, static_cast<int>(std::ceil(path / (0.5 * radius))));
-        for (int j = 1; j <= samples; ++j) obstacles.push_back(o.Predicted(k * dt + data_.standing_safe_seconds * j / samples, model_.d_safe_dyn));
-      }
+    if (k == data_.standing_safe_step)
+      for (const ObstacleDisc& d : StandingDiscs()) obstacles.push_back(d);
     const int o = ObjectIndex(k);
     const bool soft = slack_index_ >= 0 && k > data_.hard_dynamic_steps && !obstacles.empty();
     auto add = [&](std::vector<int> vars, auto rows, RowTag tag) {
@@ -195,6 +200,15 @@ void HorizonNlp::BuildBlocks() {
     add({o, o + 1, o + 3}, ObjectClearanceRows{&model_, faces, obstacles}, {kObjectClearanceRows, k, 0});
   }
   if (pull_index_ >= 0) AddPullRows();
+}
+
+std::vector<ObstacleDisc> HorizonNlp::StandingDiscs() const {
+  std::vector<ObstacleDisc> discs;
+  if (!(data_.standing_safe_seconds > 0) || data_.standing_safe_step < 1 || data_.standing_safe_step > data_.steps) return discs;
+  for (const PredictedObstacle& o : data_.obstacles)
+    for (const ObstacleDisc& d : o.AlongItsLine(data_.standing_safe_step * model_.dt + data_.standing_safe_seconds, model_.d_safe_dyn))
+      discs.push_back(d);
+  return discs;
 }
 
 // The pull's rows: every disc of the team at the last step against the next

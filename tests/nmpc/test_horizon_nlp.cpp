@@ -226,20 +226,20 @@ TEST(HorizonNlp, PredictionSpreadTightensExactlyTheDynamicRows) {
 }
 
 // Standing safety adds, at its step only, one row per body disc for each
-// disc along each obstacle's path, the discs at most half their radius
-// apart; at the obstacles' later positions a formation standing there is
-// clear exactly when those rows hold.
-TEST(HorizonNlp, StandingSafetyAddsTheObstaclesLaterPathAtItsStepOnly) {
+// disc along each obstacle's line (both ways, over the step's time plus the
+// standing time), the discs at most half their radius apart; a formation
+// standing there is clear exactly when those rows hold.
+TEST(HorizonNlp, StandingSafetyAddsTheObstaclesLineAtItsStepOnly) {
   const Fixture f = Make("compare");
   std::vector<double> x, x_plain;
   const auto plain = MakeNlp(f, 4, x_plain, 7);
-  const double seconds = 4.0;
+  const double seconds = 4.0, until = 2 * f.model.dt + seconds;  // the step is 2
   const auto safe = MakeNlp(f, 4, x, 7, false, false, 0.0, seconds);
   int per_step = static_cast<int>(f.model.object_discs.size());
   for (const auto& r : f.model.robots) per_step += 1 + static_cast<int>(r.collision.link_discs.size());
   int samples = 0;
   for (const auto& [speed, radius] : {std::pair{Vec2(-0.1, 0.05).norm(), 0.2}, std::pair{0.1, 0.3}})
-    samples += static_cast<int>(std::ceil(speed * seconds / (0.5 * (radius + f.model.d_safe_dyn))));
+    samples += 1 + static_cast<int>(std::ceil(2 * speed * until / (0.5 * (radius + f.model.d_safe_dyn))));
   EXPECT_EQ(safe->num_constraints() - plain->num_constraints(), per_step * samples);
   // Every row of the plain program keeps its value: the rows are added.
   std::vector<double> g(static_cast<std::size_t>(safe->num_constraints())), g_plain(static_cast<std::size_t>(plain->num_constraints()));
@@ -249,6 +249,34 @@ TEST(HorizonNlp, StandingSafetyAddsTheObstaclesLaterPathAtItsStepOnly) {
   for (double v : g_plain) plain_values.insert(std::llround(v * 1e9));
   for (double v : g) safe_values.insert(std::llround(v * 1e9));
   EXPECT_TRUE(std::includes(safe_values.begin(), safe_values.end(), plain_values.begin(), plain_values.end()));
+}
+
+// The discs along an obstacle's line cover the segment p +- v t (every point
+// of it within a quarter radius of some centre, so their union holds a band
+// 0.97 radius wide either side), reach both ends and nothing beyond; a standing
+// obstacle has none (its own disc is every step's row already).
+TEST(PredictedObstacle, AlongItsLineCoversTheSegmentBothWaysAndNoMore) {
+  const PredictedObstacle o{Vec2(1.0, 2.0), Vec2(0.3, -0.4), 0.25};
+  for (double t : {0.5, 3.0, 7.0, 40.0}) {
+    const std::vector<ObstacleDisc> discs = o.AlongItsLine(t, 0.1);
+    ASSERT_GE(discs.size(), 2u);
+    EXPECT_LE(discs.size(), 65u);
+    for (const ObstacleDisc& d : discs) {
+      EXPECT_DOUBLE_EQ(d.radius, 0.35);
+      EXPECT_LE((d.centre - o.position).norm(), o.velocity.norm() * t + 1e-12);
+      EXPECT_NEAR(std::abs((d.centre - o.position).dot(Vec2(0.8, 0.6))), 0.0, 1e-12);  // on the line
+    }
+    EXPECT_NEAR((discs.front().centre - o.At(-t)).norm(), 0.0, 1e-12);
+    EXPECT_NEAR((discs.back().centre - o.At(t)).norm(), 0.0, 1e-12);
+    if (discs.size() < 65u)
+      for (int j = 0; j <= 200; ++j) {
+        const Vec2 p = o.At(t * (2.0 * j / 200 - 1.0));
+        double nearest = 1e9;
+        for (const ObstacleDisc& d : discs) nearest = std::min(nearest, (d.centre - p).norm());
+        EXPECT_LE(nearest, 0.25 * 0.35 + 1e-12) << "t " << t << " point " << j;
+      }
+  }
+  EXPECT_TRUE((PredictedObstacle{Vec2(1.0, 2.0), Vec2::Zero(), 0.25}.AlongItsLine(5.0, 0.1).empty()));
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 
@@ -419,6 +420,65 @@ TEST(FailurePaths, WhereStandingIsStruckAndNoMotionEscapesTheReachTheEscapeKeeps
   const double moving = closest([&](int k) -> const nmpc::FormationState& { return escape.states[static_cast<std::size_t>(k)]; });
   EXPECT_LT(standing, -0.1) << "standing still, the team would have kept clear";
   EXPECT_GT(moving, standing + 0.1) << "standing " << standing << " m, escaping " << moving << " m";
+}
+
+// A mover beside the route, 1.2 m off and going away at 0.15 m/s, on a
+// line crossing the route just ahead of the team (once it cruises). The paper's prediction lets the team drive onto that line; a
+// patrol that turns back would find it standing there if its next plans
+// failed. With standing safety the executed part ends where the formation
+// keeps clear of everywhere along the mover's line it can be until T_e + S,
+// going on or turning back.
+TEST(FailurePaths, WithStandingSafetyTheExecutedPartEndsOffTheLineAMoverCanTurnBackOn) {
+  scenario::Scenario s = Load("scenarios/compare.yaml");
+  s.dynamic_obstacles.clear();
+  const Team team = MakeTeam(s);
+  const nmpc::FormationState x0 = sim::StartState(s, team.formation.robots);
+  const int ne = static_cast<int>(std::lround(s.planner.execute / s.planner.dt));
+  const double standing_seconds = 5.0;
+  // Controllers alike up to the plan that meets the mover: `cruise` free
+  // horizons first, from rest to cruising speed.
+  auto plan_after = [&](int cruise, double seconds, const std::vector<nmpc::PredictedObstacle>& obstacles,
+                        nmpc::FormationState* x1) {
+    nmpc::ControllerOptions options = Uncapped(s);
+    options.standing_safe_seconds = seconds;
+    nmpc::NmpcController controller(team.model, sim::MakeRoute(team.plan), options, solver::MakeSolver(s.planner.solver));
+    *x1 = x0;
+    for (int h = 0; h < cruise; ++h) {
+      const nmpc::HorizonPlan free = controller.Plan(*x1, {});
+      EXPECT_TRUE(free.executable);
+      *x1 = free.states[static_cast<std::size_t>(ne)];
+    }
+    return controller.Plan(*x1, obstacles);
+  };
+  nmpc::FormationState x1;
+  int cruise = 1;
+  Eigen::Vector2d heading = Eigen::Vector2d::Zero();
+  for (; cruise <= 8; ++cruise) {
+    const nmpc::HorizonPlan free = plan_after(cruise, 0.0, {}, &x1);
+    ASSERT_TRUE(free.executable);
+    heading = free.states[static_cast<std::size_t>(ne)].object.xy() - x1.object.xy();
+    if (heading.norm() > 0.25) break;
+  }
+  ASSERT_GT(heading.x(), 0.8 * heading.norm()) << "the test's premise is wrong: the team does not cruise east";
+  double front = -1e9;
+  for (const auto& r : x1.robots) front = std::max(front, r[0]);
+  const std::vector<nmpc::PredictedObstacle> obstacles{{{front + 0.6, x1.object.y + 1.2}, {0.0, 0.15}, 0.2}};
+  const std::vector<nmpc::ObstacleDisc> line =
+      obstacles[0].AlongItsLine(ne * s.planner.dt + standing_seconds, s.planner.d_safe_dyn);
+  auto intrudes = [&](const nmpc::FormationState& x) {
+    return std::any_of(line.begin(), line.end(), [&](const nmpc::ObstacleDisc& d) { return !nmpc::KeepsClearOf(team.model, x, d); });
+  };
+  ASSERT_FALSE(intrudes(x1)) << "the test's premise is wrong: the team is on the line already";
+  const nmpc::HorizonPlan paper = plan_after(cruise, 0.0, obstacles, &x1);
+  ASSERT_TRUE(paper.executable) << solver::ToString(paper.solve.status);
+  ASSERT_TRUE(intrudes(paper.states[static_cast<std::size_t>(ne)]))
+      << "the test's premise is wrong: without standing safety the team stops short of the line anyway (object "
+      << x1.object.x << " -> " << paper.states[static_cast<std::size_t>(ne)].object.x << ", front " << front << ")";
+  const nmpc::HorizonPlan safe = plan_after(cruise, standing_seconds, obstacles, &x1);
+  ASSERT_TRUE(safe.executable) << solver::ToString(safe.solve.status);
+  EXPECT_FALSE(intrudes(safe.states[static_cast<std::size_t>(ne)]));
+  EXPECT_LE(safe.solve.max_violation, 1e-6);
+  EXPECT_GT(safe.states[static_cast<std::size_t>(ne)].object.x, x1.object.x + 0.02) << "it should still move towards the line";
 }
 
 }  // namespace

@@ -100,11 +100,14 @@ struct ControllerOptions {
   /// plan near its sweep fails, and the team never arrives
   /// (FailurePaths.ADynamicObstacleFasterThanTheRobotsIsWaitedFor).
   double prediction_spread = 0.0;
-  /// > 0: every plan ends its executed T_e where the formation, standing,
-  /// keeps clear of each obstacle's constant-velocity path over this many
-  /// seconds more (HorizonData::standing_safe_seconds): a team stopped there
-  /// by failed plans is not run into by an obstacle going on as predicted.
-  /// Default 0 (off).
+  /// S > 0: every plan ends its executed T_e where the formation, standing,
+  /// keeps clear of everywhere along each obstacle's line of motion it can
+  /// be until S seconds more at its measured speed, going on, stopping or
+  /// turning back like a patrol (HorizonData::standing_safe_seconds); a
+  /// backup must end so too. A team stopped there by failed plans is not
+  /// run into by an obstacle that keeps to its line. Default 0 (off): on
+  /// random runs it traded reached goals for strikes (docs/algorithms.md
+  /// section 13, bench/README.md).
   double standing_safe_seconds = 0.0;
   /// When no program gives a plan that may run, execute the next T_e of the
   /// last plan that ran (its planned steps, not its standing tail) if those
@@ -246,6 +249,10 @@ class NmpcController {
   /// backup: its next T_e are planned steps, and each of their states keeps
   /// clear of every obstacle's reach r + d_safe_dyn + |v| t at its time.
   bool BackupMayRun(const std::vector<FormationState>& states, const std::vector<PredictedObstacle>& obstacles) const;
+  /// Whether `s`, standing, keeps clear of every obstacle along its line
+  /// until T_e + standing_safe_seconds (the plans' rows at step T_e): where
+  /// a backup ends the team stands if the next plan fails too.
+  bool StandsClear(const FormationState& s, const std::vector<PredictedObstacle>& obstacles) const;
   /// Whether the formation held still at x0 meets some obstacle's
   /// constant-velocity prediction (as the NLP's rows widen it) at a step of
   /// the horizon.

@@ -41,6 +41,13 @@ struct PredictedObstacle {
   ObstacleDisc Predicted(double t, double margin, double spread = 0.0) const {
     return {At(t), radius + margin + spread * velocity.norm() * t};
   }
+  /// Everywhere along its line of motion it can be within `seconds` at its
+  /// measured speed, going on, stopping or turning back (a patrol's
+  /// reversal): the segment position +- v seconds covered by discs of
+  /// radius r + margin at most half that radius apart (at most 64; none for
+  /// a standing obstacle, whose disc the step's own rows hold). What a
+  /// formation standing still must keep clear of for that long.
+  std::vector<ObstacleDisc> AlongItsLine(double seconds, double margin) const;
 };
 
 /// Everything one horizon needs beyond the model.
@@ -71,11 +78,12 @@ struct HorizonData {
   /// then off the prediction by at most spread |v| t). >= 0; default 0 (the
   /// paper's prediction).
   double prediction_spread = 0.0;
-  /// > 0: at step standing_safe_step the formation also keeps clear of each
-  /// obstacle's constant-velocity prediction over the standing_safe_seconds
-  /// after that step (discs r + d_safe_dyn along its path, at most half
-  /// their radius apart), so that a team stopped there by failed plans is
-  /// not run into while the obstacle goes on as predicted. Default 0 (off).
+  /// > 0: at step standing_safe_step the formation also keeps clear of
+  /// everywhere along each obstacle's line of motion it can be until
+  /// standing_safe_seconds after that step, going on, stopping or turning
+  /// back (PredictedObstacle::AlongItsLine over k dt + standing_safe_seconds),
+  /// so that a team stopped there by failed plans is not run into by an
+  /// obstacle that keeps to its line. Default 0 (off).
   double standing_safe_seconds = 0.0;
   int standing_safe_step = 0;
   /// When not empty (a full point of the program, e.g. the warm start):
@@ -170,6 +178,10 @@ class HorizonNlp final : public solver::Nlp {
   int slack_index() const { return slack_index_; }
   /// Index of the pull's slack p, or -1 without a pull.
   int pull_index() const { return pull_index_; }
+  /// The discs the formation at the standing step keeps clear of: along
+  /// each obstacle's line until standing_safe_seconds after that step.
+  /// Empty when that is off.
+  std::vector<ObstacleDisc> StandingDiscs() const;
 
   // Nlp.
   int num_variables() const override { return num_variables_; }
