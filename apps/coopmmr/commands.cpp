@@ -148,6 +148,8 @@ int RunCommand(const std::string& scenario_arg, const std::string& out_dir, cons
   // Reproducible: only iteration limits end a solve, so the machine's speed
   // cannot change the trajectory.
   options.solve_time_cap = flags.reproducible ? kUnlimitedSeconds : flags.solve_time_cap;
+  if (flags.standing_safe_seconds > 0)
+    options.adjust_controller = [&](nmpc::ControllerOptions& o) { o.standing_safe_seconds = flags.standing_safe_seconds; };
   options.on_horizon = [&](const sim::HorizonRecord& h, double t, int k) {
     if (!v.quiet) progress.Update(k, t, h.solve_time, h.iterations, h.status());
   };

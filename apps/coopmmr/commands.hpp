@@ -21,6 +21,9 @@ int PlanCommand(const std::string& scenario, const std::string& out_dir, const V
 struct RunFlags {
   /// > 0 replaces both per-horizon CPU caps (warm 0.9 T_e, from rest 30 s). Default 0.
   double solve_time_cap = 0.0;
+  /// > 0: nmpc::ControllerOptions::standing_safe_seconds (`--standing-safe`).
+  /// Default 0 (off).
+  double standing_safe_seconds = 0.0;
   /// Times (s) of PNG top views to write (`--snapshots 0,32.5`). Default none.
   std::vector<double> snapshots;
   /// No CPU-time caps (iteration limits only) and plan.json timing_s as

@@ -67,6 +67,12 @@ int main(int argc, char** argv) {
                   "CPU seconds each horizon's solve may take (default: 0.9 T_e, or 30 s when planning from rest).\n"
                   "A larger cap is not real time; it is for slow machines and instrumented builds.")
       ->check(CLI::PositiveNumber);
+  run->add_option("--standing-safe", run_flags.standing_safe_seconds,
+                  "Seconds S: every executed part must end where the team, if later plans failed and it\n"
+                  "stood there, stays clear of each moving obstacle going on, stopping or turning back along\n"
+                  "its line for S s more (default off: the paper's constant-velocity prediction only).\n"
+                  "Fewer strikes on a stopped team, fewer arrivals: see docs/algorithms.md section 13.")
+      ->check(CLI::PositiveNumber);
 
   std::string verify_scenario, verify_dir;
   auto* verify = app.add_subcommand(

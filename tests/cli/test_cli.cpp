@@ -223,6 +223,21 @@ TEST(Cli, RunWritesTheContractsFilesAndVerifyAgrees) {
   fs::remove_all(out);
 }
 
+// --standing-safe reaches the controller: with a walker crossing the route
+// the run still arrives and verifies; a non-positive value is invalid input.
+TEST(Cli, StandingSafetyIsAnOptionOfRunThatStillArrives) {
+  const fs::path out = FreshDir("standing_safe");
+  const Result r = RunCli("run " + Fixture("short_hop") + " -q --standing-safe 5 --solve-time-cap 1000 --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(RunCli("verify " + Fixture("short_hop") + " " + out.string() + " -q").status, 0);
+  fs::remove_all(out);
+  const Result bad = RunCli("run " + Fixture("short_hop") + " --standing-safe 0 --out " + out.string());
+  EXPECT_EQ(bad.status, 2) << bad.output;
+  EXPECT_NE(bad.output.find("standing-safe"), std::string::npos) << bad.output;
+  EXPECT_FALSE(fs::exists(out / "plan.json"));
+  EXPECT_NE(RunCli("run --help").output.find("--standing-safe"), std::string::npos);
+}
+
 TEST(Cli, VerifyExitsOneOnATamperedRunAndTwoOnAMissingOne) {
   const fs::path out = FreshDir("tamper");
   ASSERT_EQ(RunCli("run " + Fixture("short_hop") + " -q --solve-time-cap 1000 --out " + out.string()).status, 0);
