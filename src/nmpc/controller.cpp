@@ -357,11 +357,9 @@ bool NmpcController::BackupMayRun(const std::vector<FormationState>& states,
 
 bool NmpcController::StandsClear(const FormationState& s, const std::vector<PredictedObstacle>& obstacles) const {
   if (!(options_.standing_safe_seconds > 0)) return true;
-  const double until = options_.execute_steps * model_.dt + options_.standing_safe_seconds;
-  for (const PredictedObstacle& o : obstacles)
-    for (const ObstacleDisc& d : o.AlongItsLine(until, model_.d_safe_dyn))
-      if (!KeepsClearOf(model_, s, d)) return false;
-  return true;
+  const std::vector<ObstacleDisc> discs = AlongTheirLines(
+      obstacles, options_.execute_steps * model_.dt + options_.standing_safe_seconds, model_.d_safe_dyn);
+  return std::all_of(discs.begin(), discs.end(), [&](const ObstacleDisc& d) { return KeepsClearOf(model_, s, d); });
 }
 
 bool NmpcController::StandingIsStruck(const FormationState& x0, const std::vector<PredictedObstacle>& obstacles) const {

@@ -17,6 +17,13 @@ std::vector<ObstacleDisc> PredictedObstacle::AlongItsLine(double seconds, double
   return discs;
 }
 
+std::vector<ObstacleDisc> AlongTheirLines(const std::vector<PredictedObstacle>& obstacles, double seconds, double margin) {
+  std::vector<ObstacleDisc> discs;
+  for (const PredictedObstacle& o : obstacles)
+    for (const ObstacleDisc& d : o.AlongItsLine(seconds, margin)) discs.push_back(d);
+  return discs;
+}
+
 namespace {
 
 std::vector<int> Range(int first, int count) {
@@ -179,8 +186,9 @@ void HorizonNlp::BuildBlocks() {
     for (const PredictedObstacle& o : data_.obstacles)
       obstacles.push_back(k <= data_.reachable_set_steps ? o.Reach(k * dt, model_.d_safe_dyn)
                                                          : o.Predicted(k * dt, model_.d_safe_dyn, data_.prediction_spread));
-    if (k == data_.standing_safe_step)
-      for (const ObstacleDisc& d : StandingDiscs()) obstacles.push_back(d);
+    if (k == data_.standing_safe_step && data_.standing_safe_seconds > 0)
+      for (const ObstacleDisc& d : AlongTheirLines(data_.obstacles, k * dt + data_.standing_safe_seconds, model_.d_safe_dyn))
+        obstacles.push_back(d);
     const int o = ObjectIndex(k);
     const bool soft = slack_index_ >= 0 && k > data_.hard_dynamic_steps && !obstacles.empty();
     auto add = [&](std::vector<int> vars, auto rows, RowTag tag) {
@@ -200,15 +208,6 @@ void HorizonNlp::BuildBlocks() {
     add({o, o + 1, o + 3}, ObjectClearanceRows{&model_, faces, obstacles}, {kObjectClearanceRows, k, 0});
   }
   if (pull_index_ >= 0) AddPullRows();
-}
-
-std::vector<ObstacleDisc> HorizonNlp::StandingDiscs() const {
-  std::vector<ObstacleDisc> discs;
-  if (!(data_.standing_safe_seconds > 0) || data_.standing_safe_step < 1 || data_.standing_safe_step > data_.steps) return discs;
-  for (const PredictedObstacle& o : data_.obstacles)
-    for (const ObstacleDisc& d : o.AlongItsLine(data_.standing_safe_step * model_.dt + data_.standing_safe_seconds, model_.d_safe_dyn))
-      discs.push_back(d);
-  return discs;
 }
 
 // The pull's rows: every disc of the team at the last step against the next

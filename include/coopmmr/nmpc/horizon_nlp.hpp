@@ -50,6 +50,11 @@ struct PredictedObstacle {
   std::vector<ObstacleDisc> AlongItsLine(double seconds, double margin) const;
 };
 
+/// Every obstacle's AlongItsLine(seconds, margin), one list: what standing
+/// safety keeps the formation clear of (the NLP's rows at its step, the
+/// controller's check of a backup's end).
+std::vector<ObstacleDisc> AlongTheirLines(const std::vector<PredictedObstacle>& obstacles, double seconds, double margin);
+
 /// Everything one horizon needs beyond the model.
 struct HorizonData {
   int steps = 0;                                 ///< N >= 1
@@ -178,10 +183,6 @@ class HorizonNlp final : public solver::Nlp {
   int slack_index() const { return slack_index_; }
   /// Index of the pull's slack p, or -1 without a pull.
   int pull_index() const { return pull_index_; }
-  /// The discs the formation at the standing step keeps clear of: along
-  /// each obstacle's line until standing_safe_seconds after that step.
-  /// Empty when that is off.
-  std::vector<ObstacleDisc> StandingDiscs() const;
 
   // Nlp.
   int num_variables() const override { return num_variables_; }
