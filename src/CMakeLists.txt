@@ -18,6 +18,7 @@ set(COOPMMR_CORE_SOURCES
   geometry/visibility_graph.cpp
   geometry/visibility_polygon.cpp
   geometry/convexify.cpp
+  geometry/half_plane_cut.cpp
   geometry/box_tree.cpp
   scenario/dynamic_obstacle.cpp
   scenario/load.cpp

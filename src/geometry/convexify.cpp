@@ -9,6 +9,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "coopmmr/geometry/half_plane_cut.hpp"
 #include "coopmmr/geometry/polygon.hpp"
 
 namespace coopmmr::geometry {
@@ -204,8 +205,10 @@ Polygon MakeCut(const Polygon& current, const Cut& cut, const Vec2& p0, const Ve
     const double segment_reach = std::max(n.dot(p0), n.dot(p1));
     if (offset - segment_reach > 2 * kCutInset) offset -= kCutInset;
     if (segment_reach > offset + 1e-12) continue;  // would cut the segment
+    std::optional<MultiPolygon> cut_pieces = CutByHalfPlane(current, n, offset);
     MultiPolygon pieces;
-    bg::intersection(current, HalfPlaneInBox(n, offset, box), pieces);
+    if (cut_pieces) pieces = std::move(*cut_pieces);
+    else bg::intersection(current, HalfPlaneInBox(n, offset, box), pieces);  // holes, or not simple
     Polygon kept = KeepPieceWithSegment(pieces, p0, p1);
     CleanRings(kept);
     if (HoldsSegment(kept, p0, p1)) {
