@@ -1,7 +1,11 @@
 #include "coopmmr/global/planner.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <future>
+#include <memory>
+#include <mutex>
 #include <cmath>
 #include <fmt/format.h>
 #include <optional>
@@ -42,6 +46,7 @@ bool GlobalPlannerOptions::IsValid(std::string* error) const {
   if (!(convexify.epsilon > 0 && convexify.epsilon < 1)) return fail("convexify.epsilon must be in (0, 1)");
   if (!(convexify.on_segment_tolerance >= 0)) return fail("convexify.on_segment_tolerance must be >= 0");
   if (!(convexify.straight_tolerance >= 0)) return fail("convexify.straight_tolerance must be >= 0");
+  if (threads < 1) return fail("threads must be >= 1");
   return true;
 }
 
@@ -220,7 +225,10 @@ std::optional<geometry::ConvexifyResult> ConvexRegionAround(const Polygon& a, co
                                                             const ObstacleIndex& obstacles,
                                                             const geometry::ConvexifyOptions& options) {
   const double r_f = p.formation_radius;
-  std::vector<Polygon> candidates{UnionAroundSegment(a, b, p0, p1), a, b};
+  // About a point (start, goal) both views are the one view: no overlay.
+  std::vector<Polygon> candidates;
+  if (&a == &b) candidates = {a};
+  else candidates = {UnionAroundSegment(a, b, p0, p1), a, b};
   const Vec2 along = (p1 - p0).norm() > 1e-12 ? Vec2((p1 - p0).normalized()) : Vec2::UnitX();
   const Vec2 side = 0.7 * r_f * geometry::Perp(along), ahead = 0.7 * r_f * along;
   if (r_f > 1e-9)
@@ -237,20 +245,38 @@ std::optional<geometry::ConvexifyResult> ConvexRegionAround(const Polygon& a, co
   return std::nullopt;
 }
 
-std::vector<ConvexRegion> BuildRegions(const GlobalProblem& p, const std::vector<Polygon>& obstacles,
-                                       const std::vector<Vec2>& path, const GlobalPlannerOptions& o,
-                                       std::optional<ConvexRegion>* start_region, std::optional<ConvexRegion>* goal_region) {
-  // Visibility among the undilated obstacles and the border.
-  MultiPolygon free0;
-  bg::difference(geometry::ToPolygon(p.workspace), geometry::UniteObstacles(obstacles), free0);
-  std::vector<std::optional<Polygon>> views(path.size());  // built when a region needs them
-  const ObstacleIndex index(p.obstacles);
-  auto view = [&](std::size_t k) -> const Polygon& {
-    if (!views[k]) views[k] = geometry::VisibilityPolygon(free0, path[k]);
-    return *views[k];
-  };
+// The visibility polygon V(w_k) of each path vertex in the free space
+// among the undilated obstacles, built once, by whichever thread asks first.
+class PathViews {
+ public:
+  PathViews(const MultiPolygon& free, const std::vector<Vec2>& path)
+      : free_(free), path_(path), views_(path.size()), once_(std::make_unique<std::once_flag[]>(path.size())) {}
+  const Polygon& operator[](std::size_t k) const {
+    std::call_once(once_[k], [&] { views_[k] = geometry::VisibilityPolygon(free_, path_[k]); });
+    return views_[k];
+  }
+
+ private:
+  const MultiPolygon& free_;
+  const std::vector<Vec2>& path_;
+  mutable std::vector<Polygon> views_;
+  std::unique_ptr<std::once_flag[]> once_;
+};
+
+struct RegionInputs {
+  const GlobalProblem& problem;
+  const std::vector<Vec2>& path;
+  const PathViews& views;
+  const ObstacleIndex& obstacles;
+  const geometry::ConvexifyOptions& convexify;
+};
+
+// The segments' regions in path order. `done` counts the segments finished,
+// for a helper building views ahead. Throws when a segment gets none.
+std::vector<ConvexRegion> SegmentRegions(const RegionInputs& in, std::atomic<std::size_t>& done) {
+  const std::vector<Vec2>& path = in.path;
   std::vector<ConvexRegion> regions;
-  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+  for (std::size_t i = 0; i + 1 < path.size(); done = ++i) {
     // Around a dilated corner the path is many short segments; the region
     // built for one usually holds the next whole, and then serves it too.
     if (!regions.empty() && regions.back().polygon.Contains(path[i], 0.0) &&
@@ -261,23 +287,84 @@ std::vector<ConvexRegion> BuildRegions(const GlobalProblem& p, const std::vector
       regions.push_back(reused);
       continue;
     }
-    std::optional<geometry::ConvexifyResult> c =
-        ConvexRegionAround(view(i), view(i + 1), path[i], path[i + 1], p, index, o.convexify);
+    std::optional<geometry::ConvexifyResult> c = ConvexRegionAround(in.views[i], in.views[i + 1], path[i], path[i + 1],
+                                                                    in.problem, in.obstacles, in.convexify);
     if (!c) throw std::runtime_error(fmt::format("no convex region could be built around path segment {}", i));
     regions.push_back({static_cast<int>(i), c->region, c->base_ellipse, static_cast<int>(c->cuts.size())});
   }
-  // Regions centred on the start and the goal themselves: a segment's region
-  // may be cut close to its end points by a tangent through a far corner,
-  // leaving no room there for the whole formation (measured on
-  // concave_clutter: 0.16 m about the goal with r_f = 0.75 m).
-  auto around_point = [&](std::size_t k) -> std::optional<ConvexRegion> {
-    const auto c = ConvexRegionAround(view(k), view(k), path[k], path[k], p, index, o.convexify);
-    if (!c) return std::nullopt;
-    return ConvexRegion{-1, c->region, c->base_ellipse, static_cast<int>(c->cuts.size())};
-  };
-  *start_region = around_point(0);
-  *goal_region = around_point(path.size() - 1);
   return regions;
+}
+
+// A region centred on path vertex k itself (the start, the goal): a
+// segment's region may be cut close to its end points by a tangent through
+// a far corner, leaving no room there for the whole formation (measured on
+// concave_clutter: 0.16 m about the goal with r_f = 0.75 m).
+std::optional<ConvexRegion> PointRegion(const RegionInputs& in, std::size_t k) {
+  const auto c =
+      ConvexRegionAround(in.views[k], in.views[k], in.path[k], in.path[k], in.problem, in.obstacles, in.convexify);
+  if (!c) return std::nullopt;
+  return ConvexRegion{-1, c->region, c->base_ellipse, static_cast<int>(c->cuts.size())};
+}
+
+// Runs `task` on a second thread when `threads` > 1, else on the caller's
+// when its result is asked for.
+template <typename F>
+auto Beside(int threads, F&& task) {
+  return std::async(threads > 1 ? std::launch::async : std::launch::deferred, std::forward<F>(task));
+}
+
+// Below this many obstacle vertices a second thread is not worth starting:
+// in a fresh process its start and its own malloc arena cost about 0.1 ms,
+// as much as it saved on paper_sim (1.35 ms median of cold runs either way;
+// on depot's 2152 vertices it saves a fifth).
+constexpr std::size_t kVerticesForTwoThreads = 500;
+
+int ThreadsFor(const GlobalProblem& p, const GlobalPlannerOptions& o) {
+  std::size_t vertices = 0;
+  for (const auto& obstacle : p.obstacles) vertices += obstacle.size();
+  return vertices >= kVerticesForTwoThreads ? o.threads : 1;
+}
+
+struct EndRegions {
+  std::optional<ConvexRegion> start, goal;
+};
+
+// The segments' regions on the caller's thread; the start's and the goal's
+// beside them, after which the helper builds views from the path's end
+// backwards until it meets the segments' progress.
+std::vector<ConvexRegion> BuildRegions(const GlobalProblem& p, const MultiPolygon& free0,
+                                       const std::vector<Vec2>& path, const GlobalPlannerOptions& o, int threads,
+                                       std::optional<ConvexRegion>* start_region, std::optional<ConvexRegion>* goal_region) {
+  const PathViews views(free0, path);
+  const ObstacleIndex index(p.obstacles);
+  const RegionInputs in{p, path, views, index, o.convexify};
+  std::atomic<std::size_t> done{0};
+  auto ends = Beside(threads, [&] {
+    EndRegions e{PointRegion(in, 0), PointRegion(in, path.size() - 1)};
+    if (threads > 1)
+      for (std::size_t k = path.size() - 1; k-- > 1 && k > done;) views[k];
+    return e;
+  });
+  std::vector<ConvexRegion> regions;
+  try {
+    regions = SegmentRegions(in, done);
+  } catch (...) {
+    done = path.size();
+    ends.wait();
+    throw;
+  }
+  done = path.size();
+  EndRegions e = ends.get();
+  *start_region = std::move(e.start);
+  *goal_region = std::move(e.goal);
+  return regions;
+}
+
+// Free space among the obstacles as given: the views' visibility.
+MultiPolygon RawFreeSpace(const geometry::Box& workspace, const std::vector<Polygon>& obstacles) {
+  MultiPolygon free0;
+  bg::difference(geometry::ToPolygon(workspace), geometry::UniteObstacles(obstacles), free0);
+  return free0;
 }
 
 }  // namespace
@@ -303,6 +390,8 @@ GlobalPlan PlanGlobal(const GlobalProblem& given, const GlobalPlannerOptions& o)
   const std::vector<Polygon> obstacles = ToPolygons(p.obstacles);
 
   const auto t0 = Clock::now();
+  const int threads = ThreadsFor(p, o);
+  auto raw_free = Beside(threads, [&] { return RawFreeSpace(p.workspace, obstacles); });
   PathSearch search = SearchPath(p, obstacles, p.formation_radius, o);
   const auto t1 = Clock::now();
   plan.timing.path = Seconds(t0, t1);
@@ -334,7 +423,7 @@ GlobalPlan PlanGlobal(const GlobalProblem& given, const GlobalPlannerOptions& o)
   }
 
   try {
-    plan.regions = BuildRegions(p, obstacles, plan.path, o, &plan.start_region, &plan.goal_region);
+    plan.regions = BuildRegions(p, raw_free.get(), plan.path, o, threads, &plan.start_region, &plan.goal_region);
   } catch (const std::exception& e) {
     plan.status = GlobalPlanStatus::kRegionFailure;
     plan.reason = e.what();

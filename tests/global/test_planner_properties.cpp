@@ -233,9 +233,46 @@ TEST(GlobalPlanner, InvalidOptionsAreRefused) {
   no_clearance.min_clearance = 0.0;
   EXPECT_FALSE(no_clearance.IsValid(&why));
   EXPECT_NE(why.find("min_clearance"), std::string::npos);
+  GlobalPlannerOptions no_threads;
+  no_threads.threads = 0;
+  EXPECT_FALSE(no_threads.IsValid(&why));
+  EXPECT_NE(why.find("threads"), std::string::npos);
   GlobalProblem p;
   p.workspace = geometry::Box(geometry::Vec2(0, 0), geometry::Vec2(1, 1));
   EXPECT_EQ(PlanGlobal(p, o).status, GlobalPlanStatus::kInvalidProblem);
+}
+
+// The second thread only moves work: on maps with many segments (regions
+// reused and not, views built ahead by the helper) and on maps without a
+// path, one thread and two give the same plan, bit for bit. The maps are
+// large enough (>= 500 obstacle vertices) for the planner to start it.
+TEST(GlobalPlanner, TwoThreadsPlanExactlyWhatOneDoes) {
+  int compared = 0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    const GlobalProblem p = ProblemFor(900 + seed, 0.1 + 0.05 * static_cast<double>(seed % 4), 90);
+    std::size_t vertices = 0;
+    for (const auto& o : p.obstacles) vertices += o.size();
+    ASSERT_GE(vertices, 500u);
+    GlobalPlannerOptions one = Quick(), two = Quick();
+    one.threads = 1;
+    two.threads = 2;
+    const GlobalPlan a = PlanGlobal(p, one), b = PlanGlobal(p, two);
+    ASSERT_EQ(a.status, b.status) << seed;
+    EXPECT_EQ(a.reason, b.reason);
+    EXPECT_EQ(a.path, b.path);
+    ASSERT_EQ(a.regions.size(), b.regions.size());
+    for (std::size_t i = 0; i < a.regions.size(); ++i) {
+      EXPECT_EQ(a.regions[i].polygon.vertices(), b.regions[i].polygon.vertices()) << seed << " region " << i;
+      EXPECT_EQ(a.regions[i].reused, b.regions[i].reused);
+    }
+    ASSERT_EQ(a.start_region.has_value(), b.start_region.has_value());
+    if (a.start_region) EXPECT_EQ(a.start_region->polygon.vertices(), b.start_region->polygon.vertices());
+    ASSERT_EQ(a.goal_region.has_value(), b.goal_region.has_value());
+    if (a.goal_region) EXPECT_EQ(a.goal_region->polygon.vertices(), b.goal_region->polygon.vertices());
+    EXPECT_EQ(a.reference.samples, b.reference.samples);
+    compared += a.ok() && a.regions.size() > 3;
+  }
+  EXPECT_GE(compared, 6);  // most maps give a plan of several regions to compare
 }
 
 }  // namespace

@@ -44,6 +44,14 @@ struct GlobalPlannerOptions {
   /// a tenth of a millimetre. GlobalPlan::dilation_radius is the radius used.
   /// Must be > 0.
   double min_clearance = 1e-4;
+  /// Threads the stage may use. Default 2; must be >= 1. With 1 everything
+  /// runs on the caller's thread. With 2 or more a second thread builds the
+  /// free space among the undilated obstacles beside the path search, and
+  /// the start's and goal's regions (then views ahead) beside the segments'
+  /// regions; more are not used. Maps of fewer than 500 obstacle vertices
+  /// use one (a thread costs about as much to start as it saves there).
+  /// The plan is the same for every value.
+  int threads = 2;
 
   /// True when every option is usable; otherwise false with `error` set.
   bool IsValid(std::string* error) const;
