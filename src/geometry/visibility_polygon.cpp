@@ -135,10 +135,17 @@ Vec2 OnEdgeLine(const Vec2& o, const Vec2& d, const BoundaryEdge& e) {
 // (from an eighth of the farthest edge, at least 1 m) query the R-tree, and a hit within a probe's length is the nearest, since
 // every edge met that early crosses the probe. Ties go to the lower edge
 // index, as a scan of all edges in order would.
-const BoundaryEdge* FirstHit(const Scene& scene, const Vec2& o, const Vec2& d) {
+//
+// `hint`, the edge the previous wedge hit (usually this one's too), bounds
+// the first probe: every edge met before it crosses the probe from o to
+// where the ray meets it, and that probe is as short as a probe can be.
+const BoundaryEdge* FirstHit(const Scene& scene, const Vec2& o, const Vec2& d, const BoundaryEdge* hint) {
   double best = std::numeric_limits<double>::infinity();
   std::size_t hit = scene.edges.size();
-  for (double reach = std::max(1.0, scene.farthest / 8.0);; reach *= 4.0) {
+  double first_reach = std::max(1.0, scene.farthest / 8.0);
+  if (hint != nullptr)
+    if (const auto t = RayHit(o, d, *hint)) first_reach = *t;
+  for (double reach = first_reach;; reach = std::max(4.0 * reach, 1.0)) {
     const Segment probe(o, Vec2(o + reach * d));
     scene.index.query(bgi::intersects(probe), boost::make_function_output_iterator([&](const auto& value) {
                         const std::size_t i = value.second;
@@ -170,6 +177,7 @@ Polygon VisibilityPolygon(const MultiPolygon& region, const Vec2& o) {
   if (angles.empty()) return {};
 
   VertexList boundary;
+  const BoundaryEdge* previous = nullptr;
   const std::size_t k = angles.size();
   for (std::size_t i = 0; i < k; ++i) {
     const double a0 = angles[i];
@@ -180,8 +188,9 @@ Polygon VisibilityPolygon(const MultiPolygon& region, const Vec2& o) {
       boundary.push_back(o);
       continue;
     }
-    const BoundaryEdge* hit = FirstHit(scene, o, mid);
+    const BoundaryEdge* hit = FirstHit(scene, o, mid, previous);
     if (hit == nullptr) continue;  // unbounded wedge: o is not inside a bounded region
+    previous = hit;
     boundary.push_back(OnEdgeLine(o, Direction(a0), *hit));
     boundary.push_back(OnEdgeLine(o, Direction(a1), *hit));
   }
