@@ -1,7 +1,6 @@
 #include "coopmmr/geometry/visibility_graph.hpp"
 
 #include <algorithm>
-#include <boost/function_output_iterator.hpp>
 #include <queue>
 #include <cmath>
 
@@ -44,22 +43,25 @@ struct IndexedRegion {
     }
     tree = EdgeBoxTree(edges, kTouch);
   }
-  // Every edge within kTouch of the segment [a, b] (and a few more).
+  // Every edge within kTouch of the segment [a, b] (and a few more), until
+  // f returns false: a blocked segment, most of those A* tests, stops at
+  // its first crossing instead of visiting every edge along it.
   template <typename F>
   void ForEachEdgeNear(const Vec2& a, const Vec2& b, F&& f) const {
-    tree.query(bgi::intersects(Segment(a, b)), boost::make_function_output_iterator([&](const auto& value) {
-                 f(edges[value.second].first, edges[value.second].second);
-               }));
+    for (auto it = tree.qbegin(bgi::intersects(Segment(a, b))); it != tree.qend(); ++it)
+      if (!f(edges[it->second].first, edges[it->second].second)) return;
   }
 };
 
-// Sign of the orientation of c relative to a->b, zero within kTouch metres.
-int Side(const Vec2& a, const Vec2& b, const Vec2& c) {
-  const double len = (b - a).norm();
-  const double o = Orient(a, b, c);
+// Sign of an orientation o = Orient(a, b, c), zero within kTouch metres of
+// the line, given len = |b - a|.
+int SideOf(double o, double len) {
   if (std::abs(o) <= kTouch * std::max(len, 1e-300)) return 0;
   return o > 0 ? 1 : -1;
 }
+
+// Sign of the orientation of c relative to a->b, zero within kTouch metres.
+int Side(const Vec2& a, const Vec2& b, const Vec2& c) { return SideOf(Orient(a, b, c), (b - a).norm()); }
 
 }  // namespace
 
@@ -75,14 +77,16 @@ bool SegmentInIndexedRegion(const IndexedRegion& index, const Vec2& a, const Vec
     const double o = Orient(a, b, c);
     return std::abs(o) <= touch_ab ? 0 : (o > 0 ? 1 : -1);
   };
+  auto crosses_ab = [&](const Vec2& p, const Vec2& q, int sp, int sq) {
+    return sp * sq < 0 && Side(p, q, a) * Side(p, q, b) < 0;
+  };
   cuts.assign({0.0, 1.0});
   bool blocked = false;
   index.ForEachEdgeNear(a, b, [&](const Vec2& p, const Vec2& q) {
-    if (blocked) return;
     const int sp = side_ab(p), sq = side_ab(q);
-    if (sp * sq < 0 && Side(p, q, a) * Side(p, q, b) < 0) {
+    if (crosses_ab(p, q, sp, sq)) {
       blocked = true;  // proper crossing
-      return;
+      return false;
     }
     // Boundary vertices on the segment split it into stretches to test.
     for (const auto& [v, sv] : {std::pair{&p, sp}, std::pair{&q, sq}}) {
@@ -91,6 +95,7 @@ bool SegmentInIndexedRegion(const IndexedRegion& index, const Vec2& a, const Vec
         if (t > 0.0 && t < 1.0) cuts.push_back(t);
       }
     }
+    return true;
   });
   if (blocked) return false;
   std::sort(cuts.begin(), cuts.end());
@@ -119,27 +124,46 @@ struct Node {
   bool on_ring = false;
 };
 
-// A line through a ring vertex can be part of a shortest path only if both
-// of the vertex's neighbours lie on one side of it (or on it).
-bool TangentAt(const Node& n, const Vec2& other) {
-  if (!n.on_ring) return true;
-  const int s1 = Side(n.p, other, n.prev);
-  const int s2 = Side(n.p, other, n.next);
-  return s1 * s2 >= 0;
-}
+// The two geometric filters on an edge u -> v out of a popped node u, with
+// what depends only on u (its incoming line) computed once per pop and the
+// sides of u's and v's ring neighbours against the line uv once per edge:
+// - a line through a ring vertex can be part of a shortest path only if
+//   both of the vertex's neighbours lie on one side of it (or on it);
+// - a shortest path bends at a vertex only around it: turning left at u
+//   (from its predecessor to v), the corner's ring neighbours lie left of
+//   (or on) both lines, so the bend hugs the obstacle; otherwise cutting the
+//   corner is shorter and free. Going straight on passes.
+class EdgeFilter {
+ public:
+  EdgeFilter(const Node& u, const Node* from) : u_(u), from_(u.on_ring ? from : nullptr) {
+    if (from_ == nullptr) return;
+    in_len_ = (u.p - from_->p).norm();
+    in_prev_ = SideOf(Orient(from_->p, u.p, u.prev), in_len_);
+    in_next_ = SideOf(Orient(from_->p, u.p, u.next), in_len_);
+  }
+  // `len` is |v.p - u.p|.
+  bool Passes(const Node& v, double len) const {
+    int prev = 0, next = 0;  // sides of u's neighbours against u -> v
+    if (u_.on_ring) {
+      prev = SideOf(Orient(u_.p, v.p, u_.prev), len);
+      next = SideOf(Orient(u_.p, v.p, u_.next), len);
+    }
+    if (from_ != nullptr) {
+      const int turn = SideOf(Orient(from_->p, u_.p, v.p), in_len_);
+      if (turn != 0 && (in_prev_ * turn < 0 || prev * turn < 0 || in_next_ * turn < 0 || next * turn < 0))
+        return false;
+    }
+    if (prev * next < 0) return false;
+    if (!v.on_ring) return true;
+    return SideOf(Orient(v.p, u_.p, v.prev), len) * SideOf(Orient(v.p, u_.p, v.next), len) >= 0;
+  }
 
-// A shortest path bends at a vertex only around it: turning left at n
-// (from `from` to `to`), the corner's ring neighbours lie left of (or on)
-// both lines, so the bend hugs the obstacle; otherwise cutting the corner
-// is shorter and free. Going straight on passes.
-bool WrapsAround(const Node& n, const Vec2& from, const Vec2& to) {
-  if (!n.on_ring) return true;
-  const int turn = Side(from, n.p, to);
-  if (turn == 0) return true;
-  for (const Vec2& q : {n.prev, n.next})
-    if (Side(from, n.p, q) * turn < 0 || Side(n.p, to, q) * turn < 0) return false;
-  return true;
-}
+ private:
+  const Node& u_;
+  const Node* from_;
+  double in_len_ = 0.0;
+  int in_prev_ = 0, in_next_ = 0;
+};
 
 std::vector<Node> CollectNodes(const MultiPolygon& region) {
   std::vector<Node> nodes;
@@ -181,6 +205,8 @@ ShortestPathResult ShortestPath(const MultiPolygon& free_space, const Vec2& star
   // is the graph's shortest, as Dijkstra's over every edge would give.
   const std::size_t n = nodes.size();
   const auto start_node = static_cast<std::size_t>(s), goal_node = static_cast<std::size_t>(g);
+  std::vector<double> to_goal(n);
+  for (std::size_t v = 0; v < n; ++v) to_goal[v] = (goal - nodes[v].p).norm();
   std::vector<double> dist(n, std::numeric_limits<double>::infinity());
   std::vector<std::size_t> pred(n, n);
   std::vector<char> closed(n, 0);
@@ -195,19 +221,20 @@ ShortestPathResult ShortestPath(const MultiPolygon& free_space, const Vec2& star
     if (closed[u]) continue;
     closed[u] = 1;
     if (u == goal_node) break;
+    const EdgeFilter filter(nodes[u], pred[u] != n ? &nodes[pred[u]] : nullptr);
     for (std::size_t v = 0; v < n; ++v) {
       if (closed[v]) continue;
-      const double through_u = dist[u] + (nodes[u].p - nodes[v].p).norm();
+      const double len = (nodes[v].p - nodes[u].p).norm();
+      const double through_u = dist[u] + len;
       if (through_u >= dist[v]) continue;
       // No path through v can beat the goal's current one.
-      if (through_u + (goal - nodes[v].p).norm() >= dist[goal_node]) continue;
-      if (pred[u] != n && !WrapsAround(nodes[u], nodes[pred[u]].p, nodes[v].p)) continue;
-      if (!TangentAt(nodes[u], nodes[v].p) || !TangentAt(nodes[v], nodes[u].p)) continue;
+      if (through_u + to_goal[v] >= dist[goal_node]) continue;
+      if (!filter.Passes(nodes[v], len)) continue;
       if (!SegmentInIndexedRegion(index, nodes[u].p, nodes[v].p, scratch)) continue;
       ++edges;
       dist[v] = through_u;
       pred[v] = u;
-      open.push({through_u + (goal - nodes[v].p).norm(), v});
+      open.push({through_u + to_goal[v], v});
     }
   }
   result.graph_nodes = static_cast<int>(n);
