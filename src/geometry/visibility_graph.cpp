@@ -1,6 +1,7 @@
 #include "coopmmr/geometry/visibility_graph.hpp"
 
 #include <algorithm>
+#include <boost/function_output_iterator.hpp>
 #include <queue>
 #include <cmath>
 
@@ -44,12 +45,24 @@ struct IndexedRegion {
     tree = EdgeBoxTree(edges, kTouch);
   }
   // Every edge within kTouch of the segment [a, b] (and a few more), until
-  // f returns false: a blocked segment, most of those A* tests, stops at
-  // its first crossing instead of visiting every edge along it.
+  // f returns false. On large maps a blocked segment, most of those A*
+  // tests, then stops at its first crossing instead of visiting every edge
+  // along it (an R-tree query iterator); on small ones Boost's visitor
+  // query, which cannot stop, is cheaper (paper_sim's segment tests: 365 k
+  // instructions by the visitor, 614 k by the iterator; the MovingAI-style
+  // grid's, 8688 edges: 372 M against 262 M).
   template <typename F>
   void ForEachEdgeNear(const Vec2& a, const Vec2& b, F&& f) const {
-    for (auto it = tree.qbegin(bgi::intersects(Segment(a, b))); it != tree.qend(); ++it)
-      if (!f(edges[it->second].first, edges[it->second].second)) return;
+    constexpr std::size_t kEdgesForEarlyExit = 2000;
+    if (edges.size() >= kEdgesForEarlyExit) {
+      for (auto it = tree.qbegin(bgi::intersects(Segment(a, b))); it != tree.qend(); ++it)
+        if (!f(edges[it->second].first, edges[it->second].second)) return;
+      return;
+    }
+    bool go_on = true;
+    tree.query(bgi::intersects(Segment(a, b)), boost::make_function_output_iterator([&](const auto& value) {
+                 if (go_on) go_on = f(edges[value.second].first, edges[value.second].second);
+               }));
   }
 };
 
