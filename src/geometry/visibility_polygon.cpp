@@ -159,9 +159,101 @@ const BoundaryEdge* FirstHit(const Scene& scene, const Vec2& o, const Vec2& d, c
   }
 }
 
+// The first edge of each wedge by a sweep over the wedges in angle order:
+// an edge can meet a ray only within its angular span seen from o, so only
+// the edges whose span (widened by 1e-7 rad) holds the wedge's direction
+// are tried, and the nearest of them, ties to the lower index, is the one
+// FirstHit finds among all edges. Edges that come within a micrometre of o,
+// or whose span is nearly half a turn, are tried for every wedge: their
+// span from o is ill-conditioned. On small maps, where each ray meets a
+// few dozen spans, this is several times cheaper than the R-tree probes.
+class SpanSweep {
+ public:
+  SpanSweep(const Scene& scene, const Vec2& o) : scene_(scene), o_(o) {
+    constexpr double kWiden = 1e-7;  // rad
+    constexpr double kNear = 1e-6;   // m
+    const double pi = std::numbers::pi;
+    for (std::size_t j = 0; j < scene.edges.size(); ++j) {
+      const BoundaryEdge& e = scene.edges[j];
+      const Vec2 wp = e.p - o, wq = e.q - o;
+      const double len = (e.q - e.p).norm();
+      if (DistanceToSegment(o, e.p, e.q) < kNear || std::min(wp.norm(), wq.norm()) < 1e-5 * len) {
+        always_.push_back(j);
+        continue;
+      }
+      double from = std::atan2(wp.y(), wp.x()), to = std::atan2(wq.y(), wq.x());
+      if (Cross(wp, wq) < 0) std::swap(from, to);  // counter-clockwise from `from` to `to`
+      double span = to - from;
+      if (span < 0) span += 2 * pi;
+      if (span > pi - 1e-6) {
+        always_.push_back(j);
+        continue;
+      }
+      from -= kWiden;
+      to = from + span + 2 * kWiden;
+      // Angles in [-pi, pi): a span over the cut is entered twice.
+      if (from < -pi) from += 2 * pi, to += 2 * pi;
+      spans_.push_back({from, std::min(to, pi), j});
+      if (to > pi) spans_.push_back({-pi, to - 2 * pi, j});
+    }
+    starts_.resize(spans_.size());
+    ends_.resize(spans_.size());
+    for (std::size_t i = 0; i < spans_.size(); ++i) starts_[i] = ends_[i] = i;
+    std::sort(starts_.begin(), starts_.end(), [&](std::size_t a, std::size_t b) { return spans_[a].from < spans_[b].from; });
+    std::sort(ends_.begin(), ends_.end(), [&](std::size_t a, std::size_t b) { return spans_[a].to < spans_[b].to; });
+    slot_.assign(spans_.size(), kNone);
+  }
+
+  // The first edge along direction d at angle theta; angles must not
+  // decrease between calls.
+  const BoundaryEdge* FirstHit(const Vec2& d, double theta) {
+    while (next_start_ < starts_.size() && spans_[starts_[next_start_]].from <= theta) Add(starts_[next_start_++]);
+    while (next_end_ < ends_.size() && spans_[ends_[next_end_]].to < theta) Remove(ends_[next_end_++]);
+    double best = std::numeric_limits<double>::infinity();
+    std::size_t hit = scene_.edges.size();
+    auto consider = [&](std::size_t j) {
+      if (const auto t = RayHit(o_, d, scene_.edges[j]); t && (*t < best || (*t == best && j < hit))) {
+        best = *t;
+        hit = j;
+      }
+    };
+    for (std::size_t i : active_) consider(spans_[i].edge);
+    for (std::size_t j : always_) consider(j);
+    return hit < scene_.edges.size() ? &scene_.edges[hit] : nullptr;
+  }
+
+ private:
+  struct Span {
+    double from, to;
+    std::size_t edge;
+  };
+  static constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+  void Add(std::size_t i) {
+    slot_[i] = active_.size();
+    active_.push_back(i);
+  }
+  void Remove(std::size_t i) {
+    if (slot_[i] == kNone) return;
+    const std::size_t last = active_.back();
+    active_[slot_[i]] = last;
+    slot_[last] = slot_[i];
+    active_.pop_back();
+    slot_[i] = kNone;
+  }
+  const Scene& scene_;
+  Vec2 o_;
+  std::vector<Span> spans_;
+  std::vector<std::size_t> always_, starts_, ends_, active_, slot_;
+  std::size_t next_start_ = 0, next_end_ = 0;
+};
+
 }  // namespace
 
 Polygon VisibilityPolygon(const MultiPolygon& region, const Vec2& o) {
+  return VisibilityPolygon(region, o, RayCasting::kAuto);
+}
+
+Polygon VisibilityPolygon(const MultiPolygon& region, const Vec2& o, RayCasting casting) {
   if (!bg::covered_by(o, region)) return {};
   const Scene scene = Collect(region, o);
 
@@ -176,6 +268,12 @@ Polygon VisibilityPolygon(const MultiPolygon& region, const Vec2& o) {
                angles.end());
   if (angles.empty()) return {};
 
+  constexpr std::size_t kEdgesForRTree = 1000;
+  if (casting == RayCasting::kAuto)
+    casting = scene.edges.size() < kEdgesForRTree ? RayCasting::kSpanSweep : RayCasting::kRTreeProbes;
+  std::optional<SpanSweep> sweep;
+  if (casting == RayCasting::kSpanSweep) sweep.emplace(scene, o);
+
   VertexList boundary;
   const BoundaryEdge* previous = nullptr;
   const std::size_t k = angles.size();
@@ -183,12 +281,17 @@ Polygon VisibilityPolygon(const MultiPolygon& region, const Vec2& o) {
     const double a0 = angles[i];
     const double a1 = (i + 1 < k) ? angles[i + 1] : angles[0] + 2.0 * std::numbers::pi;
     if (a1 - a0 < 1e-13) continue;
-    const Vec2 mid = Direction(0.5 * (a0 + a1));
+    const double mid_angle = 0.5 * (a0 + a1);
+    const Vec2 mid = Direction(mid_angle);
     if (scene.cones.Blocked(mid)) {
       boundary.push_back(o);
       continue;
     }
-    const BoundaryEdge* hit = FirstHit(scene, o, mid, previous);
+    // The wedge across the angle cut (the last) comes after every other,
+    // at an angle below theirs once wrapped: the probes take it.
+    const bool wraps = mid_angle >= std::numbers::pi;
+    const BoundaryEdge* hit =
+        sweep && !wraps ? sweep->FirstHit(mid, mid_angle) : FirstHit(scene, o, mid, previous);
     if (hit == nullptr) continue;  // unbounded wedge: o is not inside a bounded region
     previous = hit;
     boundary.push_back(OnEdgeLine(o, Direction(a0), *hit));

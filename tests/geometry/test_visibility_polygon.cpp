@@ -54,6 +54,51 @@ TEST(VisibilityPolygon, MatchesSegmentTestsOnRandomConcaveMaps) {
   EXPECT_GT(checked, 5000);
 }
 
+// The span sweep and the R-tree probes are two ways to the same first edge
+// of every wedge: the same polygon, point for point, from free points, from
+// boundary vertices and from edge midpoints (the viewpoints of r_f = 0), on
+// maps from sparse to dense, and on a grid map where many vertices line up.
+TEST(VisibilityPolygon, SpanSweepAndRTreeProbesGiveTheSamePolygon) {
+  std::mt19937 rng(11);
+  int compared = 0;
+  auto compare = [&](const MultiPolygon& free, const Vec2& o, const std::string& where) {
+    const Polygon a = VisibilityPolygon(free, o, RayCasting::kRTreeProbes);
+    const Polygon b = VisibilityPolygon(free, o, RayCasting::kSpanSweep);
+    ASSERT_EQ(a.outer().size(), b.outer().size()) << where;
+    for (std::size_t i = 0; i < a.outer().size(); ++i)
+      ASSERT_EQ(a.outer()[i], b.outer()[i]) << where << " vertex " << i;
+    compared += !a.outer().empty();
+  };
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    const auto map = scenario::GenerateRandomMap(
+        seed, {.num_obstacles = 2 + static_cast<int>(seed % 5) * 4, .concave_fraction = 0.6});
+    const MultiPolygon free = FreeRegion(map);
+    const std::string at = "seed " + std::to_string(seed);
+    compare(free, map.start, at + " start");
+    compare(free, map.goal, at + " goal");
+    std::uniform_real_distribution<double> u(0, map.workspace.max_corner().x());
+    for (int i = 0; i < 10; ++i) {
+      const Vec2 x(u(rng), u(rng));
+      if (bg::covered_by(x, free)) compare(free, x, at + " free point");
+    }
+    const Ring& ring = free.front().inners().empty() ? free.front().outer() : free.front().inners().front();
+    for (std::size_t i = 0; i + 1 < ring.size(); i += 3) {
+      compare(free, ring[i], at + " vertex");
+      compare(free, Vec2(0.5 * (ring[i] + ring[i + 1])), at + " edge midpoint");
+    }
+  }
+  // A grid of unit blocks: vertices on common lines through many viewpoints.
+  MultiPolygon blocks;
+  for (int i = 1; i < 9; i += 2)
+    for (int j = 1; j < 9; j += 2) blocks.push_back(ToPolygon(Box(Vec2(i, j), Vec2(i + 1, j + 1))));
+  MultiPolygon grid;
+  bg::difference(ToPolygon(Box(Vec2(0, 0), Vec2(10, 10))), blocks, grid);
+  for (double x = 0.0; x <= 10.0; x += 0.5)
+    for (double y = 0.0; y <= 10.0; y += 0.5)
+      if (bg::covered_by(Vec2(x, y), grid)) compare(grid, Vec2(x, y), "grid");
+  EXPECT_GT(compared, 600);
+}
+
 TEST(VisibilityPolygon, InAnEmptyRoomIsTheRoom) {
   MultiPolygon room{ToPolygon(Box(Vec2(0, 0), Vec2(3, 2)))};
   const Polygon v = VisibilityPolygon(room, Vec2(1, 1));

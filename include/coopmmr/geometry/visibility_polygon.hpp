@@ -21,4 +21,16 @@ namespace coopmmr::geometry {
 /// @returns V(o), counter-clockwise, simple; empty when o is outside.
 Polygon VisibilityPolygon(const MultiPolygon& region, const Vec2& o);
 
+/// How each wedge finds its first edge; the answer is the same either way
+/// (the nearest edge the wedge's middle ray meets, ties to the lower edge
+/// index), only the cost differs:
+/// - kRTreeProbes: R-tree probes along the ray, the first as far as the
+///   edge the previous wedge hit;
+/// - kSpanSweep: a sweep over the wedges in angle order, trying only the
+///   edges whose angular span from o holds the ray;
+/// - kAuto (the default above): the sweep below 1000 region edges, where a
+///   ray meets a few dozen spans, the probes above.
+enum class RayCasting { kAuto, kRTreeProbes, kSpanSweep };
+Polygon VisibilityPolygon(const MultiPolygon& region, const Vec2& o, RayCasting casting);
+
 }  // namespace coopmmr::geometry
