@@ -20,6 +20,7 @@ set(COOPMMR_CORE_SOURCES
   geometry/convexify.cpp
   geometry/half_plane_cut.cpp
   geometry/box_tree.cpp
+  geometry/region_locator.cpp
   scenario/dynamic_obstacle.cpp
   scenario/load.cpp
   scenario/random_map.cpp

@@ -7,6 +7,7 @@
 
 #include "coopmmr/geometry/box_tree.hpp"
 #include "coopmmr/geometry/polygon.hpp"
+#include "coopmmr/geometry/region_locator.hpp"
 
 namespace coopmmr::geometry {
 
@@ -33,54 +34,17 @@ struct IndexedRegion {
   const MultiPolygon* region = nullptr;
   std::vector<std::pair<Vec2, Vec2>> edges;
   BoxTree tree;
+  RegionLocator locator;
 
-  // The region's rings, each as a polygon of its own (holes reversed) with
-  // its box in an R-tree: x is covered by the region when some outer ring
-  // covers it and no hole of that polygon holds it strictly inside, so a
-  // point test meets the few rings whose boxes hold x instead of every
-  // vertex of the region (Boost's covered_by on the whole multi-polygon was
-  // a tenth of the drawn warehouse's offline stage).
-  std::vector<Polygon> rings;
-  std::vector<std::size_t> owner;  // polygon of each ring
-  std::vector<bool> is_hole;
-  BoxTree ring_tree;
-
-  explicit IndexedRegion(const MultiPolygon& r) : region(&r) {
+  explicit IndexedRegion(const MultiPolygon& r) : region(&r), locator(r) {
     const auto add = [&](const Ring& ring) {
       for (std::size_t i = 0; i + 1 < ring.size(); ++i) edges.push_back({ring[i], ring[i + 1]});
     };
-    for (std::size_t k = 0; k < r.size(); ++k) {
-      const Polygon& poly = r[k];
+    for (const Polygon& poly : r) {
       add(poly.outer());
-      rings.emplace_back().outer() = poly.outer();
-      owner.push_back(k);
-      is_hole.push_back(false);
-      for (const Ring& hole : poly.inners()) {
-        add(hole);
-        Polygon h;
-        h.outer().assign(hole.rbegin(), hole.rend());
-        rings.push_back(std::move(h));
-        owner.push_back(k);
-        is_hole.push_back(true);
-      }
+      for (const Ring& hole : poly.inners()) add(hole);
     }
     tree = EdgeBoxTree(edges, kTouch);
-    ring_tree = PolygonBoxTree(rings);
-  }
-  // bg::covered_by(x, *region), by the rings near x.
-  bool Covers(const Vec2& x) const {
-    std::vector<std::size_t> near;
-    ring_tree.query(bgi::intersects(x), boost::make_function_output_iterator([&](const auto& value) {
-                      near.push_back(value.second);
-                    }));
-    for (std::size_t i : near) {
-      if (is_hole[i] || !bg::covered_by(x, rings[i])) continue;
-      const bool in_a_hole = std::any_of(near.begin(), near.end(), [&](std::size_t j) {
-        return is_hole[j] && owner[j] == owner[i] && bg::within(x, rings[j]);
-      });
-      if (!in_a_hole) return true;
-    }
-    return false;
   }
   // Every edge within kTouch of the segment [a, b] (and a few more), until
   // f returns false. On large maps a blocked segment, most of those A*
@@ -155,7 +119,7 @@ bool SegmentInIndexedRegion(const IndexedRegion& index, const Vec2& a, const Vec
     const Vec2 mid = a + 0.5 * (cuts[i] + cuts[i + 1]) * ab;
     // A stretch along a boundary edge has its midpoint on the boundary,
     // where rounding can put it 1e-17 m outside.
-    if (!index.Covers(mid) && bg::distance(mid, region) > kTouch) return false;
+    if (!index.locator.Covers(mid) && bg::distance(mid, region) > kTouch) return false;
   }
   return true;
 }

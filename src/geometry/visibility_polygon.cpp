@@ -17,9 +17,7 @@ namespace bgi = boost::geometry::index;
 
 constexpr double kOnPoint = 1e-10;  // m: a vertex this close to o is at o
 
-struct BoundaryEdge {
-  Vec2 p, q;
-};
+using BoundaryEdge = VisibilityScene::Edge;
 
 Vec2 Direction(double angle) { return {std::cos(angle), std::sin(angle)}; }
 
@@ -63,43 +61,29 @@ class BoundaryCones {
   std::vector<Vec2> edge_dirs_;
 };
 
+// What a viewpoint adds to the shared scene: the vertices to look at, the
+// cones it cannot look into, and how far any edge is.
 struct Scene {
-  std::vector<BoundaryEdge> edges;
+  const VisibilityScene& shared;
   std::vector<Vec2> vertices;
   BoundaryCones cones;
-  // The edges' boxes (a nanometre wider than the edges, so every edge the
-  // ray test accepts is found) by index, and how far any edge is from o.
-  BoxTree index;
   double farthest = 0.0;
+  const std::vector<BoundaryEdge>& edges() const { return shared.edges(); }
 };
 
-Scene Collect(const MultiPolygon& region, const Vec2& o) {
-  Scene s;
-  auto ring = [&](const Ring& r) {
-    const VertexList v = OpenVertices(r);
-    const std::size_t n = v.size();
-    for (std::size_t i = 0; i < n; ++i) {
-      const Vec2& a = v[i];
-      const Vec2& b = v[(i + 1) % n];
-      s.edges.push_back({a, b});
-      if ((a - o).norm() <= kOnPoint) {
-        s.cones.AddVertex(b - a, v[(i + n - 1) % n] - a);
-      } else {
-        s.vertices.push_back(a);
-        if ((b - o).norm() > kOnPoint && DistanceToSegment(o, a, b) <= kOnPoint) s.cones.AddEdge(b - a);
-      }
+Scene Collect(const VisibilityScene& shared, const Vec2& o) {
+  Scene s{shared, {}, {}, 0.0};
+  for (const BoundaryEdge& e : shared.edges()) {
+    const Vec2& a = e.p;
+    const Vec2& b = e.q;
+    if ((a - o).norm() <= kOnPoint) {
+      s.cones.AddVertex(b - a, e.before - a);
+    } else {
+      s.vertices.push_back(a);
+      if ((b - o).norm() > kOnPoint && DistanceToSegment(o, a, b) <= kOnPoint) s.cones.AddEdge(b - a);
     }
-  };
-  for (const Polygon& p : region) {
-    ring(p.outer());
-    for (const Ring& h : p.inners()) ring(h);
-  }
-  std::vector<std::pair<Vec2, Vec2>> segments;
-  for (const auto& [a, b] : s.edges) {
-    segments.push_back({a, b});
     s.farthest = std::max({s.farthest, (a - o).norm(), (b - o).norm()});
   }
-  s.index = EdgeBoxTree(segments, 1e-9);
   return s;
 }
 
@@ -141,20 +125,20 @@ Vec2 OnEdgeLine(const Vec2& o, const Vec2& d, const BoundaryEdge& e) {
 // where the ray meets it, and that probe is as short as a probe can be.
 const BoundaryEdge* FirstHit(const Scene& scene, const Vec2& o, const Vec2& d, const BoundaryEdge* hint) {
   double best = std::numeric_limits<double>::infinity();
-  std::size_t hit = scene.edges.size();
+  std::size_t hit = scene.edges().size();
   double first_reach = std::max(1.0, scene.farthest / 8.0);
   if (hint != nullptr)
     if (const auto t = RayHit(o, d, *hint)) first_reach = *t;
   for (double reach = first_reach;; reach = std::max(4.0 * reach, 1.0)) {
     const Segment probe(o, Vec2(o + reach * d));
-    scene.index.query(bgi::intersects(probe), boost::make_function_output_iterator([&](const auto& value) {
+    scene.shared.index().query(bgi::intersects(probe), boost::make_function_output_iterator([&](const auto& value) {
                         const std::size_t i = value.second;
-                        if (const auto t = RayHit(o, d, scene.edges[i]); t && (*t < best || (*t == best && i < hit))) {
+                        if (const auto t = RayHit(o, d, scene.edges()[i]); t && (*t < best || (*t == best && i < hit))) {
                           best = *t;
                           hit = i;
                         }
                       }));
-    if (best <= reach) return &scene.edges[hit];
+    if (best <= reach) return &scene.edges()[hit];
     if (reach > scene.farthest + 1.0) return nullptr;
   }
 }
@@ -173,8 +157,8 @@ class SpanSweep {
     constexpr double kWiden = 1e-7;  // rad
     constexpr double kNear = 1e-6;   // m
     const double pi = std::numbers::pi;
-    for (std::size_t j = 0; j < scene.edges.size(); ++j) {
-      const BoundaryEdge& e = scene.edges[j];
+    for (std::size_t j = 0; j < scene.edges().size(); ++j) {
+      const BoundaryEdge& e = scene.edges()[j];
       const Vec2 wp = e.p - o, wq = e.q - o;
       const double len = (e.q - e.p).norm();
       if (DistanceToSegment(o, e.p, e.q) < kNear || std::min(wp.norm(), wq.norm()) < 1e-5 * len) {
@@ -210,16 +194,16 @@ class SpanSweep {
     while (next_start_ < starts_.size() && spans_[starts_[next_start_]].from <= theta) Add(starts_[next_start_++]);
     while (next_end_ < ends_.size() && spans_[ends_[next_end_]].to < theta) Remove(ends_[next_end_++]);
     double best = std::numeric_limits<double>::infinity();
-    std::size_t hit = scene_.edges.size();
+    std::size_t hit = scene_.edges().size();
     auto consider = [&](std::size_t j) {
-      if (const auto t = RayHit(o_, d, scene_.edges[j]); t && (*t < best || (*t == best && j < hit))) {
+      if (const auto t = RayHit(o_, d, scene_.edges()[j]); t && (*t < best || (*t == best && j < hit))) {
         best = *t;
         hit = j;
       }
     };
     for (std::size_t i : active_) consider(spans_[i].edge);
     for (std::size_t j : always_) consider(j);
-    return hit < scene_.edges.size() ? &scene_.edges[hit] : nullptr;
+    return hit < scene_.edges().size() ? &scene_.edges()[hit] : nullptr;
   }
 
  private:
@@ -249,13 +233,32 @@ class SpanSweep {
 
 }  // namespace
 
+VisibilityScene::VisibilityScene(const MultiPolygon& region) : locator_(region) {
+  auto ring = [&](const Ring& r) {
+    const VertexList v = OpenVertices(r);
+    const std::size_t n = v.size();
+    for (std::size_t i = 0; i < n; ++i) edges_.push_back({v[i], v[(i + 1) % n], v[(i + n - 1) % n]});
+  };
+  for (const Polygon& p : region) {
+    ring(p.outer());
+    for (const Ring& h : p.inners()) ring(h);
+  }
+  std::vector<std::pair<Vec2, Vec2>> segments;
+  for (const Edge& e : edges_) segments.push_back({e.p, e.q});
+  index_ = EdgeBoxTree(segments, 1e-9);
+}
+
 Polygon VisibilityPolygon(const MultiPolygon& region, const Vec2& o) {
-  return VisibilityPolygon(region, o, RayCasting::kAuto);
+  return VisibilityPolygon(VisibilityScene(region), o, RayCasting::kAuto);
 }
 
 Polygon VisibilityPolygon(const MultiPolygon& region, const Vec2& o, RayCasting casting) {
-  if (!bg::covered_by(o, region)) return {};
-  const Scene scene = Collect(region, o);
+  return VisibilityPolygon(VisibilityScene(region), o, casting);
+}
+
+Polygon VisibilityPolygon(const VisibilityScene& shared, const Vec2& o, RayCasting casting) {
+  if (!shared.Covers(o)) return {};
+  const Scene scene = Collect(shared, o);
 
   std::vector<Vec2> dirs;
   for (const Vec2& v : scene.vertices) dirs.push_back(v - o);
@@ -270,7 +273,7 @@ Polygon VisibilityPolygon(const MultiPolygon& region, const Vec2& o, RayCasting 
 
   constexpr std::size_t kEdgesForRTree = 1000;
   if (casting == RayCasting::kAuto)
-    casting = scene.edges.size() < kEdgesForRTree ? RayCasting::kSpanSweep : RayCasting::kRTreeProbes;
+    casting = scene.edges().size() < kEdgesForRTree ? RayCasting::kSpanSweep : RayCasting::kRTreeProbes;
   std::optional<SpanSweep> sweep;
   if (casting == RayCasting::kSpanSweep) sweep.emplace(scene, o);
 

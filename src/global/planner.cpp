@@ -250,14 +250,14 @@ std::optional<geometry::ConvexifyResult> ConvexRegionAround(const Polygon& a, co
 class PathViews {
  public:
   PathViews(const MultiPolygon& free, const std::vector<Vec2>& path)
-      : free_(free), path_(path), views_(path.size()), once_(std::make_unique<std::once_flag[]>(path.size())) {}
+      : scene_(free), path_(path), views_(path.size()), once_(std::make_unique<std::once_flag[]>(path.size())) {}
   const Polygon& operator[](std::size_t k) const {
-    std::call_once(once_[k], [&] { views_[k] = geometry::VisibilityPolygon(free_, path_[k]); });
+    std::call_once(once_[k], [&] { views_[k] = geometry::VisibilityPolygon(scene_, path_[k]); });
     return views_[k];
   }
 
  private:
-  const MultiPolygon& free_;
+  const geometry::VisibilityScene scene_;
   const std::vector<Vec2>& path_;
   mutable std::vector<Polygon> views_;
   std::unique_ptr<std::once_flag[]> once_;

@@ -1,6 +1,10 @@
 #pragma once
 // The exact visibility polygon of a point in a polygonal region.
 
+#include <vector>
+
+#include "coopmmr/geometry/box_tree.hpp"
+#include "coopmmr/geometry/region_locator.hpp"
 #include "coopmmr/geometry/types.hpp"
 
 namespace coopmmr::geometry {
@@ -32,5 +36,31 @@ Polygon VisibilityPolygon(const MultiPolygon& region, const Vec2& o);
 ///   ray meets a few dozen spans, the probes above.
 enum class RayCasting { kAuto, kRTreeProbes, kSpanSweep };
 Polygon VisibilityPolygon(const MultiPolygon& region, const Vec2& o, RayCasting casting);
+
+/// A region's boundary prepared once for the views from many points (the
+/// planner's path vertices): its edges in ring order with the vertex before
+/// each, their R-tree, and point location. Building it is most of a view's
+/// cost on a large map apart from the ray casts.
+class VisibilityScene {
+ public:
+  /// @pre region is valid; the scene keeps copies of what it needs.
+  explicit VisibilityScene(const MultiPolygon& region);
+  struct Edge {
+    Vec2 p, q;    ///< the ring edge p -> q
+    Vec2 before;  ///< the ring vertex before p
+  };
+  const std::vector<Edge>& edges() const { return edges_; }
+  /// The edges' boxes, a nanometre wider than the edges.
+  const BoxTree& index() const { return index_; }
+  bool Covers(const Vec2& x) const { return locator_.Covers(x); }
+
+ private:
+  std::vector<Edge> edges_;
+  BoxTree index_;
+  RegionLocator locator_;
+};
+
+/// V(o) in a prepared scene: the same polygon as from the region itself.
+Polygon VisibilityPolygon(const VisibilityScene& scene, const Vec2& o, RayCasting casting = RayCasting::kAuto);
 
 }  // namespace coopmmr::geometry
