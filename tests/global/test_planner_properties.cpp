@@ -266,9 +266,13 @@ TEST(GlobalPlanner, TwoThreadsPlanExactlyWhatOneDoes) {
       EXPECT_EQ(a.regions[i].reused, b.regions[i].reused);
     }
     ASSERT_EQ(a.start_region.has_value(), b.start_region.has_value());
-    if (a.start_region) EXPECT_EQ(a.start_region->polygon.vertices(), b.start_region->polygon.vertices());
+    if (a.start_region) {
+      EXPECT_EQ(a.start_region->polygon.vertices(), b.start_region->polygon.vertices());
+    }
     ASSERT_EQ(a.goal_region.has_value(), b.goal_region.has_value());
-    if (a.goal_region) EXPECT_EQ(a.goal_region->polygon.vertices(), b.goal_region->polygon.vertices());
+    if (a.goal_region) {
+      EXPECT_EQ(a.goal_region->polygon.vertices(), b.goal_region->polygon.vertices());
+    }
     EXPECT_EQ(a.reference.samples, b.reference.samples);
     compared += a.ok() && a.regions.size() > 3;
   }
