@@ -53,10 +53,12 @@ void PrepareOutDir(const std::string& dir) {
 
 // The scenario and its offline plan; false (and the message printed) for
 // invalid input.
-bool LoadAndPlan(const std::string& what, scenario::Scenario& s, sim::PlannedScenario& planned) {
+bool LoadAndPlan(const std::string& what, scenario::Scenario& s, sim::PlannedScenario& planned, int threads) {
   try {
     s = Load(what);
-    planned = sim::PlanScenario(s);
+    global::GlobalPlannerOptions options;
+    options.threads = threads;
+    planned = sim::PlanScenario(s, options);
   } catch (const scenario::ScenarioError& e) {
     std::cerr << "coopmmr: invalid scenario: " << e.what() << "\n";
     return false;
@@ -89,10 +91,11 @@ bool WritePlanFiles(const std::string& dir, const scenario::Scenario& s, const s
 
 }  // namespace
 
-int PlanCommand(const std::string& scenario_arg, const std::string& out_dir, const Verbosity& v, bool reproducible) {
+int PlanCommand(const std::string& scenario_arg, const std::string& out_dir, const Verbosity& v, bool reproducible,
+                int threads) {
   scenario::Scenario s;
   sim::PlannedScenario planned;
-  if (!LoadAndPlan(scenario_arg, s, planned)) return kExitInvalid;
+  if (!LoadAndPlan(scenario_arg, s, planned, threads)) return kExitInvalid;
   if (v.verbose)
     std::cerr << fmt::format("coopmmr: {} robots, formation radius {:.3f} m{}\n", s.robots.size(), planned.formation_radius,
                              s.planner.has_formation_radius() ? " (from planner.formation_radius)" : "");
@@ -137,7 +140,8 @@ std::string SnapshotName(double t) { return fmt::format("snapshot_t{:07.2f}.png"
 int RunCommand(const std::string& scenario_arg, const std::string& out_dir, const Verbosity& v, const RunFlags& flags) {
   scenario::Scenario s;
   sim::PlannedScenario planned;
-  if (!LoadAndPlan(scenario_arg.empty() ? std::string("paper_sim") : scenario_arg, s, planned)) return kExitInvalid;
+  if (!LoadAndPlan(scenario_arg.empty() ? std::string("paper_sim") : scenario_arg, s, planned, flags.threads))
+    return kExitInvalid;
   if (!v.quiet && scenario_arg.empty()) std::cerr << "coopmmr: no scenario given: running the built-in paper_sim\n";
   if (!WritePlanFiles(out_dir, s, planned, flags.reproducible)) return kExitInvalid;
   const global::GlobalPlan& plan = planned.plan;

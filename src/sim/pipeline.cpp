@@ -10,7 +10,7 @@
 
 namespace coopmmr::sim {
 
-PlannedScenario PlanScenario(const scenario::Scenario& s) {
+PlannedScenario PlanScenario(const scenario::Scenario& s, const global::GlobalPlannerOptions& options) {
   PlannedScenario out;
   out.formation = robot::NominalFormation(s, s.object.start);
   if (out.formation.status != robot::FormationStatus::kOk) {
@@ -18,7 +18,7 @@ PlannedScenario PlanScenario(const scenario::Scenario& s) {
     throw scenario::ScenarioError(s.source, field, s.LineOf(field), out.formation.message);
   }
   out.formation_radius = s.planner.has_formation_radius() ? s.planner.formation_radius : out.formation.radius;
-  out.plan = global::PlanGlobal(global::MakeGlobalProblem(s, out.formation_radius));
+  out.plan = global::PlanGlobal(global::MakeGlobalProblem(s, out.formation_radius), options);
   return out;
 }
 

@@ -238,6 +238,22 @@ TEST(Cli, StandingSafetyIsAnOptionOfRunThatStillArrives) {
   EXPECT_NE(RunCli("run --help").output.find("--standing-safe"), std::string::npos);
 }
 
+// On depot (2152 obstacle vertices, so the planner does start its second
+// thread) one thread and the default give the same plan.json, byte for
+// byte; 0 threads is invalid input.
+TEST(Cli, PlanThreadsChangeNothingButTheTime) {
+  const fs::path one = FreshDir("threads_one"), two = FreshDir("threads_two");
+  ASSERT_EQ(RunCli("plan depot -q --reproducible --threads 1 --out " + one.string()).status, 0);
+  ASSERT_EQ(RunCli("plan depot -q --reproducible --out " + two.string()).status, 0);
+  EXPECT_EQ(ReadAll(one / "plan.json"), ReadAll(two / "plan.json"));
+  fs::remove_all(one);
+  const Result bad = RunCli("plan depot --threads 0 --out " + one.string());
+  EXPECT_EQ(bad.status, 2) << bad.output;
+  EXPECT_NE(bad.output.find("threads"), std::string::npos) << bad.output;
+  EXPECT_FALSE(fs::exists(one / "plan.json"));
+  EXPECT_NE(RunCli("run --help").output.find("--threads"), std::string::npos);
+}
+
 TEST(Cli, VerifyExitsOneOnATamperedRunAndTwoOnAMissingOne) {
   const fs::path out = FreshDir("tamper");
   ASSERT_EQ(RunCli("run " + Fixture("short_hop") + " -q --solve-time-cap 1000 --out " + out.string()).status, 0);

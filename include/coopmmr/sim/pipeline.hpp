@@ -19,10 +19,10 @@ struct PlannedScenario {
   global::GlobalPlan plan;
 };
 
-/// Nominal formation, r_f and the global plan.
+/// Nominal formation, r_f and the global plan, planned with `options`.
 /// @throws scenario::ScenarioError naming `robots[i].grasp` when no arm posture
 /// holds that grasp (invalid input, not a problem without solution).
-PlannedScenario PlanScenario(const scenario::Scenario& s);
+PlannedScenario PlanScenario(const scenario::Scenario& s, const global::GlobalPlannerOptions& options = {});
 
 struct RunScenarioOptions {
   /// CPU seconds each solve may take; <= 0 keeps the scenario's (0.9 T_e
