@@ -156,19 +156,22 @@ class EdgeFilter {
     in_prev_ = SideOf(Orient(from_->p, u.p, u.prev), in_len_);
     in_next_ = SideOf(Orient(from_->p, u.p, u.next), in_len_);
   }
-  // `len` is |v.p - u.p|.
-  bool Passes(const Node& v, double len) const {
+  // The tests at u, which need only v's position; `len` is |v - u.p|.
+  bool PassesAtU(const Vec2& v, double len) const {
     int prev = 0, next = 0;  // sides of u's neighbours against u -> v
     if (u_.on_ring) {
-      prev = SideOf(Orient(u_.p, v.p, u_.prev), len);
-      next = SideOf(Orient(u_.p, v.p, u_.next), len);
+      prev = SideOf(Orient(u_.p, v, u_.prev), len);
+      next = SideOf(Orient(u_.p, v, u_.next), len);
     }
     if (from_ != nullptr) {
-      const int turn = SideOf(Orient(from_->p, u_.p, v.p), in_len_);
+      const int turn = SideOf(Orient(from_->p, u_.p, v), in_len_);
       if (turn != 0 && (in_prev_ * turn < 0 || prev * turn < 0 || in_next_ * turn < 0 || next * turn < 0))
         return false;
     }
-    if (prev * next < 0) return false;
+    return prev * next >= 0;
+  }
+  // The tangent test at v.
+  bool PassesAtV(const Node& v, double len) const {
     if (!v.on_ring) return true;
     return SideOf(Orient(v.p, u_.p, v.prev), len) * SideOf(Orient(v.p, u_.p, v.next), len) >= 0;
   }
@@ -220,6 +223,8 @@ ShortestPathResult ShortestPath(const MultiPolygon& free_space, const Vec2& star
   // is the graph's shortest, as Dijkstra's over every edge would give.
   const std::size_t n = nodes.size();
   const auto start_node = static_cast<std::size_t>(s), goal_node = static_cast<std::size_t>(g);
+  std::vector<Vec2> position(n);
+  for (std::size_t v = 0; v < n; ++v) position[v] = nodes[v].p;
   std::vector<double> to_goal(n);
   for (std::size_t v = 0; v < n; ++v) to_goal[v] = (goal - nodes[v].p).norm();
   std::vector<double> dist(n, std::numeric_limits<double>::infinity());
@@ -237,14 +242,19 @@ ShortestPathResult ShortestPath(const MultiPolygon& free_space, const Vec2& star
     closed[u] = 1;
     if (u == goal_node) break;
     const EdgeFilter filter(nodes[u], pred[u] != n ? &nodes[pred[u]] : nullptr);
+    const Vec2 at_u = nodes[u].p;
+    const double dist_u = dist[u], dist_goal = dist[goal_node];
     for (std::size_t v = 0; v < n; ++v) {
+      // The first filters read only the node's position and the search's
+      // arrays (a 33704-node grid streamed the whole Node, 64 bytes, per
+      // node and pop); the ring neighbours only for the few that pass.
       if (closed[v]) continue;
-      const double len = (nodes[v].p - nodes[u].p).norm();
-      const double through_u = dist[u] + len;
+      const double len = (position[v] - at_u).norm();
+      const double through_u = dist_u + len;
       if (through_u >= dist[v]) continue;
       // No path through v can beat the goal's current one.
-      if (through_u + to_goal[v] >= dist[goal_node]) continue;
-      if (!filter.Passes(nodes[v], len)) continue;
+      if (through_u + to_goal[v] >= dist_goal) continue;
+      if (!filter.PassesAtU(position[v], len) || !filter.PassesAtV(nodes[v], len)) continue;
       if (!SegmentInIndexedRegion(index, nodes[u].p, nodes[v].p, scratch)) continue;
       ++edges;
       dist[v] = through_u;
