@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "coopmmr/global/planner.hpp"
+
 namespace coopmmr::app {
 
 enum ExitCode : int { kExitOk = 0, kExitNoSolution = 1, kExitInvalid = 2 };
@@ -16,9 +18,9 @@ struct Verbosity {
 
 /// `coopmmr plan SCENARIO --out DIR`.
 /// reproducible: timing_s written as zeros, so plan.json is byte-identical on every run.
-/// threads: global::GlobalPlannerOptions::threads (`--threads`). Default 2.
+/// threads: global::GlobalPlannerOptions::threads (`--threads`), with its default.
 int PlanCommand(const std::string& scenario, const std::string& out_dir, const Verbosity& v, bool reproducible = false,
-                int threads = 2);
+                int threads = global::GlobalPlannerOptions{}.threads);
 
 struct RunFlags {
   /// > 0 replaces both per-horizon CPU caps (warm 0.9 T_e, from rest 30 s). Default 0.
@@ -32,8 +34,8 @@ struct RunFlags {
   /// zeros: plan.json and trajectory.csv byte-identical on every run and
   /// machine. Not real time. Default false.
   bool reproducible = false;
-  /// global::GlobalPlannerOptions::threads for the offline stage (`--threads`). Default 2.
-  int threads = 2;
+  /// global::GlobalPlannerOptions::threads for the offline stage (`--threads`), with its default.
+  int threads = global::GlobalPlannerOptions{}.threads;
 };
 
 /// `coopmmr run [SCENARIO] --out DIR`: offline stage, then the closed loop;

@@ -39,11 +39,11 @@ int main(int argc, char** argv) {
   bool plan_reproducible = false;
   plan->add_flag("--reproducible", plan_reproducible,
                  "Write timing_s as zeros, so plan.json is byte-identical on every run");
-  int plan_threads = 2;
+  int plan_threads = coopmmr::global::GlobalPlannerOptions{}.threads;
   const char* threads_help =
-      "Threads the offline stage may use (default 2; 1 keeps it on one core). The plan is the same\n"
+      "Threads the offline stage may use (1 keeps it on one core). The plan is the same\n"
       "for any value; maps of fewer than 500 obstacle vertices use one.";
-  plan->add_option("--threads", plan_threads, threads_help)->check(CLI::Range(1, 1024));
+  plan->add_option("--threads", plan_threads, threads_help)->check(CLI::Range(1, 1024))->capture_default_str();
 
   std::string run_scenario, run_dir;
   auto* run = app.add_subcommand(
@@ -78,7 +78,7 @@ int main(int argc, char** argv) {
                   "its line for S s more (default off: the paper's constant-velocity prediction only).\n"
                   "Fewer strikes on a stopped team, fewer arrivals: see docs/algorithms.md section 13.")
       ->check(CLI::PositiveNumber);
-  run->add_option("--threads", run_flags.threads, threads_help)->check(CLI::Range(1, 1024));
+  run->add_option("--threads", run_flags.threads, threads_help)->check(CLI::Range(1, 1024))->capture_default_str();
 
   std::string verify_scenario, verify_dir;
   auto* verify = app.add_subcommand(

@@ -1,6 +1,7 @@
 #include "coopmmr/geometry/region_locator.hpp"
 
 #include <algorithm>
+#include <boost/container/small_vector.hpp>
 #include <boost/function_output_iterator.hpp>
 
 namespace coopmmr::geometry {
@@ -22,7 +23,7 @@ RegionLocator::RegionLocator(const MultiPolygon& region) {
 }
 
 bool RegionLocator::Covers(const Vec2& x) const {
-  std::vector<std::size_t> near;
+  boost::container::small_vector<std::size_t, 16> near;  // no allocation for the usual few rings
   boxes_.query(bg::index::intersects(x),
                boost::make_function_output_iterator([&](const auto& value) { near.push_back(value.second); }));
   for (std::size_t i : near) {

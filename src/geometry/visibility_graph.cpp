@@ -86,20 +86,13 @@ bool SegmentInIndexedRegion(const IndexedRegion& index, const Vec2& a, const Vec
                             std::vector<double>& cuts) {
   const MultiPolygon& region = *index.region;
   const Vec2 ab = b - a;
-  const double len2 = ab.squaredNorm();
-  const double touch_ab = kTouch * std::sqrt(len2);  // |Orient(a, b, c)| below this: c on the line
-  auto side_ab = [&](const Vec2& c) {
-    const double o = Orient(a, b, c);
-    return std::abs(o) <= touch_ab ? 0 : (o > 0 ? 1 : -1);
-  };
-  auto crosses_ab = [&](const Vec2& p, const Vec2& q, int sp, int sq) {
-    return sp * sq < 0 && Side(p, q, a) * Side(p, q, b) < 0;
-  };
+  const double len2 = ab.squaredNorm(), len = std::sqrt(len2);
+  auto side_ab = [&](const Vec2& c) { return SideOf(Orient(a, b, c), len); };
   cuts.assign({0.0, 1.0});
   bool blocked = false;
   index.ForEachEdgeNear(a, b, [&](const Vec2& p, const Vec2& q) {
     const int sp = side_ab(p), sq = side_ab(q);
-    if (crosses_ab(p, q, sp, sq)) {
+    if (sp * sq < 0 && Side(p, q, a) * Side(p, q, b) < 0) {
       blocked = true;  // proper crossing
       return false;
     }

@@ -61,31 +61,39 @@ class BoundaryCones {
   std::vector<Vec2> edge_dirs_;
 };
 
-// What a viewpoint adds to the shared scene: the vertices to look at, the
-// cones it cannot look into, and how far any edge is.
+// What a viewpoint adds to the shared scene: the direction of every edge's
+// start from o (the vertices' directions, which the sweep's spans reuse),
+// which of them are vertices to look at (not at o), the cones o cannot look
+// into, and how far any edge is.
 struct Scene {
   const VisibilityScene& shared;
-  std::vector<Vec2> vertices;
+  std::vector<double> angle;    // of edge j's start p, seen from o
+  std::vector<bool> looked_at;  // p is not at o
   BoundaryCones cones;
   double farthest = 0.0;
   const std::vector<BoundaryEdge>& edges() const { return shared.edges(); }
 };
 
 Scene Collect(const VisibilityScene& shared, const Vec2& o) {
-  Scene s{shared, {}, {}, 0.0};
+  Scene s{shared, {}, {}, {}, 0.0};
+  s.angle.reserve(shared.edges().size());
+  s.looked_at.reserve(shared.edges().size());
   for (const BoundaryEdge& e : shared.edges()) {
     const Vec2& a = e.p;
     const Vec2& b = e.q;
-    if ((a - o).norm() <= kOnPoint) {
+    const Vec2 d = a - o;
+    s.angle.push_back(std::atan2(d.y(), d.x()));
+    s.looked_at.push_back(d.norm() > kOnPoint);
+    if (!s.looked_at.back()) {
       s.cones.AddVertex(b - a, e.before - a);
-    } else {
-      s.vertices.push_back(a);
-      if ((b - o).norm() > kOnPoint && DistanceToSegment(o, a, b) <= kOnPoint) s.cones.AddEdge(b - a);
+    } else if ((b - o).norm() > kOnPoint && DistanceToSegment(o, a, b) <= kOnPoint) {
+      s.cones.AddEdge(b - a);
     }
     s.farthest = std::max({s.farthest, (a - o).norm(), (b - o).norm()});
   }
   return s;
 }
+
 
 // Parameter t of o + t d on the line through edge e, if the ray meets it.
 std::optional<double> RayHit(const Vec2& o, const Vec2& d, const BoundaryEdge& e) {
@@ -115,6 +123,28 @@ Vec2 OnEdgeLine(const Vec2& o, const Vec2& d, const BoundaryEdge& e) {
   return x;
 }
 
+// The nearest edge a ray meets among those offered, ties to the lower edge
+// index (as one scan of all edges in order would give).
+class NearestHit {
+ public:
+  NearestHit(const Vec2& o, const Vec2& d, const std::vector<BoundaryEdge>& edges) : o_(o), d_(d), edges_(edges) {}
+  void Offer(std::size_t j) {
+    if (const auto t = RayHit(o_, d_, edges_[j]); t && (*t < best_ || (*t == best_ && j < hit_))) {
+      best_ = *t;
+      hit_ = j;
+    }
+  }
+  double distance() const { return best_; }
+  const BoundaryEdge* edge() const { return hit_ < edges_.size() ? &edges_[hit_] : nullptr; }
+
+ private:
+  const Vec2& o_;
+  const Vec2& d_;
+  const std::vector<BoundaryEdge>& edges_;
+  double best_ = std::numeric_limits<double>::infinity();
+  std::size_t hit_ = static_cast<std::size_t>(-1);
+};
+
 // The first edge the ray o + t d (|d| = 1) meets: probes of growing length
 // (from an eighth of the farthest edge, at least 1 m) query the R-tree, and a hit within a probe's length is the nearest, since
 // every edge met that early crosses the probe. Ties go to the lower edge
@@ -124,21 +154,15 @@ Vec2 OnEdgeLine(const Vec2& o, const Vec2& d, const BoundaryEdge& e) {
 // the first probe: every edge met before it crosses the probe from o to
 // where the ray meets it, and that probe is as short as a probe can be.
 const BoundaryEdge* FirstHit(const Scene& scene, const Vec2& o, const Vec2& d, const BoundaryEdge* hint) {
-  double best = std::numeric_limits<double>::infinity();
-  std::size_t hit = scene.edges().size();
+  NearestHit nearest(o, d, scene.edges());
   double first_reach = std::max(1.0, scene.farthest / 8.0);
   if (hint != nullptr)
     if (const auto t = RayHit(o, d, *hint)) first_reach = *t;
   for (double reach = first_reach;; reach = std::max(4.0 * reach, 1.0)) {
     const Segment probe(o, Vec2(o + reach * d));
-    scene.shared.index().query(bgi::intersects(probe), boost::make_function_output_iterator([&](const auto& value) {
-                        const std::size_t i = value.second;
-                        if (const auto t = RayHit(o, d, scene.edges()[i]); t && (*t < best || (*t == best && i < hit))) {
-                          best = *t;
-                          hit = i;
-                        }
-                      }));
-    if (best <= reach) return &scene.edges()[hit];
+    scene.shared.index().query(bgi::intersects(probe), boost::make_function_output_iterator(
+                                                         [&](const auto& value) { nearest.Offer(value.second); }));
+    if (nearest.distance() <= reach) return nearest.edge();
     if (reach > scene.farthest + 1.0) return nullptr;
   }
 }
@@ -165,7 +189,7 @@ class SpanSweep {
         always_.push_back(j);
         continue;
       }
-      double from = std::atan2(wp.y(), wp.x()), to = std::atan2(wq.y(), wq.x());
+      double from = scene.angle[j], to = scene.angle[e.next];
       if (Cross(wp, wq) < 0) std::swap(from, to);  // counter-clockwise from `from` to `to`
       double span = to - from;
       if (span < 0) span += 2 * pi;
@@ -193,17 +217,10 @@ class SpanSweep {
   const BoundaryEdge* FirstHit(const Vec2& d, double theta) {
     while (next_start_ < starts_.size() && spans_[starts_[next_start_]].from <= theta) Add(starts_[next_start_++]);
     while (next_end_ < ends_.size() && spans_[ends_[next_end_]].to < theta) Remove(ends_[next_end_++]);
-    double best = std::numeric_limits<double>::infinity();
-    std::size_t hit = scene_.edges().size();
-    auto consider = [&](std::size_t j) {
-      if (const auto t = RayHit(o_, d, scene_.edges()[j]); t && (*t < best || (*t == best && j < hit))) {
-        best = *t;
-        hit = j;
-      }
-    };
-    for (std::size_t i : active_) consider(spans_[i].edge);
-    for (std::size_t j : always_) consider(j);
-    return hit < scene_.edges().size() ? &scene_.edges()[hit] : nullptr;
+    NearestHit nearest(o_, d, scene_.edges());
+    for (std::size_t i : active_) nearest.Offer(spans_[i].edge);
+    for (std::size_t j : always_) nearest.Offer(j);
+    return nearest.edge();
   }
 
  private:
@@ -237,7 +254,8 @@ VisibilityScene::VisibilityScene(const MultiPolygon& region) : locator_(region) 
   auto ring = [&](const Ring& r) {
     const VertexList v = OpenVertices(r);
     const std::size_t n = v.size();
-    for (std::size_t i = 0; i < n; ++i) edges_.push_back({v[i], v[(i + 1) % n], v[(i + n - 1) % n]});
+    const std::size_t base = edges_.size();
+    for (std::size_t i = 0; i < n; ++i) edges_.push_back({v[i], v[(i + 1) % n], v[(i + n - 1) % n], base + (i + 1) % n});
   };
   for (const Polygon& p : region) {
     ring(p.outer());
@@ -248,10 +266,6 @@ VisibilityScene::VisibilityScene(const MultiPolygon& region) : locator_(region) 
   index_ = EdgeBoxTree(segments, 1e-9);
 }
 
-Polygon VisibilityPolygon(const MultiPolygon& region, const Vec2& o) {
-  return VisibilityPolygon(VisibilityScene(region), o, RayCasting::kAuto);
-}
-
 Polygon VisibilityPolygon(const MultiPolygon& region, const Vec2& o, RayCasting casting) {
   return VisibilityPolygon(VisibilityScene(region), o, casting);
 }
@@ -260,12 +274,12 @@ Polygon VisibilityPolygon(const VisibilityScene& shared, const Vec2& o, RayCasti
   if (!shared.Covers(o)) return {};
   const Scene scene = Collect(shared, o);
 
-  std::vector<Vec2> dirs;
-  for (const Vec2& v : scene.vertices) dirs.push_back(v - o);
-  scene.cones.AppendDirections(dirs);
   std::vector<double> angles;
-  angles.reserve(dirs.size());
-  for (const Vec2& d : dirs) angles.push_back(std::atan2(d.y(), d.x()));
+  for (std::size_t j = 0; j < scene.angle.size(); ++j)
+    if (scene.looked_at[j]) angles.push_back(scene.angle[j]);
+  std::vector<Vec2> cone_sides;
+  scene.cones.AppendDirections(cone_sides);
+  for (const Vec2& d : cone_sides) angles.push_back(std::atan2(d.y(), d.x()));
   std::sort(angles.begin(), angles.end());
   angles.erase(std::unique(angles.begin(), angles.end(), [](double x, double y) { return y - x < 1e-13; }),
                angles.end());

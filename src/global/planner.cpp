@@ -347,13 +347,11 @@ std::vector<ConvexRegion> BuildRegions(const GlobalProblem& p, const MultiPolygo
   });
   std::vector<ConvexRegion> regions;
   try {
-    regions = SegmentRegions(in, done);
+    regions = SegmentRegions(in, done);  // at its end `done` stops the helper's views ahead
   } catch (...) {
-    done = path.size();
-    ends.wait();
+    done = path.size();  // so it stops now; `ends` waits for it as it goes out of scope
     throw;
   }
-  done = path.size();
   EndRegions e = ends.get();
   *start_region = std::move(e.start);
   *goal_region = std::move(e.goal);

@@ -9,13 +9,22 @@
 
 namespace coopmmr::geometry {
 
+/// How VisibilityPolygon finds each wedge's first edge. The answer is the
+/// same either way (the nearest edge the wedge's middle ray meets, ties to
+/// the lower edge index); only the cost differs.
+enum class RayCasting {
+  kAuto,         ///< the sweep below 1000 region edges, where a ray meets a few dozen spans; else the probes
+  kRTreeProbes,  ///< R-tree probes along the ray, the first as far as the edge the previous wedge hit
+  kSpanSweep,    ///< the wedges in angle order, trying only the edges whose angular span from o holds the ray
+};
+
 /// V(o) = { x : the closed segment [o, x] lies in the closed region }.
 ///
 /// Built by an angular sweep: between two consecutive directions towards
 /// boundary vertices the nearest boundary edge does not change, so each such
 /// wedge of V(o) is exactly the triangle of o and that edge's stretch between
-/// the two rays. O(V E) for V vertices and E edges. Vertices of the region
-/// that bound V(o) are reproduced exactly.
+/// the two rays. Vertices of the region that bound V(o) are reproduced
+/// exactly.
 ///
 /// A viewpoint on the boundary (a vertex or an edge, as path points are when
 /// the formation radius is 0) sees only into the region's side; V(o) then
@@ -23,19 +32,7 @@ namespace coopmmr::geometry {
 ///
 /// @pre o lies in the closed, bounded `region`.
 /// @returns V(o), counter-clockwise, simple; empty when o is outside.
-Polygon VisibilityPolygon(const MultiPolygon& region, const Vec2& o);
-
-/// How each wedge finds its first edge; the answer is the same either way
-/// (the nearest edge the wedge's middle ray meets, ties to the lower edge
-/// index), only the cost differs:
-/// - kRTreeProbes: R-tree probes along the ray, the first as far as the
-///   edge the previous wedge hit;
-/// - kSpanSweep: a sweep over the wedges in angle order, trying only the
-///   edges whose angular span from o holds the ray;
-/// - kAuto (the default above): the sweep below 1000 region edges, where a
-///   ray meets a few dozen spans, the probes above.
-enum class RayCasting { kAuto, kRTreeProbes, kSpanSweep };
-Polygon VisibilityPolygon(const MultiPolygon& region, const Vec2& o, RayCasting casting);
+Polygon VisibilityPolygon(const MultiPolygon& region, const Vec2& o, RayCasting casting = RayCasting::kAuto);
 
 /// A region's boundary prepared once for the views from many points (the
 /// planner's path vertices): its edges in ring order with the vertex before
@@ -46,8 +43,9 @@ class VisibilityScene {
   /// @pre region is valid; the scene keeps copies of what it needs.
   explicit VisibilityScene(const MultiPolygon& region);
   struct Edge {
-    Vec2 p, q;    ///< the ring edge p -> q
-    Vec2 before;  ///< the ring vertex before p
+    Vec2 p, q;         ///< the ring edge p -> q
+    Vec2 before;       ///< the ring vertex before p
+    std::size_t next;  ///< the edge that starts at q
   };
   const std::vector<Edge>& edges() const { return edges_; }
   /// The edges' boxes, a nanometre wider than the edges.
