@@ -39,6 +39,7 @@ set(COOPMMR_RUN_SOURCES
   nmpc/collision_model.cpp
   nmpc/formation_model.cpp
   nmpc/horizon_nlp.cpp
+  nmpc/stage_derivatives.cpp
   nmpc/static_discs.cpp
   nmpc/obstacle_clearance.cpp
   nmpc/yaw_reference.cpp

@@ -10,6 +10,7 @@
 
 #include "coopmmr/nmpc/arm_jets.hpp"
 #include "coopmmr/nmpc/formation_model.hpp"
+#include "coopmmr/nmpc/stage_block.hpp"
 #include "coopmmr/robot/dynamics.hpp"
 #include "coopmmr/robot/kinematics.hpp"
 
@@ -38,6 +39,13 @@ struct BaseDynamics {
   int num_base_inputs;
   double dt;
   int num_rows() const { return 3; }
+  /// The motion depends on the yaw and the inputs only; the positions and
+  /// the next pose enter additively.
+  std::vector<int> nonlinear_variables() const {
+    std::vector<int> v{2};
+    for (int i = 0; i < num_base_inputs; ++i) v.push_back(3 + i);
+    return v;
+  }
   template <typename T>
   void operator()(const T* z, T* out) const {
     VecXT<T> s(3), u(num_base_inputs);
@@ -68,6 +76,22 @@ struct JointDynamics {
 struct GraspRows {
   const RobotModel* robot;
   int num_rows() const { return 5; }
+  int num_vars() const { return 7 + robot->num_joints(); }
+  /// The base position and the object's position only translate the rows.
+  std::vector<int> nonlinear_variables() const {
+    const int m = robot->num_joints();
+    std::vector<int> v;
+    for (int i = 2; i < 3 + m; ++i) v.push_back(i);
+    v.push_back(6 + m);
+    return v;
+  }
+  /// Row-major Jacobian and column-major Hessian of sum_r w[r] out[r] at
+  /// z, assembled in closed form from the arm's (1 + m)-wide local jets
+  /// (stage_derivatives.cpp): the same numbers as the block's jets at a
+  /// fraction of their cost. False (output untouched) for an arm the local
+  /// jets do not cover (over 7 joints).
+  bool Jacobian(const double* z, double* jac) const;
+  bool WeightedHessian(const double* z, const double* w, double* hess) const;
   template <typename T>
   void operator()(const T* z, T* out) const {
     using std::cos, std::sin;
@@ -87,6 +111,11 @@ struct GraspRows {
     out[3] = -arm.approach[0] * sin(dir) + arm.approach[1] * cos(dir);
     out[4] = arm.approach[2];
   }
+ private:
+  template <int M>
+  void ClosedFormJacobian(const double* z, double* jac) const;
+  template <int M>
+  void ClosedFormHessian(const double* z, const double* w, double* hess) const;
 };
 
 /// Every inequality (<= 0) that keeps one robot clear at one step:
@@ -102,6 +131,7 @@ struct RobotClearanceRows {
   bool with_wedges = true;  ///< false: only the static and dynamic rows
 
   int num_wedge_sides() const { return with_wedges ? static_cast<int>(robot->wedge.size()) : 0; }
+  int num_vars() const { return 6 + robot->num_joints(); }
   int num_static_discs() const { return 1 + static_cast<int>(robot->collision.arm_points.size()); }
   int num_dynamic_discs() const { return 1 + static_cast<int>(robot->collision.link_discs.size()); }
   /// The dynamic rows, which come last (the evasive SlackRelaxedRows rely on it).
@@ -110,6 +140,13 @@ struct RobotClearanceRows {
     return num_static_discs() * (static_cast<int>(faces.size()) + num_wedge_sides()) + num_dynamic_rows();
   }
 
+  /// Row-major Jacobian and column-major Hessian of sum_r w[r] out[r] at
+  /// z, assembled in closed form from the arm's (1 + m)-wide local jets
+  /// (stage_derivatives.cpp): the same numbers as the block's jets at a
+  /// fraction of their cost. False (output untouched) for an arm the local
+  /// jets do not cover (over 7 joints).
+  bool Jacobian(const double* z, double* jac) const;
+  bool WeightedHessian(const double* z, const double* w, double* hess) const;
   template <typename T>
   void operator()(const T* z, T* out) const {
     using std::cos, std::sin;
@@ -218,6 +255,10 @@ struct RobotClearanceRows {
   }
 
  private:
+  template <int M>
+  void ClosedFormJacobian(const double* z, double* jac) const;
+  template <int M>
+  void ClosedFormHessian(const double* z, const double* w, double* hess) const;
   // Disc j of the static list (base, then arm points): centre p, radius.
   template <typename T>
   double StaticDisc(const robot::ArmPose<T>& arm, const T* z, int j, Vec2T<T>& p) const {
@@ -327,6 +368,7 @@ struct SlackRelaxedRows {
   int slack_index = 0;
   int first_soft_row = 0;
   int num_rows() const { return inner.num_rows(); }
+  int num_vars() const { return slack_index + 1; }
   template <typename T>
   void operator()(const T* z, T* out) const {
     inner(z, out);
@@ -338,6 +380,32 @@ struct SlackRelaxedRows {
     for (int r = first_soft_row; r < num_rows(); ++r) total += w[r];
     return inner.Weighted(z, w) - total * z[slack_index];
   }
+  /// The slack enters linearly: the inner Jacobian one column wider, -1
+  /// there for the relaxed rows; the inner Hessian one row and column wider.
+  bool Jacobian(const double* z, double* jac) const
+    requires HasClosedFormJacobian<F>
+  {
+    const int n = slack_index, wide = n + 1, rows = num_rows();
+    thread_local std::vector<double> narrow;
+    narrow.resize(static_cast<std::size_t>(rows * n));
+    if (!inner.Jacobian(z, narrow.data())) return false;
+    for (int r = 0; r < rows; ++r) {
+      std::copy_n(narrow.data() + r * n, n, jac + r * wide);
+      jac[r * wide + n] = r >= first_soft_row ? -1.0 : 0.0;
+    }
+    return true;
+  }
+  bool WeightedHessian(const double* z, const double* w, double* hess) const
+    requires HasClosedFormHessian<F>
+  {
+    const int n = slack_index, wide = n + 1;
+    thread_local std::vector<double> narrow;
+    narrow.resize(static_cast<std::size_t>(n * n));
+    if (!inner.WeightedHessian(z, w, narrow.data())) return false;
+    std::fill(hess, hess + wide * wide, 0.0);
+    for (int c = 0; c < n; ++c) std::copy_n(narrow.data() + c * n, n, hess + c * wide);
+    return true;
+  }
 };
 
 /// Some rows of another stage function: those in `kept` (ascending). The
@@ -348,6 +416,7 @@ struct SelectedRows {
   F inner;
   std::vector<int> kept;
   int num_rows() const { return static_cast<int>(kept.size()); }
+  int num_vars() const { return inner.num_vars(); }
   template <typename T>
   void operator()(const T* z, T* out) const {
     thread_local std::vector<T> all;
@@ -361,6 +430,25 @@ struct SelectedRows {
     all.assign(static_cast<std::size_t>(inner.num_rows()), 0.0);
     for (std::size_t r = 0; r < kept.size(); ++r) all[static_cast<std::size_t>(kept[r])] = w[r];
     return inner.Weighted(z, all.data());
+  }
+  bool Jacobian(const double* z, double* jac) const
+    requires HasClosedFormJacobian<F>
+  {
+    thread_local std::vector<double> all;
+    const int n = inner.num_vars(), rows = inner.num_rows();
+    all.resize(static_cast<std::size_t>(rows * n));
+    if (!inner.Jacobian(z, all.data())) return false;
+    for (std::size_t r = 0; r < kept.size(); ++r)
+      std::copy_n(all.data() + kept[r] * n, n, jac + static_cast<int>(r) * n);
+    return true;
+  }
+  bool WeightedHessian(const double* z, const double* w, double* hess) const
+    requires HasClosedFormHessian<F>
+  {
+    thread_local std::vector<double> all;
+    all.assign(static_cast<std::size_t>(inner.num_rows()), 0.0);
+    for (std::size_t r = 0; r < kept.size(); ++r) all[static_cast<std::size_t>(kept[r])] = w[r];
+    return inner.WeightedHessian(z, all.data(), hess);
   }
 };
 
