@@ -406,7 +406,12 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
   const bool backup_may_run = !plan.executable && last_ && options_.backup_from_remainder &&
                               BackupMayRun(backup.states, obstacles) &&
                               StandsClear(backup.states[At(ne)], obstacles);
-  const bool backup_ready = backup_may_run && plan.solve.status == solver::SolveStatus::kTimeLimit;
+  // Spent is spent however the solve ended: a failed restoration at the cap
+  // left 5 % each to three more programs, whose set-up alone (all faces,
+  // 10^4 rows on paper_sim) took the horizon to 0.34 s at T_e = T_c.
+  const bool cap_spent = cap - plan.solve.timing.total - plan.setup_seconds <= 0.05 * cap;
+  const bool backup_ready =
+      backup_may_run && (plan.solve.status == solver::SolveStatus::kTimeLimit || cap_spent);
   const double kept_margin = KeptDynamicMargin(measured, obstacles);
   if (!plan.executable && !backup_ready && plan.full_region_violation > options_.feasibility_tolerance &&
       prune < solver::kInfinity) {
