@@ -79,16 +79,16 @@ inline KinematicKey KeyOf(const robot::RobotType& type) {
 }
 
 /// The arm pose at base yaw phi = w[0] and joints q = w[1..] (base at the
-/// origin) as jets in w, from the closed form of a revolute chain: with
+/// origin) as jets in w, written into `pose` (its storage reused), from the closed form of a revolute chain: with
 /// joint a turning about the unit axis e_a through c_a (the base yaw about
 /// the world z axis through the base), a point p moved by joints a <= b has
 ///   dp/dw_a = e_a x (p - c_a),   d2p/dw_a dw_b = e_a x (e_b x (p - c_b)),
 /// and a direction d (the approach axis) likewise with d for p - c.
 template <int M, int O>
-robot::ArmPose<Jet<M, O>> ClosedFormArmPose(const robot::RobotType& type, const std::array<double, M>& w) {
+void ClosedFormArmPose(const robot::RobotType& type, const std::array<double, M>& w, robot::ArmPose<Jet<M, O>>& pose) {
   Eigen::Matrix<double, M - 1, 1> q;
   for (int i = 0; i < M - 1; ++i) q[i] = w[static_cast<std::size_t>(i + 1)];
-  std::vector<Eigen::Vector3d> joint_axes;
+  thread_local std::vector<Eigen::Vector3d> joint_axes;
   const robot::ArmPose<double> arm = robot::ForwardKinematics<double>(type, 0.0, 0.0, w[0], q, &joint_axes);
   std::array<Eigen::Vector3d, M> axis, centre;
   axis[0] = Eigen::Vector3d::UnitZ();
@@ -97,13 +97,17 @@ robot::ArmPose<Jet<M, O>> ClosedFormArmPose(const robot::RobotType& type, const 
     axis[static_cast<std::size_t>(a)] = joint_axes[static_cast<std::size_t>(a - 1)];
     centre[static_cast<std::size_t>(a)] = arm.points[static_cast<std::size_t>(a - 1)];
   }
-  // Jets of p (or of direction d) moved by the first `count` variables.
-  auto jets = [&](const Eigen::Vector3d& p, int count, bool direction) {
-    robot::Vec3T<Jet<M, O>> out;
+  // Jets of p (or of direction d) moved by the first `count` variables,
+  // written in place (the pose's storage is reused from call to call).
+  auto jets = [&](const Eigen::Vector3d& p, int count, bool direction, robot::Vec3T<Jet<M, O>>& out) {
     std::array<Eigen::Vector3d, M> arm_of{};  // p - c_b, or d
     for (int b = 0; b < count; ++b)
       arm_of[static_cast<std::size_t>(b)] = direction ? p : Eigen::Vector3d(p - centre[static_cast<std::size_t>(b)]);
-    for (int c = 0; c < 3; ++c) out[c] = Jet<M, O>(p[c]);
+    for (int c = 0; c < 3; ++c) {
+      out[c].v = p[c];
+      out[c].g.setZero();
+      if constexpr (O == 2) out[c].h.setZero();
+    }
     for (int a = 0; a < count; ++a) {
       const Eigen::Vector3d da = axis[static_cast<std::size_t>(a)].cross(arm_of[static_cast<std::size_t>(a)]);
       for (int c = 0; c < 3; ++c) out[c].g[a] = da[c];
@@ -114,14 +118,13 @@ robot::ArmPose<Jet<M, O>> ClosedFormArmPose(const robot::RobotType& type, const 
           for (int c = 0; c < 3; ++c) out[c].h(a, b) = out[c].h(b, a) = dab[c];
         }
     }
-    return out;
   };
-  robot::ArmPose<Jet<M, O>> pose;
   const int n = static_cast<int>(arm.points.size());
-  for (int k = 0; k < n; ++k) pose.points.push_back(jets(arm.points[static_cast<std::size_t>(k)], std::min(k + 1, M), false));
+  pose.points.resize(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k)
+    jets(arm.points[static_cast<std::size_t>(k)], std::min(k + 1, M), false, pose.points[static_cast<std::size_t>(k)]);
   pose.end_effector = pose.points.back();
-  pose.approach = jets(arm.approach, M, true);
-  return pose;
+  jets(arm.approach, M, true, pose.approach);
 }
 
 /// ClosedFormArmPose, remembered for the last (kinematics, w) per thread:
@@ -137,7 +140,8 @@ const robot::ArmPose<Jet<M, O>>& LocalArmPose(const robot::RobotType& type, cons
   thread_local Entry last;
   const KinematicKey key = KeyOf(type);
   if (last.valid && last.w == w && last.key == key) return last.pose;
-  last.pose = ClosedFormArmPose<M, O>(type, w);
+  last.valid = false;
+  ClosedFormArmPose<M, O>(type, w, last.pose);
   last.key = key;
   last.w = w;
   last.valid = true;
