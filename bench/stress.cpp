@@ -36,8 +36,29 @@ coopmmr::scenario::RandomScenarioOptions RunOptions(double room) {
 
 }  // namespace
 
+constexpr const char* kUsage =
+    "usage: stress [PLANS] [RUNS] [ROOM_SIDE_M]            the offline batch, then the run batch\n"
+    "       stress --yaml SEED [ROOM_SIDE_M]               print one run case's scenario YAML\n"
+    "       stress campaign [RUNS] [FIRST_SEED] [ROOM_SIDE_M] [spread=S] [escape=0|1] [standing_safe=SECONDS]\n"
+    "defaults: 2000 plans, 100 runs in 5.5 m rooms (room 0: rooms scaled with 3-10 obstacles);\n"
+    "campaign: 200 runs from seed 200001 with the scenario's real-time solve caps\n";
+
 int main(int argc, char** argv) {
   using namespace coopmmr;
+  if (argc > 1 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h")) {
+    std::printf("%s", kUsage);
+    return 0;
+  }
+  // A word where a number belongs used to read as 0 and start a batch.
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (i == 1 && (a == "--yaml" || a == "campaign")) continue;
+    if (a.find('=') != std::string::npos) continue;
+    if (a.empty() || a.find_first_not_of("0123456789.") != std::string::npos) {
+      std::fprintf(stderr, "stress: unexpected argument '%s'\n%s", a.c_str(), kUsage);
+      return 2;
+    }
+  }
   if (argc > 2 && std::string(argv[1]) == "--yaml") {
     std::printf("%s", scenario::RandomScenarioYaml(std::strtoull(argv[2], nullptr, 10), RunOptions(argc > 3 ? std::atof(argv[3]) : 5.5)).c_str());
     return 0;
