@@ -89,11 +89,10 @@ Scene Collect(const VisibilityScene& shared, const Vec2& o) {
     } else if ((b - o).norm() > kOnPoint && DistanceToSegment(o, a, b) <= kOnPoint) {
       s.cones.AddEdge(b - a);
     }
-    s.farthest = std::max({s.farthest, (a - o).norm(), (b - o).norm()});
+    s.farthest = std::max({s.farthest, d.norm(), (b - o).norm()});
   }
   return s;
 }
-
 
 // Parameter t of o + t d on the line through edge e, if the ray meets it.
 std::optional<double> RayHit(const Vec2& o, const Vec2& d, const BoundaryEdge& e) {

@@ -399,7 +399,8 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
   // be ready when T_e ends); a later try gets what is left, at least 5 %.
   const double cap = last_ ? options_.solver.max_cpu_time : options_.cold_start_max_cpu_time;
   HorizonPlan plan = Solve(x0, obstacles, states, inputs, region_of_step, prune, cap);
-  auto time_left = [&] { return std::max(0.05 * cap, cap - plan.solve.timing.total - plan.setup_seconds); };
+  auto remaining = [&] { return cap - plan.solve.timing.total - plan.setup_seconds; };
+  auto time_left = [&] { return std::max(0.05 * cap, remaining()); };
   // Out of time with a backup at hand: the other programs would get only the
   // 5 % floor each, and at T_e = T_c that floor alone breaks the period.
   // Where the team ends the backup it stands if the next plan fails too.
@@ -409,7 +410,7 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
   // Spent is spent however the solve ended: a failed restoration at the cap
   // left 5 % each to three more programs, whose set-up alone (all faces,
   // 10^4 rows on paper_sim) took the horizon to 0.34 s at T_e = T_c.
-  const bool cap_spent = cap - plan.solve.timing.total - plan.setup_seconds <= 0.05 * cap;
+  const bool cap_spent = remaining() <= 0.05 * cap;
   const bool backup_ready =
       backup_may_run && (plan.solve.status == solver::SolveStatus::kTimeLimit || cap_spent);
   const double kept_margin = KeptDynamicMargin(measured, obstacles);

@@ -23,9 +23,6 @@ namespace coopmmr::nmpc {
 
 namespace {
 
-template <int M, int O = 2>
-using LocalJet = Jet<M, O>;
-
 template <int M>
 std::array<double, M> ArmVariables(const double* z) {
   std::array<double, M> w{};
@@ -37,7 +34,7 @@ std::array<double, M> ArmVariables(const double* z) {
 /// of an outer function with gradient gp and Hessian hpp I in p and mixed
 /// second derivative p_yaw with the variable at `yaw`.
 template <int M>
-void AddDisc(Eigen::Ref<Eigen::MatrixXd> h, const Vec2T<LocalJet<M>>& p, const Vec2& gp, double hpp, const Vec2& p_yaw,
+void AddDisc(Eigen::Ref<Eigen::MatrixXd> h, const Vec2T<Jet<M, 2>>& p, const Vec2& gp, double hpp, const Vec2& p_yaw,
              int yaw) {
   Eigen::Matrix<double, 2, M + 2> d;
   d.template leftCols<2>().setIdentity();
@@ -70,7 +67,7 @@ bool ForArm(int joints, Call&& call) {
 /// Writes into a Jacobian row the derivative g . p of a term linear in a
 /// disc centre p = t + P(w): g in t, g . dP/dw in w.
 template <int M, int O>
-void AddDiscRow(double* row, const Vec2T<LocalJet<M, O>>& p, const Vec2& g) {
+void AddDiscRow(double* row, const Vec2T<Jet<M, O>>& p, const Vec2& g) {
   row[0] += g.x();
   row[1] += g.y();
   for (int a = 0; a < M; ++a) row[2 + a] += g.x() * p[0].g[a] + g.y() * p[1].g[a];
@@ -85,7 +82,7 @@ Vec2 Perp(const Vec2& v) { return {-v.y(), v.x()}; }
 template <int M>
 void GraspRows::ClosedFormHessian(const double* z, const double* w, double* hess) const {
   const int m = M - 1, n = M + 6, yaw = 6 + m;
-  const robot::ArmPose<LocalJet<M>>& arm = detail::LocalArmPose<M, 2>(robot->type, ArmVariables<M>(z));
+  const robot::ArmPose<Jet<M, 2>>& arm = detail::LocalArmPose<M, 2>(robot->type, ArmVariables<M>(z));
   const auto& e = arm.end_effector;
   const auto& a = arm.approach;
   Eigen::Map<Eigen::MatrixXd> h(hess, n, n);
@@ -109,7 +106,7 @@ bool GraspRows::WeightedHessian(const double* z, const double* w, double* hess) 
 template <int M>
 void GraspRows::ClosedFormJacobian(const double* z, double* jac) const {
   const int m = M - 1, n = M + 6, yaw = 6 + m;
-  const robot::ArmPose<LocalJet<M, 1>>& arm = detail::LocalArmPose<M, 1>(robot->type, ArmVariables<M>(z));
+  const robot::ArmPose<Jet<M, 1>>& arm = detail::LocalArmPose<M, 1>(robot->type, ArmVariables<M>(z));
   const auto& e = arm.end_effector;
   const auto& a = arm.approach;
   std::fill(jac, jac + 5 * n, 0.0);
@@ -142,7 +139,7 @@ bool GraspRows::Jacobian(const double* z, double* jac) const {
 //   dynamic       -tau |p|^2 + 2 b . p    -2 tau p + 2 b in p, -2 tau I.
 template <int M>
 void RobotClearanceRows::ClosedFormHessian(const double* z, const double* w, double* hess) const {
-  using J = LocalJet<M>;
+  using J = Jet<M, 2>;
   const int m = M - 1, n = M + 5, cx = 3 + m, cy = 4 + m, yaw = 5 + m;
   const robot::ArmPose<J>& arm = detail::LocalArmPose<M, 2>(robot->type, ArmVariables<M>(z));
   Eigen::Map<Eigen::MatrixXd> h(hess, n, n);
@@ -194,7 +191,7 @@ bool RobotClearanceRows::WeightedHessian(const double* z, const double* w, doubl
 
 template <int M>
 void RobotClearanceRows::ClosedFormJacobian(const double* z, double* jac) const {
-  using J = LocalJet<M, 1>;
+  using J = Jet<M, 1>;
   const int m = M - 1, n = M + 5, cx = 3 + m, cy = 4 + m, yaw = 5 + m;
   const robot::ArmPose<J>& arm = detail::LocalArmPose<M, 1>(robot->type, ArmVariables<M>(z));
   std::fill(jac, jac + num_rows() * n, 0.0);
