@@ -2,7 +2,6 @@
 
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
-#include <unsupported/Eigen/AutoDiff>
 #include <algorithm>
 #include <fmt/format.h>
 #include <random>
@@ -23,10 +22,6 @@ GraspTarget GraspInWorld(const RobotSpec& robot, const Pose4& object) {
 namespace {
 
 using Vector = Eigen::VectorXd;
-// Derivatives in a fixed-capacity vector: no heap allocation per operation.
-constexpr int kMaxVariables = 16;  // base x, y, phi and up to 13 joints
-using Gradient = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxVariables, 1>;
-using Jet = Eigen::AutoDiffScalar<Gradient>;
 
 struct BasePin {
   Vec2 axis;     // unit
@@ -34,38 +29,46 @@ struct BasePin {
 };
 
 // z = [x, y, phi, q...]
-template <typename T>
-Eigen::Matrix<T, 6, 1> Residual(const RobotType& type, const Eigen::Matrix<T, Eigen::Dynamic, 1>& z,
-                                const GraspTarget& g) {
-  const auto q = z.tail(z.size() - 3);
-  const ArmPose<T> arm = ForwardKinematics<T>(type, z[0], z[1], z[2], q);
-  Eigen::Matrix<T, 6, 1> r;
-  r.template head<3>() = arm.end_effector - g.position.template cast<T>();
-  r.template tail<3>() = arm.approach - Vec3T<T>(T(std::cos(g.yaw)), T(std::sin(g.yaw)), T(0));
+Eigen::Matrix<double, 6, 1> Residual(const RobotType& type, const Vector& z, const GraspTarget& g) {
+  const ArmPose<double> arm = ForwardKinematics<double>(type, z[0], z[1], z[2], z.tail(z.size() - 3));
+  Eigen::Matrix<double, 6, 1> r;
+  r.head<3>() = arm.end_effector - g.position;
+  r.tail<3>() = arm.approach - Eigen::Vector3d(std::cos(g.yaw), std::sin(g.yaw), 0.0);
   return r;
 }
 
 // The grasp residual, and with a pin a 7th row holding the base's distance
 // along pin->axis at pin->along (keeps the base where the caller put it).
-void ResidualAndJacobian(const RobotType& type, const Vector& z, const GraspTarget& g, const BasePin* pin,
-                         Vector& r, Eigen::MatrixXd& jac) {
-  const Eigen::Index n = z.size();
-  Eigen::Matrix<Jet, Eigen::Dynamic, 1> zj(n);
-  for (Eigen::Index i = 0; i < n; ++i) zj[i] = Jet(z[i], n, i);
-  const auto rj = Residual<Jet>(type, zj, g);
-  const int rows = pin ? 7 : 6;
-  r.resize(rows);
-  jac.resize(rows, n);
-  for (int i = 0; i < 6; ++i) {
-    r[i] = rj[i].value();
-    jac.row(i) = rj[i].derivatives().transpose();
-  }
+Vector Rows(const RobotType& type, const Vector& z, const GraspTarget& g, const BasePin* pin) {
+  Vector r(pin ? 7 : 6);
+  r.head<6>() = Residual(type, z, g);
+  if (pin) r[6] = pin->axis.x() * z[0] + pin->axis.y() * z[1] - pin->along;
+  return r;
+}
+
+Eigen::Matrix<double, 6, Eigen::Dynamic> ResidualJacobian(const RobotType& type, const Vector& z) {
+  std::vector<Eigen::Vector3d> axes;
+  const ArmPose<double> arm = ForwardKinematics<double>(type, z[0], z[1], z[2], z.tail(z.size() - 3), &axes);
+  Eigen::Matrix<double, 6, Eigen::Dynamic> jac = Eigen::MatrixXd::Zero(6, z.size());
+  jac(0, 0) = jac(1, 1) = 1.0;  // the base's x, y carry the end effector, not the approach axis
+  // An angle about unit axis w through o turns the end effector about it and the approach axis with it.
+  auto turn = [&](Eigen::Index column, const Eigen::Vector3d& w, const Eigen::Vector3d& o) {
+    jac.block<3, 1>(0, column) = w.cross(arm.end_effector - o);
+    jac.block<3, 1>(3, column) = w.cross(arm.approach);
+  };
+  turn(2, Eigen::Vector3d::UnitZ(), Eigen::Vector3d(z[0], z[1], 0.0));
+  for (std::size_t i = 0; i < axes.size(); ++i) turn(static_cast<Eigen::Index>(3 + i), axes[i], arm.points[i]);
+  return jac;
+}
+
+Eigen::MatrixXd RowsJacobian(const RobotType& type, const Vector& z, const BasePin* pin) {
+  Eigen::MatrixXd jac = Eigen::MatrixXd::Zero(pin ? 7 : 6, z.size());
+  jac.topRows<6>() = ResidualJacobian(type, z);
   if (pin) {
-    r[6] = pin->axis.x() * z[0] + pin->axis.y() * z[1] - pin->along;
-    jac.row(6).setZero();
     jac(6, 0) = pin->axis.x();
     jac(6, 1) = pin->axis.y();
   }
+  return jac;
 }
 
 Vector Pack(const RobotConfiguration& c) {
@@ -86,7 +89,11 @@ void ClampJoints(const RobotType& type, Vector& z) {
 }  // namespace
 
 Eigen::Matrix<double, 6, 1> GraspResidual(const RobotType& type, const RobotConfiguration& c, const GraspTarget& g) {
-  return Residual<double>(type, Pack(c), g);
+  return Residual(type, Pack(c), g);
+}
+
+Eigen::Matrix<double, 6, Eigen::Dynamic> GraspResidualJacobian(const RobotType& type, const RobotConfiguration& c) {
+  return ResidualJacobian(type, Pack(c));
 }
 
 namespace {
@@ -97,25 +104,23 @@ std::optional<RobotConfiguration> SolveIk(const RobotType& type, const GraspTarg
   Vector z = Pack(seed);
   const Vector z_seed = z;
   const Eigen::Index n = z.size();
-  Vector r;
-  Eigen::MatrixXd jac;
+  Vector r = Rows(type, z, target, pin);
   double mu = 1e-2;       // Levenberg-Marquardt damping
   double pull = 1e-2;     // regularisation towards the seed, faded out
   for (int it = 0; it < options.max_iterations; ++it) {
-    ResidualAndJacobian(type, z, target, pin, r, jac);
     if (r.norm() < options.tolerance && pull < 1e-12) return Unpack(z);
+    const Eigen::MatrixXd jac = RowsJacobian(type, z, pin);
     // min ||r + J dz||^2 + pull ||z + dz - z_seed||^2 + mu ||dz||^2
     const Eigen::MatrixXd h = jac.transpose() * jac + (mu + pull) * Eigen::MatrixXd::Identity(n, n);
     const Vector grad = jac.transpose() * r + pull * (z - z_seed);
     Vector candidate = z - h.ldlt().solve(grad);
     ClampJoints(type, candidate);
-    Vector rc;
-    Eigen::MatrixXd jc;
-    ResidualAndJacobian(type, candidate, target, pin, rc, jc);
+    const Vector rc = Rows(type, candidate, target, pin);
     const double before = r.squaredNorm() + pull * (z - z_seed).squaredNorm();
     const double after = rc.squaredNorm() + pull * (candidate - z_seed).squaredNorm();
     if (after < before) {
       z = candidate;
+      r = rc;
       mu = std::max(mu * 0.3, 1e-12);
       pull *= 0.5;
       if (pull < 1e-12) pull = 0.0;
@@ -123,7 +128,6 @@ std::optional<RobotConfiguration> SolveIk(const RobotType& type, const GraspTarg
       mu = std::min(mu * 10.0, 1e6);
     }
   }
-  ResidualAndJacobian(type, z, target, pin, r, jac);
   if (r.norm() < options.tolerance) return Unpack(z);
   return std::nullopt;
 }

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
 #include <unsupported/Eigen/AutoDiff>
@@ -60,6 +62,48 @@ TEST(ForwardKinematics, AutoDiffJacobianMatchesFiniteDifferences) {
     for (int k = 0; k < 3; ++k) {
       EXPECT_NEAR(aj.end_effector[k].derivatives()[i], (ap.end_effector[k] - am.end_effector[k]) / (2 * h), 1e-8);
       EXPECT_NEAR(aj.approach[k].derivatives()[i], (ap.approach[k] - am.approach[k]) / (2 * h), 1e-8);
+    }
+  }
+}
+
+// The IK's closed-form Jacobian (axis x lever arm) against central
+// differences of the residual, on the three shipped arms and on random DH
+// arms of 1-7 joints with offset mounts and tools.
+TEST(GraspResidualJacobian, MatchesFiniteDifferencesOnShippedAndRandomArms) {
+  std::vector<RobotType> types;
+  for (const char* name : {"paper_sim", "paper_hw", "compare"}) types.push_back(Load(name).robots[0].type);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int joints = 1; joints <= 7; ++joints) {
+    RobotType t = types.front();
+    t.dh.clear();
+    t.joint_limits.clear();
+    for (int j = 0; j < joints; ++j) {
+      t.dh.push_back({0.1 * u(rng), 0.15 * u(rng), 1.6 * u(rng), u(rng)});
+      t.joint_limits.push_back({-2.0, 2.0});
+    }
+    t.arm_mount = Eigen::Vector3d(0.1 * u(rng), 0.1 * u(rng), 0.1);
+    t.tool = Eigen::Vector3d(0.05 * u(rng), 0.05 * u(rng), 0.1 * u(rng));
+    types.push_back(t);
+  }
+  const GraspTarget target{Eigen::Vector3d(0.4, -0.3, 0.2), 0.9};
+  for (const RobotType& t : types) {
+    RobotConfiguration c{u(rng), u(rng), 3 * u(rng), Eigen::VectorXd(t.num_joints())};
+    for (Eigen::Index j = 0; j < c.q.size(); ++j) c.q[j] = 1.5 * u(rng);
+    const Eigen::MatrixXd jac = GraspResidualJacobian(t, c);
+    ASSERT_EQ(jac.cols(), 3 + t.num_joints());
+    const double h = 1e-6;
+    for (Eigen::Index i = 0; i < jac.cols(); ++i) {
+      auto moved = [&](double by) {
+        RobotConfiguration m = c;
+        if (i == 0) m.x += by;
+        else if (i == 1) m.y += by;
+        else if (i == 2) m.phi += by;
+        else m.q[i - 3] += by;
+        return GraspResidual(t, m, target);
+      };
+      const Eigen::Matrix<double, 6, 1> fd = (moved(h) - moved(-h)) / (2 * h);
+      for (int k = 0; k < 6; ++k) EXPECT_NEAR(jac(k, i), fd[k], 1e-8) << t.num_joints() << " joints, row " << k << ", column " << i;
     }
   }
 }

@@ -34,6 +34,13 @@ GraspTarget GraspInWorld(const RobotSpec& robot, const Pose4& object);
 /// and approach axis minus grasp direction (3).
 Eigen::Matrix<double, 6, 1> GraspResidual(const RobotType& type, const RobotConfiguration& c, const GraspTarget& g);
 
+/// d GraspResidual / d(x, y, phi, q), 6 x (3 + m), in closed form: x and y
+/// carry the end effector e; the base yaw (about the world z axis through
+/// the base) and each joint i (about its axis w_i through its frame origin
+/// o_i) turn e by w_i x (e - o_i) and the approach axis a by w_i x a.
+/// It does not depend on the target.
+Eigen::Matrix<double, 6, Eigen::Dynamic> GraspResidualJacobian(const RobotType& type, const RobotConfiguration& c);
+
 struct IkOptions {
   int max_iterations = 200;   ///< Levenberg-Marquardt iterations per seed. Default 200.
   double tolerance = 1e-10;   ///< on ||GraspResidual||. Default 1e-10.
