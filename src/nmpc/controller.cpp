@@ -28,6 +28,7 @@ bool ControllerOptions::IsValid(std::string* error) const {
   if (execute_steps < 1 || execute_steps > horizon_steps) return fail("execute_steps must be in [1, horizon_steps]");
   if (!(feasibility_tolerance > 0)) return fail("feasibility_tolerance must be > 0");
   if (reference_search_window < 1) return fail("reference_search_window must be >= 1");
+  if (!(reference_lead >= 0 && reference_lead <= 1)) return fail("reference_lead must be in [0, 1]");
   if (!(cold_start_max_cpu_time > 0)) return fail("cold_start_max_cpu_time must be > 0");
   if (!(face_prune_distance > 0)) return fail("face_prune_distance must be > 0");
   if (cold_start_max_iterations < 1) return fail("cold_start_max_iterations must be >= 1");
@@ -103,7 +104,18 @@ int NmpcController::NearestSampleFrom(int from, const Vec2& p) const {
   return best;
 }
 
-int NmpcController::NearestReferenceIndex(const Vec2& p) { return lambda_ = NearestSampleFrom(lambda_, p); }
+void NmpcController::UpdateReferenceIndex(const Vec2& p) {
+  const int before = nearest_;
+  nearest_ = NearestSampleFrom(nearest_, p);
+  if (planned_) {
+    const int elapsed = last_ ? options_.execute_steps : 1;  // steps since the last plan: its T_e, or one stood
+    const int max_lead = static_cast<int>(std::lround(options_.reference_lead * options_.horizon_steps));
+    const bool lagging = 2 * (nearest_ - before) < elapsed;
+    lead_ = lagging ? std::min(max_lead, lead_ + elapsed) : std::max(0, lead_ - elapsed);
+  }
+  planned_ = true;
+  lambda_ = std::min(static_cast<int>(route_.samples.size()) - 1, nearest_ + lead_);
+}
 
 double NmpcController::RemainingReference(int lambda) const {
   double d = 0.0;
@@ -202,7 +214,7 @@ std::vector<double> NmpcController::YawReference(const std::vector<FormationStat
   // reached, and it then waits where that yaw fits (measured: paper_sim's
   // plans stood still for 12 of their 36 steps and rushed the rest).
   std::vector<double> yaws;
-  int j = lambda_;
+  int j = nearest_;  // the guess starts at the object, which lambda_ may lead
   double near = guess[0].object.yaw;
   for (const FormationState& s : guess) {
     j = NearestSampleFrom(j, s.object.xy());
@@ -249,6 +261,7 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
   const int last = static_cast<int>(route_.samples.size()) - 1;
   HorizonPlan plan;
   plan.reference_index = lambda_;
+  plan.nearest_index = nearest_;
   HorizonData data;
   data.steps = n;
   data.initial = x0;
@@ -372,7 +385,7 @@ bool NmpcController::StandingIsStruck(const FormationState& x0, const std::vecto
 HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<PredictedObstacle>& measured) {
   const std::vector<PredictedObstacle> obstacles = WithinReach(x0, measured);
   const int n = options_.horizon_steps, ne = options_.execute_steps;
-  NearestReferenceIndex(x0.object.xy());
+  UpdateReferenceIndex(x0.object.xy());
   if (route_.sample_yaw.empty() && (options_.yaw_weight > 0 || options_.terminal_yaw_weight > 0))
     route_.sample_yaw = FittingYaws(MakeRigidFormation(model_, x0), route_.samples, route_.regions, route_.sample_region,
                                     x0.object.yaw, model_.dt, options_.yaw_reference);

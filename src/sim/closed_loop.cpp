@@ -99,7 +99,7 @@ RunResult RunClosedLoop(const scenario::Scenario& s, nmpc::NmpcController& contr
     h.max_violation = plan.ExecutedViolation();
     h.num_variables = plan.num_variables;
     h.num_constraints = plan.num_constraints;
-    h.progress = controller.Progress(plan.reference_index);
+    h.progress = controller.Progress(plan.nearest_index);
     h.region = plan.first_region;
     h.pulled = plan.pulled;
     h.kept_dynamic_margin = plan.kept_dynamic_margin;

@@ -56,6 +56,18 @@ struct ControllerOptions {
   /// for (keeps the index monotone on routes that pass near themselves).
   /// Default 80 samples.
   int reference_search_window = 80;
+  /// How far the horizon's reference p_r(lambda + k) may run ahead of the
+  /// sample nearest the object, as a fraction of horizon_steps, for a team
+  /// that lags it. After each plan the lead grows by the steps elapsed (T_e
+  /// after a plan that ran, one dt after a stop) if the object covered less
+  /// than half as many samples, and otherwise shrinks by them; lambda is the
+  /// nearest sample plus the lead. 0 is the paper's lambda (the nearest
+  /// sample). Why: a plan that stands now and moves later ends where the
+  /// plan before it ended; at T_e = T_c only its standing first step runs,
+  /// and the team stands for good while every solve says "solved"
+  /// (paper_sim at T_e = T_c from t = 76 s; docs/algorithms.md section 11).
+  /// Default 0.25 (9 steps on a 36-step horizon).
+  double reference_lead = 0.25;
   /// When a plan may not run and dynamic obstacles are about, the evasive
   /// program is tried before the robots stop: the dynamic rows beyond the
   /// executed T_e are softened by a slack with this weight per m^2 of
@@ -155,7 +167,8 @@ struct HorizonPlan {
   bool executable = false;             ///< feasible to the tolerance: may be executed
   std::vector<FormationState> states;  ///< k = 0..N
   std::vector<std::vector<Eigen::VectorXd>> inputs;  ///< [k][robot], k < N
-  int reference_index = 0;             ///< lambda
+  int reference_index = 0;             ///< lambda: the horizon's reference is p_r(lambda + k)
+  int nearest_index = 0;               ///< the reference sample nearest the object at the horizon's start
   int num_variables = 0, num_constraints = 0;
   double setup_seconds = 0.0;          ///< building the NLP and its patterns
   double full_region_violation = 0.0;  ///< of the plan against every row, pruned ones included
@@ -213,7 +226,8 @@ class NmpcController {
   double Progress(int lambda) const { return RemainingReference(0) - RemainingReference(lambda); }
 
  private:
-  int NearestReferenceIndex(const Vec2& p);
+  /// Sets nearest_, lead_ and lambda_ for a horizon starting with the object at p.
+  void UpdateReferenceIndex(const Vec2& p);
   /// The sample nearest p among the reference_search_window samples from
   /// `from` on (a forward search keeps indices monotone on routes that pass
   /// near themselves).
@@ -278,7 +292,10 @@ class NmpcController {
   Route route_;
   ControllerOptions options_;
   std::unique_ptr<solver::NlpSolver> solver_;
-  int lambda_ = 0;
+  int lambda_ = 0;   ///< the horizon's first reference sample: nearest_ + lead_
+  int nearest_ = 0;  ///< the sample nearest the object, searched forward (monotone)
+  int lead_ = 0;     ///< ControllerOptions::reference_lead, in samples
+  bool planned_ = false;
   int region_now_ = 0;  ///< the region the state being planned from was planned in
   struct LastPlan {
     std::vector<FormationState> states;

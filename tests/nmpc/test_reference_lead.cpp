@@ -1,0 +1,95 @@
+// The horizon's reference runs ahead of a team that lags it
+// (ControllerOptions::reference_lead), so that a plan that stands now and
+// moves later cannot keep the team standing for ever, and it falls back to
+// the paper's lambda (the nearest sample) once the team keeps pace.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "coopmmr/global/from_scenario.hpp"
+#include "coopmmr/nmpc/controller.hpp"
+#include "coopmmr/scenario/load.hpp"
+#include "coopmmr/sim/from_scenario.hpp"
+
+namespace coopmmr {
+namespace {
+
+// Returns the program's starting point as its solution: the controller's
+// guess (standing, from rest) is feasible on a shipped route, so every plan
+// may run and the team stays where it is.
+class GuessAsPlan : public solver::NlpSolver {
+ public:
+  solver::SolveResult Solve(const solver::Nlp& nlp, const solver::SolverOptions&, const solver::Multipliers*) override {
+    solver::SolveResult r;
+    r.x.resize(static_cast<std::size_t>(nlp.num_variables()));
+    nlp.InitialPoint(r.x.data());
+    r.max_violation = solver::MaxViolation(nlp, r.x);
+    r.status = solver::SolveStatus::kSolved;
+    return r;
+  }
+  std::string name() const override { return "guess"; }
+};
+
+struct Team {
+  scenario::Scenario s = scenario::LoadScenario(std::string(COOPMMR_SOURCE_DIR) + "/scenarios/compare.yaml");
+  robot::FormationResult formation = robot::NominalFormation(s, s.object.start);
+  global::GlobalPlan plan = global::PlanGlobal(global::MakeGlobalProblem(s, formation.radius));
+  nmpc::FormationModel model = sim::MakeFormationModel(s, formation.robots);
+  nmpc::FormationState start = sim::StartState(s, formation.robots);
+};
+
+std::vector<int> ReferenceIndices(const Team& team, double lead, int plans) {
+  nmpc::ControllerOptions options = sim::MakeControllerOptions(team.s);
+  options.reference_lead = lead;
+  nmpc::NmpcController controller(team.model, sim::MakeRoute(team.plan), options, std::make_unique<GuessAsPlan>());
+  std::vector<int> lambda;
+  for (int i = 0; i < plans; ++i) {
+    const nmpc::HorizonPlan plan = controller.Plan(team.start, {});
+    EXPECT_TRUE(plan.executable);
+    EXPECT_EQ(plan.nearest_index, 0);
+    lambda.push_back(plan.reference_index);
+  }
+  return lambda;
+}
+
+TEST(ReferenceLead, AStandingTeamsReferenceRunsAheadUpToTheLeadAndNoFurther) {
+  const Team team;
+  ASSERT_TRUE(team.plan.ok());
+  const nmpc::ControllerOptions options = sim::MakeControllerOptions(team.s);
+  const int max_lead = static_cast<int>(std::lround(0.25 * options.horizon_steps));
+  const int step = options.execute_steps;
+  ASSERT_GT(max_lead, 1);
+  const std::vector<int> lambda = ReferenceIndices(team, 0.25, 4);
+  EXPECT_EQ(lambda[0], 0);  // the first plan starts at the nearest sample
+  EXPECT_EQ(lambda[1], std::min(max_lead, step));
+  EXPECT_EQ(lambda[2], std::min(max_lead, 2 * step));
+  EXPECT_EQ(lambda[3], max_lead);
+}
+
+TEST(ReferenceLead, WithoutALeadTheReferenceIsThePapersNearestSample) {
+  const Team team;
+  ASSERT_TRUE(team.plan.ok());
+  for (int lambda : ReferenceIndices(team, 0.0, 3)) EXPECT_EQ(lambda, 0);
+}
+
+TEST(ReferenceLead, ATeamThatKeepsPaceGetsTheNearestSampleBack) {
+  const Team team;
+  ASSERT_TRUE(team.plan.ok());
+  nmpc::ControllerOptions options = sim::MakeControllerOptions(team.s);
+  nmpc::NmpcController controller(team.model, sim::MakeRoute(team.plan), options, std::make_unique<GuessAsPlan>());
+  controller.Plan(team.start, {});
+  const nmpc::HorizonPlan lagging = controller.Plan(team.start, {});
+  ASSERT_GT(lagging.reference_index, lagging.nearest_index);
+  // The team now moved on by a whole executed part along the reference.
+  const auto& samples = controller.route().samples;
+  const std::size_t ahead = static_cast<std::size_t>(2 * options.execute_steps);
+  ASSERT_LT(ahead, samples.size());
+  const nmpc::FormationState moved = nmpc::MovedRigidly(team.start, samples[ahead], team.start.object.yaw);
+  const nmpc::HorizonPlan kept_pace = controller.Plan(moved, {});
+  EXPECT_EQ(kept_pace.nearest_index, static_cast<int>(ahead));
+  EXPECT_EQ(kept_pace.reference_index, kept_pace.nearest_index);
+}
+
+}  // namespace
+}  // namespace coopmmr
