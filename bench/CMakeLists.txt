@@ -33,7 +33,7 @@ coopmmr_warnings(bench_nlp_eval)
 # The larger randomized stress batch (the harness lives with the tests).
 if(TARGET coopmmr_checks)
   add_executable(stress stress.cpp)
-  target_link_libraries(stress PRIVATE coopmmr_checks)
+  target_link_libraries(stress PRIVATE coopmmr_checks CLI11::CLI11)
   set_target_properties(stress PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
   coopmmr_warnings(stress)
 endif()

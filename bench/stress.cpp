@@ -1,7 +1,7 @@
 // The randomized stress batch (larger than CI's): seeded scenarios through
 // the offline plan and through the whole run + verifier, with the success
 // rate and every failure mode counted (tests/support/stress.hpp).
-//   ./build/bench/stress [PLANS] [RUNS] [ROOM_SIDE_M]
+//   ./build/bench/stress [PLANS] [RUNS] [ROOM_SIDE_M]        (--help for the whole usage)
 //   ./build/bench/stress --yaml SEED [ROOM_SIDE_M]   prints one run case's scenario
 //   ./build/bench/stress campaign [RUNS] [FIRST_SEED] [ROOM_SIDE_M] [spread=S] [escape=0|1] [standing_safe=SECONDS]
 //       the closed-loop campaign (issue 14): default 200 runs from seed
@@ -17,6 +17,8 @@
 #include <functional>
 #include <string>
 #include <vector>
+
+#include <CLI/CLI.hpp>
 
 #include "support/stress.hpp"
 
@@ -36,40 +38,43 @@ coopmmr::scenario::RandomScenarioOptions RunOptions(double room) {
 
 }  // namespace
 
-constexpr const char* kUsage =
-    "usage: stress [PLANS] [RUNS] [ROOM_SIDE_M]            the offline batch, then the run batch\n"
-    "       stress --yaml SEED [ROOM_SIDE_M]               print one run case's scenario YAML\n"
-    "       stress campaign [RUNS] [FIRST_SEED] [ROOM_SIDE_M] [spread=S] [escape=0|1] [standing_safe=SECONDS]\n"
-    "defaults: 2000 plans, 100 runs in 5.5 m rooms (room 0: rooms scaled with 3-10 obstacles);\n"
-    "campaign: 200 runs from seed 200001 with the scenario's real-time solve caps\n";
-
 int main(int argc, char** argv) {
   using namespace coopmmr;
-  if (argc > 1 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h")) {
-    std::printf("%s", kUsage);
+  CLI::App app{"Randomized stress: the offline batch (seeds 1..PLANS), then the closed-loop run + verify batch "
+               "(seeds 100001..); or one run case's scenario YAML; or the closed-loop campaign."};
+  int plans = 2000, batch_runs = 100;
+  double room = 5.5;
+  app.add_option("plans", plans, "offline plans")->capture_default_str()->check(CLI::Range(0, 10000000));
+  app.add_option("runs", batch_runs, "closed-loop runs")->capture_default_str()->check(CLI::Range(0, 10000000));
+  app.add_option("room", room, "room side, m (0: rooms scaled with 3-10 obstacles, as the plan batch)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1000.0));
+  std::vector<double> yaml;
+  app.add_option("--yaml", yaml, "SEED [ROOM_SIDE_M]: print one run case's scenario YAML (room default 5.5)")
+      ->expected(1, 2)
+      ->check(CLI::Range(0.0, 9007199254740992.0));  // seeds are exact in a double up to 2^53
+  CLI::App* campaign = app.add_subcommand(
+      "campaign", "the closed-loop campaign (issue 14): each run alone with the scenario's real-time solve caps, "
+                  "reported by verdict, team size, base model and movers, with every miss's seed and cause");
+  int runs = 200;
+  unsigned long long first = 200001ULL;
+  std::vector<std::string> settings;
+  campaign->add_option("runs", runs, "runs")->capture_default_str()->check(CLI::Range(0, 10000000));
+  campaign->add_option("first_seed", first, "first seed")->capture_default_str();
+  campaign->add_option("room", room, "room side, m")->capture_default_str()->check(CLI::Range(0.0, 1000.0));
+  campaign->add_option("settings", settings, "controller settings: spread=S, escape=0|1, standing_safe=SECONDS");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  if (!yaml.empty()) {
+    const auto seed = static_cast<unsigned long long>(yaml[0]);
+    std::printf("%s", scenario::RandomScenarioYaml(seed, RunOptions(yaml.size() > 1 ? yaml[1] : 5.5)).c_str());
     return 0;
   }
-  // A word where a number belongs used to read as 0 and start a batch.
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (i == 1 && (a == "--yaml" || a == "campaign")) continue;
-    if (a.find('=') != std::string::npos) continue;
-    if (a.empty() || a.find_first_not_of("0123456789.") != std::string::npos) {
-      std::fprintf(stderr, "stress: unexpected argument '%s'\n%s", a.c_str(), kUsage);
-      return 2;
-    }
-  }
-  if (argc > 2 && std::string(argv[1]) == "--yaml") {
-    std::printf("%s", scenario::RandomScenarioYaml(std::strtoull(argv[2], nullptr, 10), RunOptions(argc > 3 ? std::atof(argv[3]) : 5.5)).c_str());
-    return 0;
-  }
-  if (argc > 1 && std::string(argv[1]) == "campaign") {
-    const int runs = argc > 2 ? std::atoi(argv[2]) : 200;
-    const unsigned long long first = argc > 3 ? std::strtoull(argv[3], nullptr, 10) : 200001ULL;
-    const double room = argc > 4 ? std::atof(argv[4]) : 5.5;
-    // The controller's defaults unless given: spread= (prediction_spread),
-    // escape= (escape_when_standing_is_struck).
-    std::vector<std::string> settings(argv + std::min(argc, 5), argv + argc);
+  if (campaign->parsed()) {
+    // The controller's defaults unless given.
     std::function<void(nmpc::ControllerOptions&)> adjust = [settings](nmpc::ControllerOptions& o) {
       for (const std::string& s : settings) {
         if (s.rfind("spread=", 0) == 0) o.prediction_spread = std::atof(s.c_str() + 7);
@@ -93,9 +98,6 @@ int main(int argc, char** argv) {
                 first + static_cast<unsigned long long>(runs) - 1, room, given.c_str(), testing::CampaignReport(ran).c_str());
     return 0;
   }
-  const int plans = argc > 1 ? std::atoi(argv[1]) : 2000;
-  const int runs = argc > 2 ? std::atoi(argv[2]) : 100;
-  const double room = argc > 3 ? std::atof(argv[3]) : 5.5;
   std::vector<testing::StressCase> planned;
   for (int seed = 1; seed <= plans; ++seed) planned.push_back(testing::StressPlan(static_cast<std::uint64_t>(seed), {}));
   std::printf("## Offline plan, seeds 1..%d (3-10 obstacles, 2-6 robots)\n\n%s\n", plans,
@@ -105,7 +107,7 @@ int main(int argc, char** argv) {
   const scenario::RandomScenarioOptions o = RunOptions(room);
   std::vector<testing::StressCase> ran;
   std::vector<int> by_robots(7, 0), reached_by_robots(7, 0);
-  for (int seed = 100001; seed <= 100000 + runs; ++seed) {
+  for (int seed = 100001; seed <= 100000 + batch_runs; ++seed) {
     ran.push_back(testing::StressRun(static_cast<std::uint64_t>(seed), o));
     const auto& c = ran.back();
     std::fprintf(stderr, "seed %d: %d robots, %d dynamic, %s in %.1f s%s%s\n", seed, c.robots, c.dynamic_obstacles,
@@ -115,7 +117,7 @@ int main(int argc, char** argv) {
       reached_by_robots[static_cast<std::size_t>(c.robots)] += c.outcome == "reached";
     }
   }
-  std::printf("## Closed-loop run + verify, seeds 100001..%d (room %.1f m, default solve caps)\n\n%s\n", 100000 + runs, room,
+  std::printf("## Closed-loop run + verify, seeds 100001..%d (room %.1f m, default solve caps)\n\n%s\n", 100000 + batch_runs, room,
               testing::StressReport(ran).c_str());
   std::printf("| robots | runs | reached |\n|---|---|---|\n");
   for (int r = 2; r <= 6; ++r) std::printf("| %d | %d | %d |\n", r, by_robots[static_cast<std::size_t>(r)], reached_by_robots[static_cast<std::size_t>(r)]);

@@ -114,7 +114,6 @@ void NmpcController::UpdateReferenceIndex(const Vec2& p) {
     lead_ = lagging ? std::min(max_lead, lead_ + elapsed) : std::max(0, lead_ - elapsed);
   }
   planned_ = true;
-  lambda_ = std::min(static_cast<int>(route_.samples.size()) - 1, nearest_ + lead_);
 }
 
 double NmpcController::RemainingReference(int lambda) const {
@@ -129,11 +128,11 @@ std::vector<FormationState> NmpcController::GuessFromRest(const FormationState& 
 }
 
 std::vector<int> NmpcController::RegionsByReference(const std::vector<FormationState>& guess) const {
-  const int n = options_.horizon_steps, last = static_cast<int>(route_.samples.size()) - 1;
+  const int n = options_.horizon_steps, last = static_cast<int>(route_.samples.size()) - 1, lambda = Lambda();
   const int regions = static_cast<int>(route_.regions.size());
   std::vector<int> chosen(At(n + 1), 0);
   for (int k = 1; k <= n; ++k) {
-    const int preferred = route_.sample_region[At(std::min(lambda_ + k, last))];
+    const int preferred = route_.sample_region[At(std::min(lambda + k, last))];
     // The reference's region where the guess fits it, else a route
     // neighbour the guess fits, else the reference's region all the same.
     chosen[At(k)] = preferred;
@@ -214,7 +213,7 @@ std::vector<double> NmpcController::YawReference(const std::vector<FormationStat
   // reached, and it then waits where that yaw fits (measured: paper_sim's
   // plans stood still for 12 of their 36 steps and rushed the rest).
   std::vector<double> yaws;
-  int j = nearest_;  // the guess starts at the object, which lambda_ may lead
+  int j = nearest_;  // the guess starts at the object, which the reference may lead
   double near = guess[0].object.yaw;
   for (const FormationState& s : guess) {
     j = NearestSampleFrom(j, s.object.xy());
@@ -260,13 +259,14 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
   const int n = options_.horizon_steps, robots = static_cast<int>(model_.robots.size());
   const int last = static_cast<int>(route_.samples.size()) - 1;
   HorizonPlan plan;
-  plan.reference_index = lambda_;
+  const int lambda = Lambda();
+  plan.reference_index = lambda;
   plan.nearest_index = nearest_;
   HorizonData data;
   data.steps = n;
   data.initial = x0;
   for (int k = 0; k <= n; ++k) {
-    data.reference.push_back(route_.samples[At(std::min(lambda_ + k, last))]);
+    data.reference.push_back(route_.samples[At(std::min(lambda + k, last))]);
     data.faces.push_back(FacesOf(route_.regions[At(region_of_step[At(k)])]));
   }
   // Pull the plan's end into the next region when the reference is already
@@ -275,7 +275,7 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
   // door: 0.56 m outside the next region, for ever).
   const int pull_region = region_of_step[At(n)] + 1;
   if (options_.pull_weight > 0 && pull_region < static_cast<int>(route_.regions.size()) &&
-      route_.sample_region[At(std::min(lambda_ + n, last))] >= pull_region) {
+      route_.sample_region[At(std::min(lambda + n, last))] >= pull_region) {
     data.pull_faces = FacesOf(route_.regions[At(pull_region)]);
     data.pull_weight = options_.pull_weight;
   }

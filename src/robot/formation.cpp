@@ -28,42 +28,46 @@ struct BasePin {
   double along;  // axis . base position to keep
 };
 
-// z = [x, y, phi, q...]
-Eigen::Matrix<double, 6, 1> Residual(const RobotType& type, const Vector& z, const GraspTarget& g) {
-  const ArmPose<double> arm = ForwardKinematics<double>(type, z[0], z[1], z[2], z.tail(z.size() - 3));
+// The arm at z = [x, y, phi, q...], with each joint's axis: one forward
+// kinematics serves both the residual and, once the point is kept, its
+// Jacobian.
+struct ArmAt {
+  ArmPose<double> pose;
+  std::vector<Eigen::Vector3d> axes;
+};
+
+ArmAt Arm(const RobotType& type, const Vector& z) {
+  ArmAt a;
+  a.pose = ForwardKinematics<double>(type, z[0], z[1], z[2], z.tail(z.size() - 3), &a.axes);
+  return a;
+}
+
+Eigen::Matrix<double, 6, 1> Residual(const ArmAt& arm, const GraspTarget& g) {
   Eigen::Matrix<double, 6, 1> r;
-  r.head<3>() = arm.end_effector - g.position;
-  r.tail<3>() = arm.approach - Eigen::Vector3d(std::cos(g.yaw), std::sin(g.yaw), 0.0);
+  r.head<3>() = arm.pose.end_effector - g.position;
+  r.tail<3>() = arm.pose.approach - Eigen::Vector3d(std::cos(g.yaw), std::sin(g.yaw), 0.0);
   return r;
 }
 
 // The grasp residual, and with a pin a 7th row holding the base's distance
 // along pin->axis at pin->along (keeps the base where the caller put it).
-Vector Rows(const RobotType& type, const Vector& z, const GraspTarget& g, const BasePin* pin) {
+Vector Rows(const ArmAt& arm, const Vector& z, const GraspTarget& g, const BasePin* pin) {
   Vector r(pin ? 7 : 6);
-  r.head<6>() = Residual(type, z, g);
+  r.head<6>() = Residual(arm, g);
   if (pin) r[6] = pin->axis.x() * z[0] + pin->axis.y() * z[1] - pin->along;
   return r;
 }
 
-Eigen::Matrix<double, 6, Eigen::Dynamic> ResidualJacobian(const RobotType& type, const Vector& z) {
-  std::vector<Eigen::Vector3d> axes;
-  const ArmPose<double> arm = ForwardKinematics<double>(type, z[0], z[1], z[2], z.tail(z.size() - 3), &axes);
-  Eigen::Matrix<double, 6, Eigen::Dynamic> jac = Eigen::MatrixXd::Zero(6, z.size());
+Eigen::MatrixXd RowsJacobian(const ArmAt& arm, const Vector& z, const BasePin* pin) {
+  Eigen::MatrixXd jac = Eigen::MatrixXd::Zero(pin ? 7 : 6, z.size());
   jac(0, 0) = jac(1, 1) = 1.0;  // the base's x, y carry the end effector, not the approach axis
   // An angle about unit axis w through o turns the end effector about it and the approach axis with it.
   auto turn = [&](Eigen::Index column, const Eigen::Vector3d& w, const Eigen::Vector3d& o) {
-    jac.block<3, 1>(0, column) = w.cross(arm.end_effector - o);
-    jac.block<3, 1>(3, column) = w.cross(arm.approach);
+    jac.block<3, 1>(0, column) = w.cross(arm.pose.end_effector - o);
+    jac.block<3, 1>(3, column) = w.cross(arm.pose.approach);
   };
   turn(2, Eigen::Vector3d::UnitZ(), Eigen::Vector3d(z[0], z[1], 0.0));
-  for (std::size_t i = 0; i < axes.size(); ++i) turn(static_cast<Eigen::Index>(3 + i), axes[i], arm.points[i]);
-  return jac;
-}
-
-Eigen::MatrixXd RowsJacobian(const RobotType& type, const Vector& z, const BasePin* pin) {
-  Eigen::MatrixXd jac = Eigen::MatrixXd::Zero(pin ? 7 : 6, z.size());
-  jac.topRows<6>() = ResidualJacobian(type, z);
+  for (std::size_t i = 0; i < arm.axes.size(); ++i) turn(static_cast<Eigen::Index>(3 + i), arm.axes[i], arm.pose.points[i]);
   if (pin) {
     jac(6, 0) = pin->axis.x();
     jac(6, 1) = pin->axis.y();
@@ -89,11 +93,12 @@ void ClampJoints(const RobotType& type, Vector& z) {
 }  // namespace
 
 Eigen::Matrix<double, 6, 1> GraspResidual(const RobotType& type, const RobotConfiguration& c, const GraspTarget& g) {
-  return Residual(type, Pack(c), g);
+  return Residual(Arm(type, Pack(c)), g);
 }
 
 Eigen::Matrix<double, 6, Eigen::Dynamic> GraspResidualJacobian(const RobotType& type, const RobotConfiguration& c) {
-  return ResidualJacobian(type, Pack(c));
+  const Vector z = Pack(c);
+  return RowsJacobian(Arm(type, z), z, nullptr);
 }
 
 namespace {
@@ -104,23 +109,26 @@ std::optional<RobotConfiguration> SolveIk(const RobotType& type, const GraspTarg
   Vector z = Pack(seed);
   const Vector z_seed = z;
   const Eigen::Index n = z.size();
-  Vector r = Rows(type, z, target, pin);
+  ArmAt arm = Arm(type, z);
+  Vector r = Rows(arm, z, target, pin);
   double mu = 1e-2;       // Levenberg-Marquardt damping
   double pull = 1e-2;     // regularisation towards the seed, faded out
   for (int it = 0; it < options.max_iterations; ++it) {
     if (r.norm() < options.tolerance && pull < 1e-12) return Unpack(z);
-    const Eigen::MatrixXd jac = RowsJacobian(type, z, pin);
+    const Eigen::MatrixXd jac = RowsJacobian(arm, z, pin);
     // min ||r + J dz||^2 + pull ||z + dz - z_seed||^2 + mu ||dz||^2
     const Eigen::MatrixXd h = jac.transpose() * jac + (mu + pull) * Eigen::MatrixXd::Identity(n, n);
     const Vector grad = jac.transpose() * r + pull * (z - z_seed);
     Vector candidate = z - h.ldlt().solve(grad);
     ClampJoints(type, candidate);
-    const Vector rc = Rows(type, candidate, target, pin);
+    ArmAt arm_c = Arm(type, candidate);
+    const Vector rc = Rows(arm_c, candidate, target, pin);
     const double before = r.squaredNorm() + pull * (z - z_seed).squaredNorm();
     const double after = rc.squaredNorm() + pull * (candidate - z_seed).squaredNorm();
     if (after < before) {
       z = candidate;
       r = rc;
+      arm = std::move(arm_c);
       mu = std::max(mu * 0.3, 1e-12);
       pull *= 0.5;
       if (pull < 1e-12) pull = 0.0;

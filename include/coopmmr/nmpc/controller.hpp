@@ -4,6 +4,7 @@
 // predictions), start it from the last plan shifted by T_e (or from the
 // reference), solve, and say whether the plan may be executed.
 
+#include <algorithm>
 #include <memory>
 #include <string>
 #include <vector>
@@ -226,8 +227,10 @@ class NmpcController {
   double Progress(int lambda) const { return RemainingReference(0) - RemainingReference(lambda); }
 
  private:
-  /// Sets nearest_, lead_ and lambda_ for a horizon starting with the object at p.
+  /// Sets nearest_ and lead_ for a horizon starting with the object at p.
   void UpdateReferenceIndex(const Vec2& p);
+  /// lambda: the horizon's first reference sample, the nearest one plus the lead.
+  int Lambda() const { return std::min(static_cast<int>(route_.samples.size()) - 1, nearest_ + lead_); }
   /// The sample nearest p among the reference_search_window samples from
   /// `from` on (a forward search keeps indices monotone on routes that pass
   /// near themselves).
@@ -292,7 +295,6 @@ class NmpcController {
   Route route_;
   ControllerOptions options_;
   std::unique_ptr<solver::NlpSolver> solver_;
-  int lambda_ = 0;   ///< the horizon's first reference sample: nearest_ + lead_
   int nearest_ = 0;  ///< the sample nearest the object, searched forward (monotone)
   int lead_ = 0;     ///< ControllerOptions::reference_lead, in samples
   bool planned_ = false;
