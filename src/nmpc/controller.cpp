@@ -17,6 +17,11 @@ namespace {
 
 std::size_t At(int i) { return static_cast<std::size_t>(i); }
 
+// How far inside a disc an active dynamic row of a plan may leave the team,
+// m: the row (r + R)^2 - |c - p|^2 <= 1e-6 (the feasibility tolerance) with
+// r + R >= 0.05 m is at most 1e-5 m short.
+constexpr double kActiveRowSlack = 1e-5;
+
 }  // namespace
 
 bool ControllerOptions::IsValid(std::string* error) const {
@@ -358,13 +363,22 @@ NmpcController::Motion NmpcController::ShiftedByExecuted(const std::vector<Forma
   return m;
 }
 
-bool NmpcController::BackupMayRun(const std::vector<FormationState>& states,
-                                  const std::vector<PredictedObstacle>& obstacles) const {
+bool NmpcController::BackupMayRun(const std::vector<FormationState>& states, const std::vector<PredictedObstacle>& obstacles,
+                                  BackupGuard guard) const {
   const int ne = options_.execute_steps;
   if (last_->planned_steps - ne < ne) return false;  // it would run into the standing tail
   for (int k = 1; k <= ne; ++k)
-    for (const PredictedObstacle& o : obstacles)
-      if (!KeepsClearOf(model_, states[At(k)], o.Reach(k * model_.dt, model_.d_safe_dyn))) return false;
+    for (const PredictedObstacle& o : obstacles) {
+      const double t = k * model_.dt;
+      ObstacleDisc disc = o.Reach(t, model_.d_safe_dyn);
+      if (guard == BackupGuard::kPrediction) {
+        // The plan was made against this prediction, and its active rows
+        // hold to the solver's tolerance, not exactly.
+        disc = o.Predicted(t, model_.d_safe_dyn, options_.prediction_spread);
+        disc.radius -= kActiveRowSlack;
+      }
+      if (!KeepsClearOf(model_, states[At(k)], disc)) return false;
+    }
   return true;
 }
 
@@ -412,6 +426,9 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
   // be ready when T_e ends); a later try gets what is left, at least 5 %.
   const double cap = last_ ? options_.solver.max_cpu_time : options_.cold_start_max_cpu_time;
   HorizonPlan plan = Solve(x0, obstacles, states, inputs, region_of_step, prune, cap);
+  // Standing would be struck: the escapes below may run.
+  const bool standing_struck = !plan.executable && !obstacles.empty() && options_.escape_when_standing_is_struck &&
+                               options_.evasive_slack_weight > 0 && StandingIsStruck(x0, obstacles);
   auto remaining = [&] { return cap - plan.solve.timing.total - plan.setup_seconds; };
   auto time_left = [&] { return std::max(0.05 * cap, remaining()); };
   // Out of time with a backup at hand: the other programs would get only the
@@ -420,12 +437,20 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
   const bool backup_may_run = !plan.executable && last_ && options_.backup_from_remainder &&
                               BackupMayRun(backup.states, obstacles) &&
                               StandsClear(backup.states[At(ne)], obstacles);
+  // Standing would be struck and nothing runs that keeps clear of the
+  // reach: the escapes, which keep clear of the predictions only. The last
+  // plan's next T_e is one that needs no solve (what a robot still holding
+  // that plan does when the next one is late).
+  const bool escape_allowed = !backup_may_run && standing_struck;
+  const bool escape_backup_may_run = escape_allowed && last_ && options_.backup_from_remainder &&
+                                     BackupMayRun(backup.states, obstacles, BackupGuard::kPrediction) &&
+                                     StandsClear(backup.states[At(ne)], obstacles);
   // Spent is spent however the solve ended: a failed restoration at the cap
   // left 5 % each to three more programs, whose set-up alone (all faces,
   // 10^4 rows on paper_sim) took the horizon to 0.34 s at T_e = T_c.
   const bool cap_spent = remaining() <= 0.05 * cap;
-  const bool backup_ready =
-      backup_may_run && (plan.solve.status == solver::SolveStatus::kTimeLimit || cap_spent);
+  const bool backup_ready = (backup_may_run || escape_backup_may_run) &&
+                            (plan.solve.status == solver::SolveStatus::kTimeLimit || cap_spent);
   const double kept_margin = KeptDynamicMargin(measured, obstacles);
   if (!plan.executable && !backup_ready && plan.full_region_violation > options_.feasibility_tolerance &&
       prune < solver::kInfinity) {
@@ -449,8 +474,7 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
   if (!plan.executable && !backup_ready && !obstacles.empty() && options_.evasive_slack_weight > 0 &&
       TryInstead(plan, Solve(x0, obstacles, states, inputs, region_of_step, solver::kInfinity, time_left(), options_.evasive_slack_weight)))
     plan.evasive = true;
-  if (!plan.executable && !backup_may_run && !obstacles.empty() && options_.escape_when_standing_is_struck &&
-      options_.evasive_slack_weight > 0 && StandingIsStruck(x0, obstacles) &&
+  if (!plan.executable && !backup_ready && escape_allowed &&
       TryInstead(plan, Solve(x0, obstacles, states, inputs, region_of_step, solver::kInfinity, time_left(),
                              options_.evasive_slack_weight, false)))
     plan.evasive = plan.escape = true;
@@ -460,10 +484,11 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
   plan.kept_dynamic_margin = kept_margin;
   int planned_steps = n;
   Motion unfinished;
-  if (!plan.executable && backup_may_run) {
+  if (!plan.executable && (backup_may_run || escape_backup_may_run)) {
     if (plan.solve.status == solver::SolveStatus::kTimeLimit && plan.states.size() == At(n + 1))
       unfinished = {std::move(plan.states), std::move(plan.inputs)};
     plan.executable = plan.backup = true;
+    plan.escape = !backup_may_run;
     plan.backup_violation = last_->max_violation;
     plan.states = backup.states;
     plan.inputs = backup.inputs;

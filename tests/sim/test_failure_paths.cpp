@@ -201,6 +201,67 @@ TEST(FailurePaths, TheBackupIsTheLastPlanShiftedAndNotTakenWhereAnObstacleCanRea
   }
 }
 
+// An obstacle the team standing would meet, near enough that its reach
+// covers the last plan's next T_e, but whose prediction that part keeps
+// clear of (the team moves out of its way): with every solve failing, the
+// escape runs the last plan's next part instead of stopping in its path.
+// The obstacle is searched for on a grid, each condition checked with the
+// controller's own clearance test.
+TEST(FailurePaths, WhereStandingIsStruckAndEverySolveFailsTheLastPlanRunsOnIfItKeepsClearOfThePrediction) {
+  const scenario::Scenario s = Load("tests/data/short_hop.yaml");
+  const Team team = MakeTeam(s);
+  const nmpc::ControllerOptions defaults = sim::MakeControllerOptions(s);
+  const int n = defaults.horizon_steps, ne = defaults.execute_steps;
+  const double dt = s.planner.dt, margin = s.planner.d_safe_dyn;
+  auto make = [&](bool escape) {
+    nmpc::ControllerOptions options = Uncapped(s);
+    options.escape_when_standing_is_struck = escape;
+    return std::make_unique<nmpc::NmpcController>(team.model, sim::MakeRoute(team.plan), options,
+                                                  std::make_unique<FailingSolver>([](int call) { return call >= 2; }));
+  };
+  const nmpc::FormationState x0 = sim::StartState(s, team.formation.robots);
+  const nmpc::HorizonPlan first = make(true)->Plan(x0, {});
+  ASSERT_TRUE(first.executable);
+  const nmpc::FormationState& here = first.states[static_cast<std::size_t>(ne)];
+  auto state = [&](int k) -> const nmpc::FormationState& { return first.states[static_cast<std::size_t>(ne + k)]; };
+  auto clear_of = [&](const nmpc::FormationState& at, nmpc::ObstacleDisc disc, double slack) {
+    disc.radius += slack;
+    return nmpc::KeepsClearOf(team.model, at, disc);
+  };
+  std::vector<nmpc::PredictedObstacle> found;
+  constexpr double kPi = 3.14159265358979323846;
+  for (double rho = 0.4; rho <= 1.2 && found.empty(); rho += 0.05)
+    for (int a = 0; a < 24 && found.empty(); ++a)
+      for (int b = 0; b < 24 && found.empty(); ++b) {
+        const double speed = 0.2, th = a * kPi / 12, ph = b * kPi / 12;
+        const nmpc::PredictedObstacle o{here.object.xy() + rho * Eigen::Vector2d(std::cos(th), std::sin(th)),
+                                        speed * Eigen::Vector2d(std::cos(ph), std::sin(ph)), 0.15};
+        bool predicted_clear = true, reach_clear = true, standing_clear = true;
+        for (int k = 1; k <= ne; ++k) {
+          predicted_clear = predicted_clear && clear_of(state(k), o.Predicted(k * dt, margin), 1e-3);
+          reach_clear = reach_clear && clear_of(state(k), o.Reach(k * dt, margin), 0.0);
+        }
+        for (int k = 1; k <= n; ++k) standing_clear = standing_clear && clear_of(here, o.Predicted(k * dt, margin), -1e-3);
+        if (predicted_clear && !reach_clear && !standing_clear) found.push_back(o);
+      }
+  ASSERT_EQ(found.size(), 1u) << "no obstacle on the grid meets the test's premise";
+
+  auto second = [&](bool escape) {
+    auto controller = make(escape);
+    EXPECT_TRUE(controller->Plan(x0, {}).executable);
+    return controller->Plan(here, found);
+  };
+  const nmpc::HorizonPlan without = second(false);
+  EXPECT_FALSE(without.executable) << "the reach-guarded backup ran: the premise is wrong";
+  const nmpc::HorizonPlan with = second(true);
+  ASSERT_TRUE(with.executable);
+  EXPECT_TRUE(with.backup);
+  EXPECT_TRUE(with.escape);
+  EXPECT_FALSE(with.solve.converged());
+  for (int k = 0; k + ne <= n; ++k)
+    EXPECT_NEAR((with.states[static_cast<std::size_t>(k)].object.xy() - state(k).object.xy()).norm(), 0.0, 1e-12) << k;
+}
+
 TEST(FailurePaths, ASolverThatAlwaysFailsEndsTheRunStandingStill) {
   const scenario::Scenario s = Load("tests/data/short_hop.yaml");
   const Outcome o = RunLoop(s, std::make_unique<FailingSolver>([](int) { return true; }));

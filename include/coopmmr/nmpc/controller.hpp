@@ -131,16 +131,18 @@ struct ControllerOptions {
   bool backup_from_remainder = true;
   /// When no program (nor the backup) gives a plan that may run, and the
   /// formation standing still would meet an obstacle's prediction within the
-  /// horizon, try the escape program before stopping: the evasive program
-  /// with the executed T_e kept clear of the predictions (the paper's rule)
-  /// instead of the obstacles' whole reach. It gives up a guarantee that no
-  /// motion could keep, since the evasive program was infeasible; standing,
-  /// the team would be run into if the obstacle goes on as predicted.
-  /// Off when evasive_slack_weight is 0 (the paper's policy). Default false:
-  /// on 40 random runs (seeds 300001..300040, bench/stress campaign) it
-  /// reached 35 and 34 where off reached 34 and 36 (prediction_spread 0 and
-  /// 0.5), and each failing run took up to 50 % longer.
-  bool escape_when_standing_is_struck = false;
+  /// horizon, try the escapes before stopping: the last plan's next T_e if
+  /// it keeps clear of the predictions (no solve needed: what a robot still
+  /// holding that plan does when the next is late), else the escape program,
+  /// the evasive program with the executed T_e kept clear of the predictions
+  /// (the paper's rule) instead of the obstacles' whole reach. Both give up
+  /// a guarantee that no motion could keep; standing, the team would be run
+  /// into if the obstacle goes on as predicted. Off when evasive_slack_weight
+  /// is 0 (the paper's policy). Default true since stop 25: on 40 random runs
+  /// (seeds 400001..400040, bench/stress campaign) strikes on a standing team
+  /// fell from 7 to 3 and 4 (two campaigns), arrivals rose from 30 to 35 and 36
+  /// (bench/README.md; stop 21 measured no gain on the code of then).
+  bool escape_when_standing_is_struck = true;
   bool IsValid(std::string* error) const;
 };
 
@@ -262,10 +264,15 @@ class NmpcController {
   /// `states`/`inputs` from T_e on, step 0 at x0, the end held still.
   Motion ShiftedByExecuted(const std::vector<FormationState>& states, const std::vector<std::vector<Eigen::VectorXd>>& inputs,
                            const FormationState& x0) const;
+  /// What a backup's executed steps must keep clear of: every obstacle's
+  /// reach r + d_safe_dyn + |v| t (the guard every executed part keeps), or
+  /// only its prediction, as the escape program's executed part does.
+  enum class BackupGuard { kReach, kPrediction };
   /// Whether the shifted last plan `states` (step 0 at x0) may run as the
   /// backup: its next T_e are planned steps, and each of their states keeps
-  /// clear of every obstacle's reach r + d_safe_dyn + |v| t at its time.
-  bool BackupMayRun(const std::vector<FormationState>& states, const std::vector<PredictedObstacle>& obstacles) const;
+  /// clear of every obstacle's disc under `guard` at its time.
+  bool BackupMayRun(const std::vector<FormationState>& states, const std::vector<PredictedObstacle>& obstacles,
+                    BackupGuard guard = BackupGuard::kReach) const;
   /// Whether `s`, standing, keeps clear of every obstacle along its line
   /// until T_e + standing_safe_seconds (the plans' rows at step T_e): where
   /// a backup ends the team stands if the next plan fails too.
