@@ -139,9 +139,9 @@ struct ControllerOptions {
   /// a guarantee that no motion could keep; standing, the team would be run
   /// into if the obstacle goes on as predicted. Off when evasive_slack_weight
   /// is 0 (the paper's policy). Default true since stop 25: on 40 random runs
-  /// (seeds 400001..400040, bench/stress campaign) strikes on a standing team
-  /// fell from 7 to 3 and 4 (two campaigns), arrivals rose from 30 to 35 and 36
-  /// (bench/README.md; stop 21 measured no gain on the code of then).
+  /// (seeds 400001..400040, bench/stress campaign) the escape program took
+  /// strikes on a standing team from 7 to 3 and reached goals from 30 to 35
+  /// (docs/algorithms.md section 13; stop 21 measured no gain on the code of then).
   bool escape_when_standing_is_struck = true;
   bool IsValid(std::string* error) const;
 };
