@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "support/process.hpp"
+#include "support/scratch.hpp"
 
 #include <cstdio>
 #include <filesystem>
@@ -22,7 +23,7 @@ Result RunCli(const std::string& args) {
 }
 
 fs::path FreshDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("coopmmr_cli_" + name + "_" + std::to_string(::getpid()));
+  const fs::path d = coopmmr::testing::ScratchPath("cli_" + name);
   fs::remove_all(d);
   return d;
 }
@@ -30,7 +31,7 @@ fs::path FreshDir(const std::string& name) {
 std::string Scenario(const std::string& name) { return std::string(COOPMMR_SOURCE_DIR) + "/scenarios/" + name + ".yaml"; }
 
 fs::path WriteTemp(const std::string& name, const std::string& text) {
-  const fs::path p = fs::temp_directory_path() / (name + "_" + std::to_string(::getpid()) + ".yaml");
+  const fs::path p = coopmmr::testing::ScratchPath(name + ".yaml");
   std::ofstream(p) << text;
   return p;
 }

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "support/process.hpp"
+#include "support/scratch.hpp"
 
 #include <cstdio>
 #include <cstdlib>
@@ -32,17 +33,10 @@ std::string ReadAll(const fs::path& p) {
   return s.str();
 }
 
-// Removes the run directory when the test process ends.
-struct RemovedAtExit {
-  fs::path dir;
-  ~RemovedAtExit() { fs::remove_all(dir); }
-};
-
 // One short closed-loop run shared by every test here (it takes seconds).
 const fs::path& RunDir() {
-  static const RemovedAtExit holder{[] {
-    const fs::path d = fs::temp_directory_path() / ("coopmmr_report_" + std::to_string(::getpid()));
-    fs::remove_all(d);
+  static const fs::path dir = [] {
+    const fs::path d = coopmmr::testing::ScratchPath("report");
     int status = -1;
     const std::string log = Capture(std::string(COOPMMR_CLI) + " run " + COOPMMR_SOURCE_DIR +
                                         "/tests/data/short_hop.yaml --out " + d.string() +
@@ -50,8 +44,8 @@ const fs::path& RunDir() {
                                     &status);
     EXPECT_EQ(status, 0) << log;
     return d;
-  }()};
-  return holder.dir;
+  }();
+  return dir;
 }
 
 // The report's data block, parsed.

@@ -5,12 +5,12 @@
 
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 
 #include "coopmmr/geometry/dilation.hpp"
 #include "coopmmr/geometry/polygon.hpp"
 #include "coopmmr/scenario/import_map.hpp"
 #include "coopmmr/scenario/load.hpp"
+#include "support/scratch.hpp"
 
 namespace {
 
@@ -34,7 +34,7 @@ struct WrittenMap {
 };
 
 WrittenMap WriteMap(const std::string& name, const std::vector<std::vector<int>>& rows, const std::string& fields) {
-  WrittenMap m{fs::temp_directory_path() / ("coopmmr_map_" + name + "_" + std::to_string(::getpid())), ""};
+  WrittenMap m{coopmmr::testing::ScratchPath("map_" + name), ""};
   fs::create_directories(m.dir);
   std::ofstream pgm(m.dir / (name + ".pgm"), std::ios::binary);
   pgm << "P5\n" << rows[0].size() << " " << rows.size() << "\n255\n";
@@ -84,7 +84,7 @@ TEST(OccupancyMap, ReadsPngAndEveryNetpbmVariantTheSameWay) {
   EXPECT_EQ(unknown, 39843);
 
   // Text P2 and 16-bit P5 of the same two pixels: black and white.
-  const fs::path dir = fs::temp_directory_path() / ("coopmmr_pnm_" + std::to_string(::getpid()));
+  const fs::path dir = coopmmr::testing::ScratchPath("pnm");
   fs::create_directories(dir);
   std::ofstream(dir / "text.pgm") << "P2\n# a comment\n2 1\n255\n0 255\n";
   std::ofstream wide(dir / "wide.pgm", std::ios::binary);
@@ -195,7 +195,7 @@ TEST(ImportMap, TheDepotBecomesAScenarioThatCoversEveryBlockedCellAndLosesLittle
   EXPECT_EQ(fs::path(s.map_yaml).filename(), "depot.yaml");
 
   // Round trip: the written text loads to the same obstacles.
-  const fs::path file = fs::temp_directory_path() / ("coopmmr_depot_" + std::to_string(::getpid()) + ".yaml");
+  const fs::path file = coopmmr::testing::ScratchPath("depot.yaml");
   std::ofstream(file) << imported.yaml;
   const auto loaded = scenario::LoadScenario(file.string());
   ASSERT_EQ(loaded.static_obstacles.size(), s.static_obstacles.size());

@@ -15,6 +15,7 @@
 #include "coopmmr/sim/closed_loop.hpp"
 #include "coopmmr/sim/from_scenario.hpp"
 #include "coopmmr/verify/verify.hpp"
+#include "support/scratch.hpp"
 
 namespace coopmmr {
 namespace {
@@ -43,7 +44,7 @@ LoopRun RunScenario(const scenario::Scenario& s, const std::function<void(nmpc::
   nmpc::NmpcController controller(model, sim::MakeRoute(plan), options, solver::MakeSolver(s.planner.solver));
   LoopRun run;
   run.result = sim::RunClosedLoop(s, controller, sim::StartState(s, formation.robots));
-  const fs::path csv = fs::temp_directory_path() / ("coopmmr_run_" + s.name + std::to_string(::getpid()) + ".csv");
+  const fs::path csv = coopmmr::testing::ScratchPath("run_" + s.name + ".csv");
   std::ofstream(csv) << io::TrajectoryToCsv(s, run.result);
   run.table = verify::ReadTrajectoryCsv(csv.string());
   fs::remove(csv);
