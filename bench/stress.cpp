@@ -3,7 +3,7 @@
 // rate and every failure mode counted (tests/support/stress.hpp).
 //   ./build/bench/stress [PLANS] [RUNS] [ROOM_SIDE_M]        (--help for the whole usage)
 //   ./build/bench/stress --yaml SEED [ROOM_SIDE_M]   prints one run case's scenario
-//   ./build/bench/stress campaign [RUNS] [FIRST_SEED] [ROOM_SIDE_M] [spread=S] [escape=0|1] [standing_safe=SECONDS]
+//   ./build/bench/stress campaign [RUNS] [FIRST_SEED] [ROOM_SIDE_M] [spread=S] [escape=0|1] [standing_safe=SECONDS] [backup_ahead=0|1]
 //       the closed-loop campaign (issue 14): default 200 runs from seed
 //       200001, each run alone on the machine with the scenario's real-time
 //       solve caps, reported by verdict, team size, base model and movers,
@@ -62,7 +62,7 @@ int main(int argc, char** argv) {
   campaign->add_option("runs", runs, "runs")->capture_default_str()->check(CLI::Range(0, 10000000));
   campaign->add_option("first_seed", first, "first seed")->capture_default_str();
   campaign->add_option("room", room, "room side, m")->capture_default_str()->check(CLI::Range(0.0, 1000.0));
-  campaign->add_option("settings", settings, "controller settings: spread=S, escape=0|1, standing_safe=SECONDS");
+  campaign->add_option("settings", settings, "controller settings: spread=S, escape=0|1, standing_safe=SECONDS, backup_ahead=0|1");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -80,7 +80,8 @@ int main(int argc, char** argv) {
         if (s.rfind("spread=", 0) == 0) o.prediction_spread = std::atof(s.c_str() + 7);
         else if (s.rfind("escape=", 0) == 0) o.escape_when_standing_is_struck = std::atoi(s.c_str() + 7) != 0;
         else if (s.rfind("standing_safe=", 0) == 0) o.standing_safe_seconds = std::atof(s.c_str() + 14);
-        else std::fprintf(stderr, "unknown setting %s (spread=S, escape=0|1, standing_safe=SECONDS)\n", s.c_str()), std::exit(2);
+        else if (s.rfind("backup_ahead=", 0) == 0) o.backup_checks_planned_steps = std::atoi(s.c_str() + 13) != 0;
+        else std::fprintf(stderr, "unknown setting %s (spread=S, escape=0|1, standing_safe=SECONDS, backup_ahead=0|1)\n", s.c_str()), std::exit(2);
       }
     };
     std::vector<testing::StressCase> ran;

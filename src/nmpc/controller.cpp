@@ -379,6 +379,17 @@ bool NmpcController::BackupMayRun(const std::vector<FormationState>& states, con
       }
       if (!KeepsClearOf(model_, states[At(k)], disc)) return false;
     }
+  // The rest of its planned steps as predicted now: a plan made against
+  // older predictions, or an evasive one that intrudes after T_e, is not
+  // followed into a mover's path (paper_sim at T_e = T_c: backups took the
+  // team into `crossing`'s lane, where it was struck standing).
+  if (options_.backup_checks_planned_steps)
+    for (int k = ne + 1; k <= last_->planned_steps - ne; ++k)
+      for (const PredictedObstacle& o : obstacles) {
+        ObstacleDisc disc = o.Predicted(k * model_.dt, model_.d_safe_dyn, options_.prediction_spread);
+        disc.radius -= kActiveRowSlack;
+        if (!KeepsClearOf(model_, states[At(k)], disc)) return false;
+      }
   return true;
 }
 

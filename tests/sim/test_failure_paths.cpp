@@ -93,6 +93,12 @@ Outcome RunLoop(const scenario::Scenario& s, std::unique_ptr<solver::NlpSolver> 
   return o;
 }
 
+// KeepsClearOf with the disc widened by `slack` (m; negative narrows it).
+bool ClearOf(const nmpc::FormationModel& model, const nmpc::FormationState& at, nmpc::ObstacleDisc disc, double slack) {
+  disc.radius += slack;
+  return nmpc::KeepsClearOf(model, at, disc);
+}
+
 // What holds on every path, failing or not.
 void ExpectSafe(const Outcome& o) {
   for (const auto& row : o.measured.table.rows)
@@ -201,6 +207,54 @@ TEST(FailurePaths, TheBackupIsTheLastPlanShiftedAndNotTakenWhereAnObstacleCanRea
   }
 }
 
+// An obstacle that no executed step can reach within T_e, predicted onto a
+// later planned step of the last plan: that plan is not followed into its
+// path as the backup (with backup_checks_planned_steps, the default); without
+// the check it is. Searched for on a grid, as above.
+TEST(FailurePaths, TheBackupIsRefusedWhereTheRestOfItsPlanMeetsAPrediction) {
+  const scenario::Scenario s = Load("tests/data/short_hop.yaml");
+  const Team team = MakeTeam(s);
+  const nmpc::ControllerOptions defaults = sim::MakeControllerOptions(s);
+  const int n = defaults.horizon_steps, ne = defaults.execute_steps;
+  const double dt = s.planner.dt, margin = s.planner.d_safe_dyn;
+  ASSERT_TRUE(defaults.backup_checks_planned_steps);
+  auto make = [&](bool check) {
+    nmpc::ControllerOptions options = Uncapped(s);
+    options.backup_checks_planned_steps = check;
+    options.escape_when_standing_is_struck = false;  // the backup alone
+    return std::make_unique<nmpc::NmpcController>(team.model, sim::MakeRoute(team.plan), options,
+                                                  std::make_unique<FailingSolver>([](int call) { return call >= 2; }));
+  };
+  const nmpc::FormationState x0 = sim::StartState(s, team.formation.robots);
+  const nmpc::HorizonPlan first = make(true)->Plan(x0, {});
+  ASSERT_TRUE(first.executable);
+  auto state = [&](int k) -> const nmpc::FormationState& { return first.states[static_cast<std::size_t>(ne + k)]; };
+  std::vector<nmpc::PredictedObstacle> found;
+  const Eigen::Vector2d target = state(n - ne).object.xy();
+  constexpr double kPi = 3.14159265358979323846;
+  for (double rho = 0.3; rho <= 1.5 && found.empty(); rho += 0.1)
+    for (int b = 0; b < 24 && found.empty(); ++b) {
+      // On its way to `target` at the last checked step's time.
+      const Eigen::Vector2d v = 0.15 * Eigen::Vector2d(std::cos(b * kPi / 12), std::sin(b * kPi / 12));
+      const nmpc::PredictedObstacle o{target - rho * v.normalized() - v * (n - ne) * dt, v, 0.15};
+      bool executed_clear = true, later_clear = true;
+      for (int k = 1; k <= ne; ++k) executed_clear = executed_clear && ClearOf(team.model, state(k), o.Reach(k * dt, margin), 1e-3);
+      for (int k = ne + 1; k <= n - ne; ++k) later_clear = later_clear && ClearOf(team.model, state(k), o.Predicted(k * dt, margin), -1e-3);
+      if (executed_clear && !later_clear) found.push_back(o);
+    }
+  ASSERT_EQ(found.size(), 1u) << "no obstacle on the grid meets the test's premise";
+  auto second = [&](bool check) {
+    auto controller = make(check);
+    EXPECT_TRUE(controller->Plan(x0, {}).executable);
+    return controller->Plan(state(0), found);
+  };
+  const nmpc::HorizonPlan unchecked = second(false);
+  EXPECT_TRUE(unchecked.executable && unchecked.backup) << "without the check the backup should run: the premise is wrong";
+  const nmpc::HorizonPlan checked = second(true);
+  EXPECT_FALSE(checked.executable);
+  EXPECT_FALSE(checked.backup);
+}
+
 // An obstacle the team standing would meet, near enough that its reach
 // covers the last plan's next T_e, but whose prediction that part keeps
 // clear of (the team moves out of its way): with every solve failing, the
@@ -224,9 +278,8 @@ TEST(FailurePaths, WhereStandingIsStruckAndEverySolveFailsTheLastPlanRunsOnIfItK
   ASSERT_TRUE(first.executable);
   const nmpc::FormationState& here = first.states[static_cast<std::size_t>(ne)];
   auto state = [&](int k) -> const nmpc::FormationState& { return first.states[static_cast<std::size_t>(ne + k)]; };
-  auto clear_of = [&](const nmpc::FormationState& at, nmpc::ObstacleDisc disc, double slack) {
-    disc.radius += slack;
-    return nmpc::KeepsClearOf(team.model, at, disc);
+  auto clear_of = [&](const nmpc::FormationState& at, const nmpc::ObstacleDisc& disc, double slack) {
+    return ClearOf(team.model, at, disc, slack);
   };
   std::vector<nmpc::PredictedObstacle> found;
   constexpr double kPi = 3.14159265358979323846;

@@ -129,6 +129,12 @@ struct ControllerOptions {
   /// and plan again from rest, whose uncapped-by-T_e solve is what broke the
   /// real-time budget when re-planning every control period. Default true.
   bool backup_from_remainder = true;
+  /// A backup runs only if the rest of its planned steps, after the T_e it
+  /// executes, also keeps clear of every obstacle's constant-velocity
+  /// prediction as measured now (to 1e-5 m). Default true since stop 25
+  /// (docs/algorithms.md section 13): paper_sim at T_e = T_c with
+  /// --reproducible arrived where without it the team was struck standing.
+  bool backup_checks_planned_steps = true;
   /// When no program (nor the backup) gives a plan that may run, and the
   /// formation standing still would meet an obstacle's prediction within the
   /// horizon, try the escapes before stopping: the last plan's next T_e if
@@ -269,8 +275,10 @@ class NmpcController {
   /// only its prediction, as the escape program's executed part does.
   enum class BackupGuard { kReach, kPrediction };
   /// Whether the shifted last plan `states` (step 0 at x0) may run as the
-  /// backup: its next T_e are planned steps, and each of their states keeps
-  /// clear of every obstacle's disc under `guard` at its time.
+  /// backup: its next T_e are planned steps, each of their states keeps
+  /// clear of every obstacle's disc under `guard` at its time, and (with
+  /// ControllerOptions::backup_checks_planned_steps) its later planned steps
+  /// keep clear of the predictions.
   bool BackupMayRun(const std::vector<FormationState>& states, const std::vector<PredictedObstacle>& obstacles,
                     BackupGuard guard = BackupGuard::kReach) const;
   /// Whether `s`, standing, keeps clear of every obstacle along its line
