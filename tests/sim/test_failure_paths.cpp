@@ -9,6 +9,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <functional>
+#include <memory>
 
 #include "coopmmr/global/from_scenario.hpp"
 #include "coopmmr/io/run_outputs.hpp"
@@ -207,50 +209,67 @@ TEST(FailurePaths, TheBackupIsTheLastPlanShiftedAndNotTakenWhereAnObstacleCanRea
   }
 }
 
+// short_hop's team after one plan from rest, with controllers whose solves
+// all fail after their first: what a backup is made of.
+struct AfterOnePlan {
+  scenario::Scenario s = Load("tests/data/short_hop.yaml");
+  Team team = MakeTeam(s);
+  nmpc::ControllerOptions defaults = sim::MakeControllerOptions(s);
+  int n = defaults.horizon_steps, ne = defaults.execute_steps;
+  double dt = s.planner.dt, margin = s.planner.d_safe_dyn;
+  nmpc::FormationState x0 = sim::StartState(s, team.formation.robots);
+  nmpc::HorizonPlan first = Controller([](nmpc::ControllerOptions&) {})->Plan(x0, {});
+
+  std::unique_ptr<nmpc::NmpcController> Controller(const std::function<void(nmpc::ControllerOptions&)>& adjust) const {
+    nmpc::ControllerOptions options = Uncapped(s);
+    adjust(options);
+    return std::make_unique<nmpc::NmpcController>(team.model, sim::MakeRoute(team.plan), options,
+                                                  std::make_unique<FailingSolver>([](int call) { return call >= 2; }));
+  }
+  /// Step k of the last plan shifted by T_e (the backup's step k).
+  const nmpc::FormationState& State(int k) const { return first.states[static_cast<std::size_t>(ne + k)]; }
+  /// The second plan of a fresh controller, from where the first one's T_e ends.
+  nmpc::HorizonPlan Second(const std::function<void(nmpc::ControllerOptions&)>& adjust,
+                           const std::vector<nmpc::PredictedObstacle>& obstacles) const {
+    auto controller = Controller(adjust);
+    EXPECT_TRUE(controller->Plan(x0, {}).executable);
+    return controller->Plan(State(0), obstacles);
+  }
+};
+
 // An obstacle that no executed step can reach within T_e, predicted onto a
 // later planned step of the last plan: that plan is not followed into its
 // path as the backup (with backup_checks_planned_steps, the default); without
-// the check it is. Searched for on a grid, as above.
+// the check it is. Searched for on a grid, as below.
 TEST(FailurePaths, TheBackupIsRefusedWhereTheRestOfItsPlanMeetsAPrediction) {
-  const scenario::Scenario s = Load("tests/data/short_hop.yaml");
-  const Team team = MakeTeam(s);
-  const nmpc::ControllerOptions defaults = sim::MakeControllerOptions(s);
-  const int n = defaults.horizon_steps, ne = defaults.execute_steps;
-  const double dt = s.planner.dt, margin = s.planner.d_safe_dyn;
-  ASSERT_TRUE(defaults.backup_checks_planned_steps);
-  auto make = [&](bool check) {
-    nmpc::ControllerOptions options = Uncapped(s);
-    options.backup_checks_planned_steps = check;
-    options.escape_when_standing_is_struck = false;  // the backup alone
-    return std::make_unique<nmpc::NmpcController>(team.model, sim::MakeRoute(team.plan), options,
-                                                  std::make_unique<FailingSolver>([](int call) { return call >= 2; }));
-  };
-  const nmpc::FormationState x0 = sim::StartState(s, team.formation.robots);
-  const nmpc::HorizonPlan first = make(true)->Plan(x0, {});
-  ASSERT_TRUE(first.executable);
-  auto state = [&](int k) -> const nmpc::FormationState& { return first.states[static_cast<std::size_t>(ne + k)]; };
+  const AfterOnePlan t;
+  ASSERT_TRUE(t.defaults.backup_checks_planned_steps);
+  ASSERT_TRUE(t.first.executable);
   std::vector<nmpc::PredictedObstacle> found;
-  const Eigen::Vector2d target = state(n - ne).object.xy();
+  const Eigen::Vector2d target = t.State(t.n - t.ne).object.xy();
   constexpr double kPi = 3.14159265358979323846;
   for (double rho = 0.3; rho <= 1.5 && found.empty(); rho += 0.1)
     for (int b = 0; b < 24 && found.empty(); ++b) {
       // On its way to `target` at the last checked step's time.
       const Eigen::Vector2d v = 0.15 * Eigen::Vector2d(std::cos(b * kPi / 12), std::sin(b * kPi / 12));
-      const nmpc::PredictedObstacle o{target - rho * v.normalized() - v * (n - ne) * dt, v, 0.15};
+      const nmpc::PredictedObstacle o{target - rho * v.normalized() - v * (t.n - t.ne) * t.dt, v, 0.15};
       bool executed_clear = true, later_clear = true;
-      for (int k = 1; k <= ne; ++k) executed_clear = executed_clear && ClearOf(team.model, state(k), o.Reach(k * dt, margin), 1e-3);
-      for (int k = ne + 1; k <= n - ne; ++k) later_clear = later_clear && ClearOf(team.model, state(k), o.Predicted(k * dt, margin), -1e-3);
+      for (int k = 1; k <= t.ne; ++k)
+        executed_clear = executed_clear && ClearOf(t.team.model, t.State(k), o.Reach(k * t.dt, t.margin), 1e-3);
+      for (int k = t.ne + 1; k <= t.n - t.ne; ++k)
+        later_clear = later_clear && ClearOf(t.team.model, t.State(k), o.Predicted(k * t.dt, t.margin), -1e-3);
       if (executed_clear && !later_clear) found.push_back(o);
     }
   ASSERT_EQ(found.size(), 1u) << "no obstacle on the grid meets the test's premise";
-  auto second = [&](bool check) {
-    auto controller = make(check);
-    EXPECT_TRUE(controller->Plan(x0, {}).executable);
-    return controller->Plan(state(0), found);
+  auto backup_alone = [](bool check) {
+    return [check](nmpc::ControllerOptions& o) {
+      o.backup_checks_planned_steps = check;
+      o.escape_when_standing_is_struck = false;
+    };
   };
-  const nmpc::HorizonPlan unchecked = second(false);
+  const nmpc::HorizonPlan unchecked = t.Second(backup_alone(false), found);
   EXPECT_TRUE(unchecked.executable && unchecked.backup) << "without the check the backup should run: the premise is wrong";
-  const nmpc::HorizonPlan checked = second(true);
+  const nmpc::HorizonPlan checked = t.Second(backup_alone(true), found);
   EXPECT_FALSE(checked.executable);
   EXPECT_FALSE(checked.backup);
 }
@@ -262,25 +281,9 @@ TEST(FailurePaths, TheBackupIsRefusedWhereTheRestOfItsPlanMeetsAPrediction) {
 // The obstacle is searched for on a grid, each condition checked with the
 // controller's own clearance test.
 TEST(FailurePaths, WhereStandingIsStruckAndEverySolveFailsTheLastPlanRunsOnIfItKeepsClearOfThePrediction) {
-  const scenario::Scenario s = Load("tests/data/short_hop.yaml");
-  const Team team = MakeTeam(s);
-  const nmpc::ControllerOptions defaults = sim::MakeControllerOptions(s);
-  const int n = defaults.horizon_steps, ne = defaults.execute_steps;
-  const double dt = s.planner.dt, margin = s.planner.d_safe_dyn;
-  auto make = [&](bool escape) {
-    nmpc::ControllerOptions options = Uncapped(s);
-    options.escape_when_standing_is_struck = escape;
-    return std::make_unique<nmpc::NmpcController>(team.model, sim::MakeRoute(team.plan), options,
-                                                  std::make_unique<FailingSolver>([](int call) { return call >= 2; }));
-  };
-  const nmpc::FormationState x0 = sim::StartState(s, team.formation.robots);
-  const nmpc::HorizonPlan first = make(true)->Plan(x0, {});
-  ASSERT_TRUE(first.executable);
-  const nmpc::FormationState& here = first.states[static_cast<std::size_t>(ne)];
-  auto state = [&](int k) -> const nmpc::FormationState& { return first.states[static_cast<std::size_t>(ne + k)]; };
-  auto clear_of = [&](const nmpc::FormationState& at, const nmpc::ObstacleDisc& disc, double slack) {
-    return ClearOf(team.model, at, disc, slack);
-  };
+  const AfterOnePlan t;
+  ASSERT_TRUE(t.first.executable);
+  const nmpc::FormationState& here = t.State(0);
   std::vector<nmpc::PredictedObstacle> found;
   constexpr double kPi = 3.14159265358979323846;
   for (double rho = 0.4; rho <= 1.2 && found.empty(); rho += 0.05)
@@ -290,29 +293,25 @@ TEST(FailurePaths, WhereStandingIsStruckAndEverySolveFailsTheLastPlanRunsOnIfItK
         const nmpc::PredictedObstacle o{here.object.xy() + rho * Eigen::Vector2d(std::cos(th), std::sin(th)),
                                         speed * Eigen::Vector2d(std::cos(ph), std::sin(ph)), 0.15};
         bool predicted_clear = true, reach_clear = true, standing_clear = true;
-        for (int k = 1; k <= ne; ++k) {
-          predicted_clear = predicted_clear && clear_of(state(k), o.Predicted(k * dt, margin), 1e-3);
-          reach_clear = reach_clear && clear_of(state(k), o.Reach(k * dt, margin), 0.0);
+        for (int k = 1; k <= t.ne; ++k) {
+          predicted_clear = predicted_clear && ClearOf(t.team.model, t.State(k), o.Predicted(k * t.dt, t.margin), 1e-3);
+          reach_clear = reach_clear && ClearOf(t.team.model, t.State(k), o.Reach(k * t.dt, t.margin), 0.0);
         }
-        for (int k = 1; k <= n; ++k) standing_clear = standing_clear && clear_of(here, o.Predicted(k * dt, margin), -1e-3);
+        for (int k = 1; k <= t.n; ++k)
+          standing_clear = standing_clear && ClearOf(t.team.model, here, o.Predicted(k * t.dt, t.margin), -1e-3);
         if (predicted_clear && !reach_clear && !standing_clear) found.push_back(o);
       }
   ASSERT_EQ(found.size(), 1u) << "no obstacle on the grid meets the test's premise";
-
-  auto second = [&](bool escape) {
-    auto controller = make(escape);
-    EXPECT_TRUE(controller->Plan(x0, {}).executable);
-    return controller->Plan(here, found);
-  };
-  const nmpc::HorizonPlan without = second(false);
+  auto escape = [](bool on) { return [on](nmpc::ControllerOptions& o) { o.escape_when_standing_is_struck = on; }; };
+  const nmpc::HorizonPlan without = t.Second(escape(false), found);
   EXPECT_FALSE(without.executable) << "the reach-guarded backup ran: the premise is wrong";
-  const nmpc::HorizonPlan with = second(true);
+  const nmpc::HorizonPlan with = t.Second(escape(true), found);
   ASSERT_TRUE(with.executable);
   EXPECT_TRUE(with.backup);
   EXPECT_TRUE(with.escape);
   EXPECT_FALSE(with.solve.converged());
-  for (int k = 0; k + ne <= n; ++k)
-    EXPECT_NEAR((with.states[static_cast<std::size_t>(k)].object.xy() - state(k).object.xy()).norm(), 0.0, 1e-12) << k;
+  for (int k = 0; k + t.ne <= t.n; ++k)
+    EXPECT_NEAR((with.states[static_cast<std::size_t>(k)].object.xy() - t.State(k).object.xy()).norm(), 0.0, 1e-12) << k;
 }
 
 TEST(FailurePaths, ASolverThatAlwaysFailsEndsTheRunStandingStill) {
