@@ -365,31 +365,25 @@ NmpcController::Motion NmpcController::ShiftedByExecuted(const std::vector<Forma
 
 bool NmpcController::BackupMayRun(const std::vector<FormationState>& states, const std::vector<PredictedObstacle>& obstacles,
                                   BackupGuard guard) const {
-  const int ne = options_.execute_steps;
-  if (last_->planned_steps - ne < ne) return false;  // it would run into the standing tail
-  for (int k = 1; k <= ne; ++k)
+  const int ne = options_.execute_steps, planned = last_->planned_steps - ne;
+  if (planned < ne) return false;  // it would run into the standing tail
+  // Past the executed T_e, the rest of its planned steps as predicted now: a
+  // plan made against older predictions, or an evasive one that intrudes
+  // after T_e, is not followed into a mover's path (paper_sim at T_e = T_c:
+  // backups took the team into `crossing`'s lane, where it was struck standing).
+  const int checked = options_.backup_checks_planned_steps ? planned : ne;
+  for (int k = 1; k <= checked; ++k)
     for (const PredictedObstacle& o : obstacles) {
       const double t = k * model_.dt;
-      ObstacleDisc disc = o.Reach(t, model_.d_safe_dyn);
-      if (guard == BackupGuard::kPrediction) {
-        // The plan was made against this prediction, and its active rows
-        // hold to the solver's tolerance, not exactly.
-        disc = o.Predicted(t, model_.d_safe_dyn, options_.prediction_spread);
-        disc.radius -= kActiveRowSlack;
-      }
-      if (!KeepsClearOf(model_, states[At(k)], disc)) return false;
+      const bool clear =
+          guard == BackupGuard::kReach && k <= ne
+              ? KeepsClearOf(model_, states[At(k)], o.Reach(t, model_.d_safe_dyn))
+              // The plan was made against a prediction, and its active rows
+              // hold to the solver's tolerance, not exactly.
+              : KeepsClearOf(model_, states[At(k)], o.Predicted(t, model_.d_safe_dyn, options_.prediction_spread),
+                             kActiveRowSlack);
+      if (!clear) return false;
     }
-  // The rest of its planned steps as predicted now: a plan made against
-  // older predictions, or an evasive one that intrudes after T_e, is not
-  // followed into a mover's path (paper_sim at T_e = T_c: backups took the
-  // team into `crossing`'s lane, where it was struck standing).
-  if (options_.backup_checks_planned_steps)
-    for (int k = ne + 1; k <= last_->planned_steps - ne; ++k)
-      for (const PredictedObstacle& o : obstacles) {
-        ObstacleDisc disc = o.Predicted(k * model_.dt, model_.d_safe_dyn, options_.prediction_spread);
-        disc.radius -= kActiveRowSlack;
-        if (!KeepsClearOf(model_, states[At(k)], disc)) return false;
-      }
   return true;
 }
 
@@ -437,25 +431,23 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
   // be ready when T_e ends); a later try gets what is left, at least 5 %.
   const double cap = last_ ? options_.solver.max_cpu_time : options_.cold_start_max_cpu_time;
   HorizonPlan plan = Solve(x0, obstacles, states, inputs, region_of_step, prune, cap);
-  // Standing would be struck: the escapes below may run.
-  const bool standing_struck = !plan.executable && !obstacles.empty() && options_.escape_when_standing_is_struck &&
-                               options_.evasive_slack_weight > 0 && StandingIsStruck(x0, obstacles);
   auto remaining = [&] { return cap - plan.solve.timing.total - plan.setup_seconds; };
   auto time_left = [&] { return std::max(0.05 * cap, remaining()); };
   // Out of time with a backup at hand: the other programs would get only the
   // 5 % floor each, and at T_e = T_c that floor alone breaks the period.
   // Where the team ends the backup it stands if the next plan fails too.
-  const bool backup_may_run = !plan.executable && last_ && options_.backup_from_remainder &&
-                              BackupMayRun(backup.states, obstacles) &&
-                              StandsClear(backup.states[At(ne)], obstacles);
+  const bool backup_ends_clear = !plan.executable && last_ && options_.backup_from_remainder &&
+                                 StandsClear(backup.states[At(ne)], obstacles);
+  const bool backup_may_run = backup_ends_clear && BackupMayRun(backup.states, obstacles);
   // Standing would be struck and nothing runs that keeps clear of the
   // reach: the escapes, which keep clear of the predictions only. The last
   // plan's next T_e is one that needs no solve (what a robot still holding
   // that plan does when the next one is late).
-  const bool escape_allowed = !backup_may_run && standing_struck;
-  const bool escape_backup_may_run = escape_allowed && last_ && options_.backup_from_remainder &&
-                                     BackupMayRun(backup.states, obstacles, BackupGuard::kPrediction) &&
-                                     StandsClear(backup.states[At(ne)], obstacles);
+  const bool escape_allowed = !plan.executable && !backup_may_run && !obstacles.empty() &&
+                              options_.escape_when_standing_is_struck && options_.evasive_slack_weight > 0 &&
+                              StandingIsStruck(x0, obstacles);
+  const bool escape_backup_may_run =
+      escape_allowed && backup_ends_clear && BackupMayRun(backup.states, obstacles, BackupGuard::kPrediction);
   // Spent is spent however the solve ended: a failed restoration at the cap
   // left 5 % each to three more programs, whose set-up alone (all faces,
   // 10^4 rows on paper_sim) took the horizon to 0.34 s at T_e = T_c.

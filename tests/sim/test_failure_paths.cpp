@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <functional>
 #include <memory>
+#include <numbers>
 
 #include "coopmmr/global/from_scenario.hpp"
 #include "coopmmr/io/run_outputs.hpp"
@@ -93,12 +94,6 @@ Outcome RunLoop(const scenario::Scenario& s, std::unique_ptr<solver::NlpSolver> 
   o.run = sim::RunClosedLoop(s, controller, sim::StartState(s, team.formation.robots));
   o.measured = io::MeasureRun(s, o.run, team.plan.path_length);
   return o;
-}
-
-// KeepsClearOf with the disc widened by `slack` (m; negative narrows it).
-bool ClearOf(const nmpc::FormationModel& model, const nmpc::FormationState& at, nmpc::ObstacleDisc disc, double slack) {
-  disc.radius += slack;
-  return nmpc::KeepsClearOf(model, at, disc);
 }
 
 // What holds on every path, failing or not.
@@ -247,17 +242,16 @@ TEST(FailurePaths, TheBackupIsRefusedWhereTheRestOfItsPlanMeetsAPrediction) {
   ASSERT_TRUE(t.first.executable);
   std::vector<nmpc::PredictedObstacle> found;
   const Eigen::Vector2d target = t.State(t.n - t.ne).object.xy();
-  constexpr double kPi = 3.14159265358979323846;
   for (double rho = 0.3; rho <= 1.5 && found.empty(); rho += 0.1)
     for (int b = 0; b < 24 && found.empty(); ++b) {
       // On its way to `target` at the last checked step's time.
-      const Eigen::Vector2d v = 0.15 * Eigen::Vector2d(std::cos(b * kPi / 12), std::sin(b * kPi / 12));
+      const Eigen::Vector2d v = 0.15 * Eigen::Vector2d(std::cos(b * std::numbers::pi / 12), std::sin(b * std::numbers::pi / 12));
       const nmpc::PredictedObstacle o{target - rho * v.normalized() - v * (t.n - t.ne) * t.dt, v, 0.15};
       bool executed_clear = true, later_clear = true;
       for (int k = 1; k <= t.ne; ++k)
-        executed_clear = executed_clear && ClearOf(t.team.model, t.State(k), o.Reach(k * t.dt, t.margin), 1e-3);
+        executed_clear = executed_clear && nmpc::KeepsClearOf(t.team.model, t.State(k), o.Reach(k * t.dt, t.margin), -1e-3);
       for (int k = t.ne + 1; k <= t.n - t.ne; ++k)
-        later_clear = later_clear && ClearOf(t.team.model, t.State(k), o.Predicted(k * t.dt, t.margin), -1e-3);
+        later_clear = later_clear && nmpc::KeepsClearOf(t.team.model, t.State(k), o.Predicted(k * t.dt, t.margin), 1e-3);
       if (executed_clear && !later_clear) found.push_back(o);
     }
   ASSERT_EQ(found.size(), 1u) << "no obstacle on the grid meets the test's premise";
@@ -285,20 +279,19 @@ TEST(FailurePaths, WhereStandingIsStruckAndEverySolveFailsTheLastPlanRunsOnIfItK
   ASSERT_TRUE(t.first.executable);
   const nmpc::FormationState& here = t.State(0);
   std::vector<nmpc::PredictedObstacle> found;
-  constexpr double kPi = 3.14159265358979323846;
   for (double rho = 0.4; rho <= 1.2 && found.empty(); rho += 0.05)
     for (int a = 0; a < 24 && found.empty(); ++a)
       for (int b = 0; b < 24 && found.empty(); ++b) {
-        const double speed = 0.2, th = a * kPi / 12, ph = b * kPi / 12;
+        const double speed = 0.2, th = a * std::numbers::pi / 12, ph = b * std::numbers::pi / 12;
         const nmpc::PredictedObstacle o{here.object.xy() + rho * Eigen::Vector2d(std::cos(th), std::sin(th)),
                                         speed * Eigen::Vector2d(std::cos(ph), std::sin(ph)), 0.15};
         bool predicted_clear = true, reach_clear = true, standing_clear = true;
         for (int k = 1; k <= t.ne; ++k) {
-          predicted_clear = predicted_clear && ClearOf(t.team.model, t.State(k), o.Predicted(k * t.dt, t.margin), 1e-3);
-          reach_clear = reach_clear && ClearOf(t.team.model, t.State(k), o.Reach(k * t.dt, t.margin), 0.0);
+          predicted_clear = predicted_clear && nmpc::KeepsClearOf(t.team.model, t.State(k), o.Predicted(k * t.dt, t.margin), -1e-3);
+          reach_clear = reach_clear && nmpc::KeepsClearOf(t.team.model, t.State(k), o.Reach(k * t.dt, t.margin), 0.0);
         }
         for (int k = 1; k <= t.n; ++k)
-          standing_clear = standing_clear && ClearOf(t.team.model, here, o.Predicted(k * t.dt, t.margin), -1e-3);
+          standing_clear = standing_clear && nmpc::KeepsClearOf(t.team.model, here, o.Predicted(k * t.dt, t.margin), 1e-3);
         if (predicted_clear && !reach_clear && !standing_clear) found.push_back(o);
       }
   ASSERT_EQ(found.size(), 1u) << "no obstacle on the grid meets the test's premise";

@@ -15,9 +15,12 @@ namespace coopmmr::nmpc {
 double ClearObstacleRadius(const FormationModel& model, const FormationState& s, const Vec2& centre, double nominal);
 
 /// Whether the formation in state s keeps clear of the disc: every dynamic
-/// row of the NMPC at s holds for it.
-inline bool KeepsClearOf(const FormationModel& model, const FormationState& s, const ObstacleDisc& disc) {
-  return ClearObstacleRadius(model, s, disc.centre, disc.radius) >= disc.radius;
+/// row of the NMPC at s holds for it. With `tolerance` (m) it may reach that
+/// far into the disc (a negative one asks for that much room beyond it).
+inline bool KeepsClearOf(const FormationModel& model, const FormationState& s, const ObstacleDisc& disc,
+                         double tolerance = 0.0) {
+  const double radius = disc.radius - tolerance;
+  return radius <= 0.0 || ClearObstacleRadius(model, s, disc.centre, radius) >= radius;
 }
 
 }  // namespace coopmmr::nmpc
