@@ -46,6 +46,42 @@ TEST(Dilation, ContainsTheTrueMinkowskiSumOfConcaveObstacles) {
   }
 }
 
+// Convex obstacles are dilated without Boost's buffer: one convex polygon
+// each, which must still hold the true Minkowski sum, stay within the
+// circumscribed distance, and have the sum's area up to that slack:
+// A + P r + pi r^2 <= area <= A + P d + pi d^2.
+TEST(Dilation, DilatesEachConvexObstacleIntoOneConvexPolygonHoldingTheSum) {
+  const std::vector<VertexList> convex{
+      {{0, 0}, {2, 0}, {2, 1}, {0, 1}},
+      {{0, 0}, {1, 0}, {2, 0}, {2, 1}, {0, 1}},                            // a straight vertex
+      {{0, 0}, {3, 0.4}, {0.2, 0.41}},                                     // sharp corners
+      {{0, 0}, {5, 0}, {2.5, 1e-6}},                                       // a sliver 1e-6 m thin
+      {{1, 1}, {0, 1}, {0, 0}, {1, 0}},                                    // clockwise
+      {{0, 0}, {1, -0.2}, {1.8, 0.3}, {1.9, 1.2}, {1.1, 1.9}, {0.2, 1.4}},  // irregular hexagon
+  };
+  for (int points : {8, 32}) {
+    for (double r : {1e-3, 0.3, 0.7}) {
+      for (const VertexList& o : convex) {
+        const Polygon poly = ToPolygon(o);
+        const MultiPolygon dil = DilateObstacles({poly}, r, {.points_per_circle = points});
+        ASSERT_EQ(dil.size(), 1u);
+        const Polygon& d = dil.front();
+        EXPECT_TRUE(bg::is_valid(d));
+        EXPECT_TRUE(ReflexCorners(d, 1e-12).empty()) << "points " << points << ", r " << r;
+        for (const Vec2& x : TrueMinkowskiBoundarySamples(o, r)) {
+          if (bg::distance(x, poly) < r - 1e-9) continue;
+          ASSERT_TRUE(bg::covered_by(x, d)) << "(" << x.x() << ", " << x.y() << ") outside, r " << r;
+        }
+        const double bound = CircumscribedBufferDistance(r, points);
+        for (const Vec2& v : d.outer()) EXPECT_LE(bg::distance(v, poly), bound + 1e-12);
+        const double area = bg::area(poly), perimeter = bg::perimeter(poly);
+        EXPECT_GE(bg::area(d), area + perimeter * r + std::numbers::pi * r * r - 1e-12);
+        EXPECT_LE(bg::area(d), area + perimeter * bound + std::numbers::pi * bound * bound + 1e-12);
+      }
+    }
+  }
+}
+
 TEST(Dilation, StaysWithinTheCircumscribedRadius) {
   const Polygon square = ToPolygon(VertexList{{0, 0}, {1, 0}, {1, 1}, {0, 1}});
   const double r = 0.5;
