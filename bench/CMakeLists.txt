@@ -30,6 +30,13 @@ target_compile_definitions(bench_nlp_eval PRIVATE COOPMMR_SOURCE_DIR="${PROJECT_
 set_target_properties(bench_nlp_eval PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 coopmmr_warnings(bench_nlp_eval)
 
+# Two solver settings on the same horizon programs (the closed loop on one).
+add_executable(solver_ab solver_ab.cpp)
+target_link_libraries(solver_ab PRIVATE coopmmr fmt::fmt)
+target_compile_definitions(solver_ab PRIVATE COOPMMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(solver_ab PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+coopmmr_warnings(solver_ab)
+
 # The larger randomized stress batch (the harness lives with the tests).
 if(TARGET coopmmr_checks)
   add_executable(stress stress.cpp)
