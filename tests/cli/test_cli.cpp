@@ -11,6 +11,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include "support/source_path.hpp"
 
 namespace {
 
@@ -19,7 +20,9 @@ namespace fs = std::filesystem;
 using Result = coopmmr::testing::ProcessResult;
 
 Result RunCli(const std::string& args) {
-  return coopmmr::testing::RunShell(std::string(COOPMMR_CLI) + " " + args + " 2>&1");
+  std::string command(COOPMMR_CLI);
+  command.append(" ").append(args).append(" 2>&1");  // appended: see support/source_path.hpp
+  return coopmmr::testing::RunShell(command);
 }
 
 fs::path FreshDir(const std::string& name) {
@@ -28,7 +31,7 @@ fs::path FreshDir(const std::string& name) {
   return d;
 }
 
-std::string Scenario(const std::string& name) { return std::string(COOPMMR_SOURCE_DIR) + "/scenarios/" + name + ".yaml"; }
+std::string Scenario(const std::string& name) { return coopmmr::testing::ScenarioPath(name); }
 
 fs::path WriteTemp(const std::string& name, const std::string& text) {
   const fs::path p = coopmmr::testing::ScratchPath(name + ".yaml");
@@ -158,7 +161,7 @@ TEST(Cli, AReferenceTooFineToSampleIsInvalidInputAndWritesNothing) {
   fs::remove(bad);
 }
 
-std::string Fixture(const std::string& name) { return std::string(COOPMMR_SOURCE_DIR) + "/tests/data/" + name + ".yaml"; }
+std::string Fixture(const std::string& name) { return coopmmr::testing::SourcePath({"tests/data/", name, ".yaml"}); }
 
 TEST(Cli, ReproducibleRunsAreByteIdentical) {
   std::string files[2][2];
@@ -299,7 +302,7 @@ TEST(Cli, RunHelpTeachesTheDefault) {
   EXPECT_NE(r.output.find("paper_sim"), std::string::npos) << r.output;
 }
 
-std::string MapYaml(const std::string& name) { return std::string(COOPMMR_SOURCE_DIR) + "/scenarios/maps/" + name + ".yaml"; }
+std::string MapYaml(const std::string& name) { return coopmmr::testing::SourcePath({"scenarios/maps/", name, ".yaml"}); }
 
 TEST(Cli, ImportMapWritesAScenarioThatPlansAndTheReportDrawsTheCells) {
   const fs::path d = FreshDir("import_map");

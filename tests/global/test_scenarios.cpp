@@ -9,13 +9,14 @@
 #include "coopmmr/robot/formation.hpp"
 #include "coopmmr/scenario/load.hpp"
 #include "support/plan_checks.hpp"
+#include "support/source_path.hpp"
 
 namespace coopmmr::global {
 namespace {
 
 std::vector<std::string> ScenarioFiles() {
   std::vector<std::string> out;
-  for (const auto& e : std::filesystem::directory_iterator(std::string(COOPMMR_SOURCE_DIR) + "/scenarios"))
+  for (const auto& e : std::filesystem::directory_iterator(coopmmr::testing::SourcePath({"scenarios"})))
     if (e.path().extension() == ".yaml") out.push_back(e.path().stem().string());
   std::sort(out.begin(), out.end());
   return out;
@@ -24,7 +25,7 @@ std::vector<std::string> ScenarioFiles() {
 class ShippedScenario : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(ShippedScenario, PlansWithEveryGuarantee) {
-  const auto s = scenario::LoadScenario(std::string(COOPMMR_SOURCE_DIR) + "/scenarios/" + GetParam() + ".yaml");
+  const auto s = scenario::LoadScenario(coopmmr::testing::ScenarioPath(GetParam()));
   const auto formation = robot::NominalFormation(s, s.object.start);
   ASSERT_EQ(formation.status, robot::FormationStatus::kOk) << formation.message;
   const GlobalProblem p = MakeGlobalProblem(s, formation.radius);
@@ -37,7 +38,7 @@ TEST_P(ShippedScenario, PlansWithEveryGuarantee) {
 
 TEST_P(ShippedScenario, PlansWithEveryGuaranteeAtFormationRadiusZero) {
   // Every path segment then grazes obstacle vertices or runs along edges.
-  const auto s = scenario::LoadScenario(std::string(COOPMMR_SOURCE_DIR) + "/scenarios/" + GetParam() + ".yaml");
+  const auto s = scenario::LoadScenario(coopmmr::testing::ScenarioPath(GetParam()));
   const GlobalProblem p = MakeGlobalProblem(s, 0.0);
   const GlobalPlan plan = PlanGlobal(p);
   ASSERT_TRUE(plan.ok()) << plan.reason;

@@ -10,12 +10,13 @@
 #include "coopmmr/nmpc/formation_model.hpp"
 #include "coopmmr/robot/kinematics.hpp"
 #include "coopmmr/scenario/load.hpp"
+#include "support/source_path.hpp"
 
 namespace coopmmr::nmpc {
 namespace {
 
 scenario::Scenario Load(const std::string& name) {
-  return scenario::LoadScenario(std::string(COOPMMR_SOURCE_DIR) + "/scenarios/" + name + ".yaml");
+  return scenario::LoadScenario(coopmmr::testing::ScenarioPath(name));
 }
 
 class CoverageTest : public ::testing::TestWithParam<std::string> {};

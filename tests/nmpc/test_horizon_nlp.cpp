@@ -11,6 +11,7 @@
 #include "coopmmr/nmpc/horizon_nlp.hpp"
 #include "coopmmr/scenario/load.hpp"
 #include "coopmmr/sim/from_scenario.hpp"
+#include "support/source_path.hpp"
 
 namespace coopmmr::nmpc {
 namespace {
@@ -24,7 +25,7 @@ struct Fixture {
 
 Fixture Make(const std::string& name) {
   Fixture f;
-  f.s = scenario::LoadScenario(std::string(COOPMMR_SOURCE_DIR) + "/scenarios/" + name + ".yaml");
+  f.s = scenario::LoadScenario(coopmmr::testing::ScenarioPath(name));
   f.formation = robot::NominalFormation(f.s, f.s.object.start);
   f.model = sim::MakeFormationModel(f.s, f.formation.robots);
   f.plan = global::PlanGlobal(global::MakeGlobalProblem(f.s, f.formation.radius));

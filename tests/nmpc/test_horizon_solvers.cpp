@@ -10,6 +10,7 @@
 #include "coopmmr/scenario/load.hpp"
 #include "coopmmr/sim/from_scenario.hpp"
 #include "coopmmr/solver/nlp_solver.hpp"
+#include "support/source_path.hpp"
 
 namespace coopmmr::nmpc {
 namespace {
@@ -19,7 +20,7 @@ std::size_t At(int i) { return static_cast<std::size_t>(i); }
 // The first horizon of a scenario from the formation held still, as the
 // controller builds it.
 void CheckHorizonAgreement(const std::string& name) {
-  const auto s = scenario::LoadScenario(std::string(COOPMMR_SOURCE_DIR) + "/scenarios/" + name + ".yaml");
+  const auto s = scenario::LoadScenario(coopmmr::testing::ScenarioPath(name));
   const auto formation = robot::NominalFormation(s, s.object.start);
   const auto plan = global::PlanGlobal(global::MakeGlobalProblem(s, formation.radius));
   ASSERT_TRUE(plan.ok());

@@ -11,6 +11,7 @@
 #include "coopmmr/nmpc/controller.hpp"
 #include "coopmmr/scenario/load.hpp"
 #include "coopmmr/sim/from_scenario.hpp"
+#include "support/source_path.hpp"
 
 namespace coopmmr {
 namespace {
@@ -32,7 +33,7 @@ class GuessAsPlan : public solver::NlpSolver {
 };
 
 struct Team {
-  scenario::Scenario s = scenario::LoadScenario(std::string(COOPMMR_SOURCE_DIR) + "/scenarios/compare.yaml");
+  scenario::Scenario s = scenario::LoadScenario(coopmmr::testing::ScenarioPath("compare"));
   robot::FormationResult formation = robot::NominalFormation(s, s.object.start);
   global::GlobalPlan plan = global::PlanGlobal(global::MakeGlobalProblem(s, formation.radius));
   nmpc::FormationModel model = sim::MakeFormationModel(s, formation.robots);

@@ -10,6 +10,7 @@
 #include "coopmmr/robot/formation.hpp"
 #include "coopmmr/robot/kinematics.hpp"
 #include "coopmmr/scenario/load.hpp"
+#include "support/source_path.hpp"
 
 namespace coopmmr::robot {
 namespace {
@@ -17,7 +18,7 @@ namespace {
 namespace bg = boost::geometry;
 
 scenario::Scenario Load(const std::string& name) {
-  return scenario::LoadScenario(std::string(COOPMMR_SOURCE_DIR) + "/scenarios/" + name + ".yaml");
+  return scenario::LoadScenario(coopmmr::testing::ScenarioPath(name));
 }
 
 TEST(ForwardKinematics, PaperArmAtZeroReachesStraightForward) {

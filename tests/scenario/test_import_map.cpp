@@ -11,6 +11,7 @@
 #include "coopmmr/scenario/import_map.hpp"
 #include "coopmmr/scenario/load.hpp"
 #include "support/scratch.hpp"
+#include "support/source_path.hpp"
 
 namespace {
 
@@ -18,14 +19,14 @@ namespace fs = std::filesystem;
 using namespace coopmmr;
 using geometry::Vec2;
 
-std::string MapPath(const std::string& name) { return std::string(COOPMMR_SOURCE_DIR) + "/scenarios/maps/" + name; }
+std::string MapPath(const std::string& name) { return coopmmr::testing::SourcePath({"scenarios/maps/", name}); }
 
 std::string Text(const std::string& path) {
   std::ifstream in(path);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-std::string CompareTemplate() { return Text(std::string(COOPMMR_SOURCE_DIR) + "/scenarios/compare.yaml"); }
+std::string CompareTemplate() { return Text(coopmmr::testing::ScenarioPath("compare")); }
 
 // A folder with `name`.yaml and its PGM (rows given top row first).
 struct WrittenMap {
@@ -72,7 +73,7 @@ TEST(OccupancyMap, ReadsTheRealMapsCellByCellAsMapServerDoes) {
 TEST(OccupancyMap, ReadsPngAndEveryNetpbmVariantTheSameWay) {
   // The drawn warehouse is a PNG; these counts are what OpenCV's imread gave
   // for the same file (map_saver thresholds: 205 is unknown).
-  const auto wh = scenario::LoadOccupancyMap(std::string(COOPMMR_SOURCE_DIR) + "/bench/maps/warehouse.yaml");
+  const auto wh = scenario::LoadOccupancyMap(coopmmr::testing::SourcePath({"bench/maps/warehouse.yaml"}));
   EXPECT_EQ(wh.cols, 1700);
   EXPECT_EQ(wh.rows, 1000);
   long occupied = 0, unknown = 0;

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "coopmmr/scenario/load.hpp"
+#include "support/source_path.hpp"
 
 namespace coopmmr::scenario {
 namespace {
@@ -16,7 +17,7 @@ std::string ReadFile(const std::string& path) {
   return s.str();
 }
 
-std::string PaperSim() { return ReadFile(std::string(COOPMMR_SOURCE_DIR) + "/scenarios/paper_sim.yaml"); }
+std::string PaperSim() { return ReadFile(coopmmr::testing::ScenarioPath("paper_sim")); }
 
 // Replaces the first match of `pattern` in the paper_sim text.
 std::string Mutated(const std::string& pattern, const std::string& replacement) {
@@ -107,18 +108,18 @@ INSTANTIATE_TEST_SUITE_P(
 
 TEST(LoadScenario, PaperScenariosLoad) {
   for (const char* name : {"paper_sim", "paper_hw", "compare"}) {
-    const Scenario s = LoadScenario(std::string(COOPMMR_SOURCE_DIR) + "/scenarios/" + name + ".yaml");
+    const Scenario s = LoadScenario(coopmmr::testing::ScenarioPath(name));
     EXPECT_EQ(s.name, name);
     EXPECT_FALSE(s.robots.empty());
   }
-  const Scenario sim = LoadScenario(std::string(COOPMMR_SOURCE_DIR) + "/scenarios/paper_sim.yaml");
+  const Scenario sim = LoadScenario(coopmmr::testing::ScenarioPath("paper_sim"));
   EXPECT_EQ(sim.robots.size(), 5u);
   EXPECT_EQ(sim.static_obstacles.size(), 8u);
   EXPECT_EQ(sim.robots[0].type.num_joints(), 5);
   EXPECT_EQ(sim.robots[0].type.num_inputs(), 7);
   EXPECT_DOUBLE_EQ(sim.planner.horizon, 9.0);
   EXPECT_GT(sim.LineOf("robots[2].grasp"), 0);
-  const Scenario hw = LoadScenario(std::string(COOPMMR_SOURCE_DIR) + "/scenarios/paper_hw.yaml");
+  const Scenario hw = LoadScenario(coopmmr::testing::ScenarioPath("paper_hw"));
   EXPECT_DOUBLE_EQ(hw.robots[0].type.tool.z(), 0.12);
 }
 

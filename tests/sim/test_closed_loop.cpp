@@ -16,6 +16,7 @@
 #include "coopmmr/sim/from_scenario.hpp"
 #include "coopmmr/verify/verify.hpp"
 #include "support/scratch.hpp"
+#include "support/source_path.hpp"
 
 namespace coopmmr {
 namespace {
@@ -23,7 +24,7 @@ namespace {
 namespace fs = std::filesystem;
 
 scenario::Scenario ShortHop() {
-  return scenario::LoadScenario(std::string(COOPMMR_SOURCE_DIR) + "/tests/data/short_hop.yaml");
+  return scenario::LoadScenario(coopmmr::testing::SourcePath({"tests/data/short_hop.yaml"}));
 }
 
 struct LoopRun {
@@ -232,7 +233,7 @@ TEST_P(ScenarioRunTest, ReachesTheGoalAndVerifies) {
   const std::string which = env ? env : "fast";
   if (which == "none" || (which == "fast" && !fast))
     GTEST_SKIP() << name << ": set COOPMMR_TEST_SCENARIO_RUNS=all to run it";
-  const scenario::Scenario s = scenario::LoadScenario(std::string(COOPMMR_SOURCE_DIR) + "/scenarios/" + name + ".yaml");
+  const scenario::Scenario s = scenario::LoadScenario(coopmmr::testing::ScenarioPath(name));
   const LoopRun run = RunScenario(s);
   ASSERT_TRUE(run.result.reached()) << name << ": " << run.result.reason;
   const auto report = verify::VerifyRun(s, run.table);

@@ -21,12 +21,13 @@
 #include "coopmmr/scenario/load.hpp"
 #include "coopmmr/sim/closed_loop.hpp"
 #include "coopmmr/sim/from_scenario.hpp"
+#include "support/source_path.hpp"
 
 namespace coopmmr {
 namespace {
 
 scenario::Scenario Load(const std::string& relative) {
-  return scenario::LoadScenario(std::string(COOPMMR_SOURCE_DIR) + "/" + relative);
+  return scenario::LoadScenario(coopmmr::testing::SourcePath({relative}));
 }
 
 // A backend that fails the horizons it is told to (returning a NaN-filled
