@@ -23,10 +23,10 @@
 #include <iostream>
 #include <stdexcept>
 
-#include "coopmmr/global/from_scenario.hpp"
 #include "coopmmr/scenario/load.hpp"
 #include "coopmmr/sim/closed_loop.hpp"
 #include "coopmmr/sim/from_scenario.hpp"
+#include "coopmmr/sim/pipeline.hpp"
 
 using namespace coopmmr;
 
@@ -133,17 +133,15 @@ int main(int argc, char** argv) {
     fmt::print("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for (int i = 2; i < argc; ++i) {
       const scenario::Scenario s = Load(argv[i]);
-      const auto formation = robot::NominalFormation(s, s.object.start);
-      if (formation.status != robot::FormationStatus::kOk) throw std::runtime_error(formation.message);
-      const auto plan = global::PlanGlobal(global::MakeGlobalProblem(s, formation.radius));
-      if (!plan.ok()) throw std::runtime_error(plan.reason);
-      const auto model = sim::MakeFormationModel(s, formation.robots);
+      const sim::PlannedScenario planned = sim::PlanScenario(s, {});
+      if (!planned.plan.ok()) throw std::runtime_error(planned.plan.reason);
       nmpc::ControllerOptions options = sim::MakeControllerOptions(s);
       options.solver.max_cpu_time = options.cold_start_max_cpu_time = 1e9;  // iteration limits only
       auto paired = std::make_unique<PairedSolver>(solver::MakeSolver(s.planner.solver), variant, options.warm_start_barrier);
       const PairedSolver* view = paired.get();
-      nmpc::NmpcController controller(model, sim::MakeRoute(plan), options, std::move(paired));
-      const sim::RunResult run = sim::RunClosedLoop(s, controller, sim::StartState(s, formation.robots));
+      const nmpc::FormationModel model = sim::MakeFormationModel(s, planned.formation.robots);  // the controller keeps a reference
+      nmpc::NmpcController controller(model, sim::MakeRoute(planned.plan), options, std::move(paired));
+      const sim::RunResult run = sim::RunClosedLoop(s, controller, sim::StartState(s, planned.formation.robots));
       Report(s.name, variant_name, run, view->pairs());
     }
   } catch (const std::exception& e) {

@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <functional>
 #include <string>
 #include <vector>
@@ -34,6 +35,41 @@ coopmmr::scenario::RandomScenarioOptions RunOptions(double room) {
     o.max_obstacles = 4;
   }
   return o;
+}
+
+using Adjust = std::function<void(coopmmr::nmpc::ControllerOptions&)>;
+
+// The campaign's key=value controller settings, read once before any run:
+// an unknown key or a value that is not wholly a number stops the bench.
+Adjust ParseSettings(const std::vector<std::string>& settings) {
+  using Options = coopmmr::nmpc::ControllerOptions;
+  struct Setting {
+    const char* key;
+    void (*set)(Options&, double);
+  };
+  static constexpr Setting kSettings[] = {
+      {"spread", [](Options& o, double v) { o.prediction_spread = v; }},
+      {"escape", [](Options& o, double v) { o.escape_when_standing_is_struck = v != 0; }},
+      {"standing_safe", [](Options& o, double v) { o.standing_safe_seconds = v; }},
+      {"backup_ahead", [](Options& o, double v) { o.backup_checks_planned_steps = v != 0; }},
+  };
+  std::vector<std::pair<void (*)(Options&, double), double>> given;
+  for (const std::string& s : settings) {
+    const std::size_t eq = s.find('=');
+    const Setting* found = nullptr;
+    for (const Setting& k : kSettings)
+      if (eq != std::string::npos && s.compare(0, eq, k.key) == 0 && eq == std::strlen(k.key)) found = &k;
+    char* end = nullptr;
+    const double value = found ? std::strtod(s.c_str() + eq + 1, &end) : 0.0;
+    if (!found || end == s.c_str() + eq + 1 || *end != '\0') {
+      std::fprintf(stderr, "bad setting %s (spread=S, escape=0|1, standing_safe=SECONDS, backup_ahead=0|1)\n", s.c_str());
+      std::exit(2);
+    }
+    given.emplace_back(found->set, value);
+  }
+  return [given](Options& o) {
+    for (const auto& [set, value] : given) set(o, value);
+  };
 }
 
 }  // namespace
@@ -74,16 +110,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (campaign->parsed()) {
-    // The controller's defaults unless given.
-    std::function<void(nmpc::ControllerOptions&)> adjust = [settings](nmpc::ControllerOptions& o) {
-      for (const std::string& s : settings) {
-        if (s.rfind("spread=", 0) == 0) o.prediction_spread = std::atof(s.c_str() + 7);
-        else if (s.rfind("escape=", 0) == 0) o.escape_when_standing_is_struck = std::atoi(s.c_str() + 7) != 0;
-        else if (s.rfind("standing_safe=", 0) == 0) o.standing_safe_seconds = std::atof(s.c_str() + 14);
-        else if (s.rfind("backup_ahead=", 0) == 0) o.backup_checks_planned_steps = std::atoi(s.c_str() + 13) != 0;
-        else std::fprintf(stderr, "unknown setting %s (spread=S, escape=0|1, standing_safe=SECONDS, backup_ahead=0|1)\n", s.c_str()), std::exit(2);
-      }
-    };
+    const Adjust adjust = ParseSettings(settings);  // the controller's defaults unless given
     std::vector<testing::StressCase> ran;
     for (unsigned long long seed = first; seed < first + static_cast<unsigned long long>(runs); ++seed) {
       ran.push_back(testing::StressRun(seed, RunOptions(room), 0.0, adjust));

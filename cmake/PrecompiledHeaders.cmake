@@ -7,8 +7,9 @@
 # known -Warray-bounds false positive.
 option(COOPMMR_PCH "Precompile the headers most files include" ON)
 
+# coopmmr_precompile(target [more headers...]): types.hpp and the others.
 function(coopmmr_precompile target)
   if(COOPMMR_PCH AND NOT COOPMMR_FUZZ)
-    target_precompile_headers(${target} PRIVATE ${ARGN})
+    target_precompile_headers(${target} PRIVATE ${PROJECT_SOURCE_DIR}/include/coopmmr/geometry/types.hpp ${ARGN})
   endif()
 endfunction()

@@ -97,4 +97,4 @@ target_compile_definitions(coopmmr PUBLIC BOOST_ALLOW_DEPRECATED_HEADERS EIGEN_I
                            # (~1e-5 m here); later Boost releases drop that by default.
                            BOOST_GEOMETRY_NO_ROBUSTNESS)
 coopmmr_warnings(coopmmr)
-coopmmr_precompile(coopmmr ${PROJECT_SOURCE_DIR}/include/coopmmr/geometry/types.hpp)
+coopmmr_precompile(coopmmr)

@@ -28,7 +28,7 @@ add_executable(coopmmr_tests ${COOPMMR_TEST_SOURCES})
 target_link_libraries(coopmmr_tests PRIVATE coopmmr_test_support nlohmann_json::nlohmann_json PkgConfig::CAIRO GTest::gtest_main)
 add_dependencies(coopmmr_tests coopmmr_cli)
 coopmmr_warnings(coopmmr_tests)
-coopmmr_precompile(coopmmr_tests ${PROJECT_SOURCE_DIR}/include/coopmmr/geometry/types.hpp <gtest/gtest.h>)
+coopmmr_precompile(coopmmr_tests <gtest/gtest.h>)
 # Under the sanitizers, the process-lifetime caches of libraries we call
 # are not leaks of ours (tests/lsan.supp says which); the CLI the tests
 # start inherits the setting.
