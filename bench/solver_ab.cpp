@@ -10,10 +10,17 @@
 //
 //   ./build/bench/solver_ab VARIANT SCENARIO...
 //
-// VARIANT: warm_barrier=X (warm starts begin at barrier X instead of the
-// controller's), adaptive (Mehrotra's probing barrier), monotone (the
-// default, for a check that A and B agree). SCENARIO: a shipped name or a
-// YAML file.
+// VARIANT (B; A is always the scenario's own setting):
+//   monotone                 the default, for a check that A and B agree
+//   trace                    the default with the solver's trace (print
+//                            level 2) on stderr, and each program's rows
+//   adaptive                 Mehrotra's probing barrier
+//   perturb_after_perturbed  SolverOptions::perturb_after_perturbed on
+//   warm_barrier=X           warm starts begin at barrier X
+//   cold_push=X              plans from rest with bound_push X
+//   decrease=X, power=X      the monotone barrier update's kappa and theta
+// SCENARIO: a shipped name or a YAML file. The table goes to stdout, one
+// line per program (start, status, iterations, factorisations) to stderr.
 
 #include <fmt/format.h>
 
@@ -23,6 +30,7 @@
 #include <iostream>
 #include <stdexcept>
 
+#include "coopmmr/nmpc/horizon_nlp.hpp"
 #include "coopmmr/scenario/load.hpp"
 #include "coopmmr/sim/closed_loop.hpp"
 #include "coopmmr/sim/from_scenario.hpp"
@@ -34,18 +42,38 @@ namespace {
 
 using Variant = std::function<void(solver::SolverOptions&, bool warm_start)>;
 
+constexpr const char* kVariants =
+    "monotone | trace | adaptive | perturb_after_perturbed | warm_barrier=X | cold_push=X | decrease=X | power=X";
+
 Variant ParseVariant(const std::string& name) {
   if (name == "monotone") return [](solver::SolverOptions&, bool) {};
+  if (name == "trace") return [](solver::SolverOptions& o, bool) { o.print_level = 2; };
   if (name == "adaptive") return [](solver::SolverOptions& o, bool) { o.barrier = solver::BarrierStrategy::kAdaptive; };
-  const std::string warm = "warm_barrier=";
-  if (name.rfind(warm, 0) == 0) {
-    const double mu = std::stod(name.substr(warm.size()));
-    if (!(mu > 0)) throw std::invalid_argument("warm_barrier must be > 0");
-    return [mu](solver::SolverOptions& o, bool warm_start) {
-      if (warm_start) o.initial_barrier = mu;
+  if (name == "perturb_after_perturbed") return [](solver::SolverOptions& o, bool) { o.perturb_after_perturbed = true; };
+  // KEY=X: one number, to the program starts the setting names.
+  struct Numeric {
+    const char* key;
+    void (*set)(solver::SolverOptions&, double);
+    enum { kAll, kWarm, kCold } starts;
+  };
+  static constexpr Numeric kNumeric[] = {
+      {"warm_barrier=", [](solver::SolverOptions& o, double v) { o.initial_barrier = v; }, Numeric::kWarm},
+      {"cold_push=", [](solver::SolverOptions& o, double v) { o.bound_push = v; }, Numeric::kCold},
+      {"decrease=", [](solver::SolverOptions& o, double v) { o.barrier_decrease_factor = v; }, Numeric::kAll},
+      {"power=", [](solver::SolverOptions& o, double v) { o.barrier_decrease_power = v; }, Numeric::kAll},
+  };
+  for (const Numeric& k : kNumeric) {
+    const std::string key = k.key;
+    if (name.rfind(key, 0) != 0) continue;
+    const double v = std::stod(name.substr(key.size()));
+    solver::SolverOptions check;
+    k.set(check, v);
+    if (std::string error; !check.IsValid(&error)) throw std::invalid_argument(name + ": " + error);
+    return [k, v](solver::SolverOptions& o, bool warm_start) {
+      if (k.starts == Numeric::kAll || (k.starts == Numeric::kWarm) == warm_start) k.set(o, v);
     };
   }
-  throw std::invalid_argument("unknown variant '" + name + "' (warm_barrier=X, adaptive, monotone)");
+  throw std::invalid_argument("unknown variant '" + name + "' (" + kVariants + ")");
 }
 
 bool Converged(const solver::SolveResult& r) {
@@ -55,6 +83,18 @@ bool Converged(const solver::SolveResult& r) {
 struct Pair {
   solver::SolveResult a, b;
 };
+
+// For a trace: what each row of the program is, so the solver's "step cut
+// by the bound of row R" lines can be read (HorizonNlp::RowKeys' layout).
+void PrintRows(std::size_t program, const solver::Nlp& nlp) {
+  const auto* horizon = dynamic_cast<const nmpc::HorizonNlp*>(&nlp);
+  if (!horizon) return;
+  std::fprintf(stderr, "rows of program %zu (%d variables): row kind robot step\n", program, nlp.num_variables());
+  const std::vector<std::uint64_t>& keys = horizon->RowKeys();
+  for (std::size_t r = 0; r < keys.size(); ++r)
+    std::fprintf(stderr, "row %zu %d %d %d\n", r, static_cast<int>(keys[r] >> 60), static_cast<int>((keys[r] >> 52) & 0xFF),
+                 static_cast<int>((keys[r] >> 36) & 0xFFFF));
+}
 
 // Solves with A and returns A's result; solves with B beside it and keeps both.
 class PairedSolver final : public solver::NlpSolver {
@@ -69,7 +109,13 @@ class PairedSolver final : public solver::NlpSolver {
     solver::SolverOptions b = options;
     // The controller marks a warm start by its own initial barrier.
     variant_(b, options.initial_barrier == warm_barrier_);
+    if (b.print_level > 0) PrintRows(pairs_.size(), nlp);
     p.b = inner_->Solve(nlp, b, warm);
+    // One line per program on stderr: where the two settings differ.
+    std::fprintf(stderr, "program %zu %s start: A %s %d iterations %d factorisations, B %s %d iterations %d factorisations\n",
+                 pairs_.size(), options.initial_barrier == warm_barrier_ ? "warm" : "cold", solver::ToString(p.a.status),
+                 p.a.iterations, p.a.timing.factorizations, solver::ToString(p.b.status), p.b.iterations,
+                 p.b.timing.factorizations);
     pairs_.push_back(p);
     return p.a;
   }
@@ -88,7 +134,7 @@ scenario::Scenario Load(const std::string& name) {
 }
 
 struct Side {
-  int converged = 0, iterations = 0;
+  int converged = 0, iterations = 0, factorizations = 0;
   double seconds = 0;
 };
 
@@ -100,6 +146,7 @@ void Report(const std::string& scenario, const std::string& variant, const sim::
     for (auto [side, r] : {std::pair{&a, &p.a}, std::pair{&b, &p.b}}) {
       side->converged += Converged(*r);
       side->iterations += r->iterations;
+      side->factorizations += r->timing.factorizations;
       side->seconds += r->timing.total;
     }
     fewer += p.b.iterations < p.a.iterations;
@@ -113,9 +160,9 @@ void Report(const std::string& scenario, const std::string& variant, const sim::
     }
   }
   const double n = std::max<double>(1.0, static_cast<double>(pairs.size()));
-  fmt::print("| {} | {} | {} | {} | {}/{} | {}/{} | {:.1f} / {:.1f} | {:.3f} / {:.3f} | {} / {} | {} / {} | {} | {} |\n", scenario,
-             variant, sim::ToString(run.status), pairs.size(), a.converged, b.converged, only_a, only_b, a.iterations / n,
-             b.iterations / n, a.seconds / n, b.seconds / n, fewer, more, cheaper, dearer,
+  fmt::print("| {} | {} | {} | {} | {}/{} | {}/{} | {:.1f} / {:.1f} | {:.1f} / {:.1f} | {:.3f} / {:.3f} | {} / {} | {} / {} | {} | {} |\n",
+             scenario, variant, sim::ToString(run.status), pairs.size(), a.converged, b.converged, only_a, only_b,
+             a.iterations / n, b.iterations / n, a.factorizations / n, b.factorizations / n, a.seconds / n, b.seconds / n, fewer, more, cheaper, dearer,
              run.reached() ? fmt::format("{:.2f} s", run.time_to_goal) : std::string("-"), run.horizons.size());
 }
 
@@ -123,14 +170,14 @@ void Report(const std::string& scenario, const std::string& variant, const sim::
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::cerr << "usage: solver_ab VARIANT SCENARIO...   (VARIANT: warm_barrier=X | adaptive | monotone)\n";
+    std::cerr << "usage: solver_ab VARIANT SCENARIO...   (VARIANT: " << kVariants << ")\n";
     return 2;
   }
   try {
     const std::string variant_name = argv[1];
     const Variant variant = ParseVariant(variant_name);
-    fmt::print("| scenario | B | closed loop (on A) | programs | converged A/B | only A / only B | iterations A / B | s per solve A / B | B fewer / more iterations | B cheaper / dearer | arrival | horizons |\n");
-    fmt::print("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+    fmt::print("| scenario | B | closed loop (on A) | programs | converged A/B | only A / only B | iterations A / B | factorisations A / B | s per solve A / B | B fewer / more iterations | B cheaper / dearer | arrival | horizons |\n");
+    fmt::print("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for (int i = 2; i < argc; ++i) {
       const scenario::Scenario s = Load(argv[i]);
       const sim::PlannedScenario planned = sim::PlanScenario(s, {});

@@ -72,12 +72,20 @@ double LogBarrier(const Box& box, const Eigen::VectorXd& v) {
   return b;
 }
 
-double MaxPrimalStep(const Box& box, const Eigen::VectorXd& v, const Eigen::VectorXd& dv, double tau) {
+double MaxPrimalStep(const Box& box, const Eigen::VectorXd& v, const Eigen::VectorXd& dv, double tau, int* limiting) {
   double a = 1.0;
+  int index = -1;
+  auto limit = [&](double step, int i) {
+    if (step < a) {
+      a = step;
+      index = i;
+    }
+  };
   for (int i = 0; i < box.size(); ++i) {
-    if (box.has_lo[At(i)] && dv[i] < 0) a = std::min(a, -tau * (v[i] - box.lo[i]) / dv[i]);
-    if (box.has_hi[At(i)] && dv[i] > 0) a = std::min(a, tau * (box.hi[i] - v[i]) / dv[i]);
+    if (box.has_lo[At(i)] && dv[i] < 0) limit(-tau * (v[i] - box.lo[i]) / dv[i], i);
+    if (box.has_hi[At(i)] && dv[i] > 0) limit(tau * (box.hi[i] - v[i]) / dv[i], i);
   }
+  if (limiting) *limiting = index;
   return a;
 }
 

@@ -37,7 +37,8 @@ Eigen::VectorXd BarrierGradient(const Box& box, const Eigen::VectorXd& v, double
 /// -sum ln(v - lo) - sum ln(hi - v).
 double LogBarrier(const Box& box, const Eigen::VectorXd& v);
 /// Largest a in (0, 1] with v + a dv >= (1 - tau)(v - lo) from lo, likewise hi.
-double MaxPrimalStep(const Box& box, const Eigen::VectorXd& v, const Eigen::VectorXd& dv, double tau);
+/// `limiting`, if given, receives the index whose bound sets a (-1 when a = 1).
+double MaxPrimalStep(const Box& box, const Eigen::VectorXd& v, const Eigen::VectorXd& dv, double tau, int* limiting = nullptr);
 /// Largest a in (0, 1] keeping z + a dz >= (1 - tau) z.
 double MaxDualStep(const BoxDuals& z, const BoxDuals& dz, double tau);
 /// Newton direction of the bound multipliers given the primal one.

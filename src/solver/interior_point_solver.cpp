@@ -34,7 +34,7 @@ std::size_t At(int i) { return static_cast<std::size_t>(i); }
 double Seconds(Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); }
 
 // Ipopt's defaults (Waechter & Biegler 2006, Table 1 and section 3).
-constexpr double kKappaEpsilon = 10.0, kKappaMu = 0.2, kThetaMu = 1.5, kTauMin = 0.99, kKappaSigma = 1e10;
+constexpr double kKappaEpsilon = 10.0, kTauMin = 0.99, kKappaSigma = 1e10;
 constexpr double kGammaTheta = 1e-5, kGammaPhi = 1e-8, kDelta = 1.0, kSTheta = 1.1, kSPhi = 2.3, kEtaPhi = 1e-8;
 constexpr double kKappaSoc = 0.99, kGammaAlpha = 0.05, kScaleMax = 100.0, kMaxMultiplierInit = 1e3;
 constexpr int kMaxSoc = 4;
@@ -136,7 +136,7 @@ class InteriorPointRun {
   VectorXd sigma_s_;             ///< Sigma_s + delta_w of the last factorisation
   VectorXd row_d_, exact_row_d_;
   double delta_w_last_ = 0.0, delta_w_ = 0.0;
-  double last_alpha_ = 0.0, last_alpha_z_ = 0.0;
+  double last_alpha_ = 0.0, last_alpha_z_ = 0.0, last_alpha_max_ = 0.0;
   // Of the current point and multipliers (Refresh): every direction, the
   // line search and each barrier test of an iteration read them.
   VectorXd dual_x_, row_residual_;
@@ -275,7 +275,10 @@ bool InteriorPointRun::FactorizeWithCorrection(double mu) {
     if (!ok || inertia.zero > 0) return -1;  // singular
     return inertia.positive == nf_ && inertia.negative == m_ ? 1 : 0;
   };
-  int outcome = attempt(0.0);
+  // Where the last iteration needed a perturbation the next one nearly
+  // always does too (paper_sim: 86 % of such iterations): optionally start there.
+  const bool skip_unperturbed = options_.perturb_after_perturbed && delta_w_ > 0.0;
+  int outcome = skip_unperturbed ? 0 : attempt(0.0);
   if (outcome == 1) {
     delta_w_ = 0.0;
     return true;
@@ -414,6 +417,15 @@ bool InteriorPointRun::LineSearch(double mu, const Step& d, Filter& filter, doub
   const double slope = (grad_free + detail::BarrierGradient(box_x_, x_, mu)).dot(d.x) +
                        detail::BarrierGradient(box_s_, s_, mu).dot(d.s);
   const double alpha_max = PrimalStepLimit(d.x, d.s, tau);
+  last_alpha_max_ = alpha_max;
+  if (options_.print_level > 1) {
+    // Which bound cut the step: a variable (its index in x) or a row's slack.
+    int variable = -1, slack = -1;
+    const double ax = detail::MaxPrimalStep(box_x_, x_, d.x, tau, &variable);
+    const double as = detail::MaxPrimalStep(box_s_, s_, d.s, tau, &slack);
+    if (ax <= as && variable >= 0) std::fprintf(stderr, "  step cut to %.1e by the bound of variable %d\n", ax, free_[At(variable)]);
+    if (as < ax && slack >= 0) std::fprintf(stderr, "  step cut to %.1e by the bound of row %d\n", as, ineq_[At(slack)]);
+  }
   double alpha_min = kGammaTheta;
   if (slope < 0) {
     alpha_min = std::min(kGammaTheta, kGammaPhi * theta / -slope);
@@ -639,7 +651,7 @@ SolveResult InteriorPointRun::Run() {
     if (!free_mode) {
       // Monotone update, repeated while the barrier problem is solved.
       while (mu > mu_min && OptimalityError(mu, nullptr, nullptr, nullptr) <= kKappaEpsilon * mu) {
-        mu = std::max(mu_min, std::min(kKappaMu * mu, std::pow(mu, kThetaMu)));
+        mu = std::max(mu_min, std::min(options_.barrier_decrease_factor * mu, std::pow(mu, options_.barrier_decrease_power)));
         filter.entries.clear();
       }
     }
@@ -669,8 +681,8 @@ SolveResult InteriorPointRun::Run() {
     }
     const Step d = Direction(row_residual_, mu);
     if (options_.print_level > 0)
-      std::fprintf(stderr, "ip %3d  mu %.1e  err %.2e  dual %.2e  primal %.2e  compl %.2e  f %.6e  dw %.1e  a %.1e az %.1e\n", it,
-                   mu, error, dual, primal, compl_err, f_, delta_w_, last_alpha_, last_alpha_z_);
+      std::fprintf(stderr, "ip %3d  mu %.1e  err %.2e  dual %.2e  primal %.2e  compl %.2e  f %.6e  dw %.1e  a %.1e (max %.1e) az %.1e\n",
+                   it, mu, error, dual, primal, compl_err, f_, delta_w_, last_alpha_, last_alpha_max_, last_alpha_z_);
     if (!d.x.allFinite() || !d.y.allFinite() || !LineSearch(mu, d, filter, theta_max, theta_min)) {
       if (!acceptable_point && restored()) continue;
       result_.status = stopped();

@@ -204,6 +204,87 @@ TEST(InteriorPoint, SolvesHs071LikeIpopt) {
   EXPECT_LT(ours.max_violation, 1e-8);
 }
 
+// The settings bench/solver_ab compares must all still solve a nonconvex
+// program (HS071's Hessian is indefinite at its start) to its optimum.
+TEST(InteriorPoint, SolvesHs071WithEveryBarrierUpdateAndPerturbationOrder) {
+  const DenseNlp p = Hs071();
+  struct Setting {
+    double factor, power;
+    bool perturb_after_perturbed;
+  };
+  for (const Setting& setting : {Setting{0.2, 1.5, true}, Setting{0.5, 1.5, false}, Setting{0.2, 2.0, false}, Setting{0.1, 10.0, true}}) {
+    SolverOptions options;
+    options.bound_push = 1e-2;
+    options.barrier_decrease_factor = setting.factor;
+    options.barrier_decrease_power = setting.power;
+    options.perturb_after_perturbed = setting.perturb_after_perturbed;
+    ASSERT_TRUE(options.IsValid(nullptr));
+    const SolveResult r = MakeInteriorPointSolver()->Solve(p, options);
+    ASSERT_TRUE(r.converged()) << setting.factor << " " << setting.power << ": " << ToString(r.status);
+    EXPECT_NEAR(r.cost, 17.0140173, 1e-6) << setting.factor << " " << setting.power;
+    EXPECT_LT(r.max_violation, 1e-8);
+  }
+}
+
+// min -|x - c|^2 on the box [-1, 1]^3 with sum x <= 2: the Hessian is
+// negative definite everywhere, so every Newton matrix needs delta_w > 0.
+// Its local minimisers are the box's corners.
+DenseNlp ConcaveBox() {
+  const Eigen::Vector3d c(0.3, 0.5, 0.2);
+  DenseNlp p;
+  p.n = 3;
+  p.m = 1;
+  p.x_lo.assign(3, -1.0);
+  p.x_hi.assign(3, 1.0);
+  p.g_lo = {-kInfinity};
+  p.g_hi = {2.0};
+  p.x0 = {0.0, 0.0, 0.0};
+  p.f = [=](const double* x) { return -(Eigen::Map<const Eigen::Vector3d>(x) - c).squaredNorm(); };
+  p.grad = [=](const double* x, double* o) {
+    Eigen::Map<Eigen::Vector3d> out(o);
+    out = -2 * (Eigen::Map<const Eigen::Vector3d>(x) - c);
+  };
+  p.g = [](const double* x, double* o) { o[0] = x[0] + x[1] + x[2]; };
+  p.jac = [](const double*, double* o) { o[0] = o[1] = o[2] = 1.0; };
+  p.hess = [](const double*, double s, const double*, double* h) {
+    Eigen::Map<Eigen::Matrix3d> out(h);
+    out = -2 * s * Eigen::Matrix3d::Identity();
+  };
+  p.Finish();
+  return p;
+}
+
+TEST(InteriorPoint, StartingFromTheLastPerturbationSavesFactorisationsWhereEveryStepNeedsOne) {
+  const DenseNlp p = ConcaveBox();
+  SolverOptions textbook;
+  SolverOptions skipping = textbook;
+  skipping.perturb_after_perturbed = true;
+  const SolveResult a = MakeInteriorPointSolver()->Solve(p, textbook);
+  const SolveResult b = MakeInteriorPointSolver()->Solve(p, skipping);
+  ASSERT_TRUE(a.converged()) << ToString(a.status);
+  ASSERT_TRUE(b.converged()) << ToString(b.status);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(std::abs(a.x[At(i)]), 1.0, 1e-6) << "not a corner";
+    EXPECT_NEAR(b.x[At(i)], a.x[At(i)], 1e-6) << "another corner";
+  }
+  // The textbook order factorises unperturbed first on every iteration.
+  EXPECT_GE(a.timing.factorizations, 2 * a.iterations);
+  EXPECT_LT(b.timing.factorizations, a.timing.factorizations);
+}
+
+TEST(SolverOptions, RefusesABarrierUpdateThatDoesNotDecrease) {
+  std::string error;
+  SolverOptions options;
+  EXPECT_TRUE(options.IsValid(&error)) << error;
+  options.barrier_decrease_factor = 1.0;
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_NE(error.find("barrier_decrease_factor"), std::string::npos) << error;
+  options = SolverOptions{};
+  options.barrier_decrease_power = 1.0;
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_NE(error.find("barrier_decrease_power"), std::string::npos) << error;
+}
+
 // min 1/2 x'Qx + q'x, A x = b, |x - c|^2 <= r^2, lo <= x <= hi: convex, so
 // both backends must find the one optimum.
 DenseNlp RandomConvex(unsigned seed) {

@@ -44,6 +44,21 @@ struct SolverOptions {
   /// Our interior-point solver's barrier update (Ipopt keeps its adaptive
   /// rule). Default kMonotone (measured on compare.yaml: 22.5 iterations per horizon adaptive, 16.8 monotone).
   BarrierStrategy barrier = BarrierStrategy::kMonotone;
+  /// The monotone update mu <- min(kappa mu, mu^theta) once a barrier
+  /// problem is solved (Ipopt's mu_linear_decrease_factor and
+  /// mu_superlinear_decrease_power). Defaults 0.2 and 1.5.
+  double barrier_decrease_factor = 0.2;
+  double barrier_decrease_power = 1.5;
+  /// Inertia correction: after an iteration that needed a Hessian
+  /// perturbation delta_w, start the next one's from delta_w / 3 instead of
+  /// first factorising unperturbed (Waechter & Biegler's Algorithm IC always
+  /// tries delta_w = 0 first). On paper_sim 86 % of the iterations after a
+  /// perturbed one needed one too. Measured with bench/solver_ab on seven
+  /// shipped scenarios: 10-17 % fewer factorisations and 3-10 % less time
+  /// per solve, iterations within +-4 %; but a plan from rest then missed a
+  /// 150-iteration cap it had made (FailurePaths.ADynamicObstacleFasterThan
+  /// TheRobotsIsWaitedFor), so it stays off. Default false.
+  bool perturb_after_perturbed = false;
   bool IsValid(std::string* error) const;
 };
 
