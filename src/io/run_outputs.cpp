@@ -151,6 +151,7 @@ std::string SummaryToJson(const sim::RunResult& run, const verify::VerifyReport&
                         {"fell_back_to_ipopt", h.fell_back},
                         {"restorations", h.restorations},
                         {"evasive", h.evasive},
+                        {"elastic", h.elastic},
                         {"backup", h.backup},
                         {"escape", h.escape},
                         {"setup_time_s", h.setup_time},
@@ -176,6 +177,7 @@ std::string SummaryToJson(const sim::RunResult& run, const verify::VerifyReport&
   j["stalled_horizons"] = stalled_horizons;
   j["pulled_horizons"] = std::count_if(run.horizons.begin(), run.horizons.end(), [](const auto& h) { return h.pulled; });
   j["evasive_horizons"] = std::count_if(run.horizons.begin(), run.horizons.end(), [](const auto& h) { return h.evasive; });
+  j["elastic_horizons"] = std::count_if(run.horizons.begin(), run.horizons.end(), [](const auto& h) { return h.elastic; });
   j["backup_horizons"] = std::count_if(run.horizons.begin(), run.horizons.end(), [](const auto& h) { return h.backup; });
   j["escape_horizons"] = std::count_if(run.horizons.begin(), run.horizons.end(), [](const auto& h) { return h.escape; });
 

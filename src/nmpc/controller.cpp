@@ -259,7 +259,8 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
                                   const std::vector<FormationState>& states,
                                   const std::vector<std::vector<Eigen::VectorXd>>& inputs,
                                   const std::vector<int>& region_of_step, double prune_distance, double max_cpu_time,
-                                  double slack_weight, bool guard_executed_part) {
+                                  double slack_weight, bool guard_executed_part, bool soft_from_start,
+                                  double skip_above_start_violation) {
   const auto start = std::chrono::steady_clock::now();
   const int n = options_.horizon_steps, robots = static_cast<int>(model_.robots.size());
   const int last = static_cast<int>(route_.samples.size()) - 1;
@@ -295,7 +296,7 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
   data.evaluation_threads = options_.evaluation_threads;
   data.region_of_step = region_of_step;
   data.dynamic_slack_weight = slack_weight;
-  data.hard_dynamic_steps = options_.execute_steps;
+  data.hard_dynamic_steps = soft_from_start ? 0 : options_.execute_steps;
   std::vector<double> guess = HorizonLayout(model_, n).Pack(states, inputs);
   if (prune_distance < solver::kInfinity) {
     data.prune_at = guess;
@@ -311,7 +312,12 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
   plan.first_region = region_of_step.front();
   plan.pulled = nlp.pull_index() >= 0;
   plan.num_constraints = nlp.num_constraints();
+  plan.start_violation = solver::MaxViolation(nlp, guess);
   plan.setup_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (plan.start_violation > skip_above_start_violation) {
+    plan.skipped_infeasible_start = true;
+    return plan;
+  }
 
   solver::SolverOptions solver_options = options_.solver;
   solver_options.max_cpu_time = max_cpu_time;
@@ -401,6 +407,29 @@ bool NmpcController::StandingIsStruck(const FormationState& x0, const std::vecto
   return false;
 }
 
+HorizonPlan NmpcController::SolveHardOrElastic(const FormationState& x0, const std::vector<PredictedObstacle>& obstacles,
+                                               const std::vector<FormationState>& states,
+                                               const std::vector<std::vector<Eigen::VectorXd>>& inputs,
+                                               const std::vector<int>& region_of_step, double prune_distance, double cap) {
+  const bool elastic_allowed =
+      last_ && !obstacles.empty() && options_.elastic_when_start_breaks_rows && options_.evasive_slack_weight > 0;
+  if (!elastic_allowed) return Solve(x0, obstacles, states, inputs, region_of_step, prune_distance, cap);
+  constexpr double kBrokenStart = 1e-3;  // paper_sim's warm starts: <= 1e-8 or >= 0.17
+  HorizonPlan hard = Solve(x0, obstacles, states, inputs, region_of_step, prune_distance, cap, 0.0, true, false, kBrokenStart);
+  if (!hard.skipped_infeasible_start) return hard;
+  HorizonPlan elastic = Solve(x0, obstacles, states, inputs, region_of_step, solver::kInfinity, cap,
+                              options_.evasive_slack_weight, true, true);
+  elastic.solve.timing.total += hard.setup_seconds;
+  if (elastic.executable && elastic.predicted_intrusion <= options_.feasibility_tolerance) {
+    elastic.elastic = true;
+    return elastic;
+  }
+  const double spent = elastic.solve.timing.total + elastic.setup_seconds;
+  hard = Solve(x0, obstacles, states, inputs, region_of_step, prune_distance, std::max(0.05 * cap, cap - spent));
+  hard.solve.timing.total += spent;
+  return hard;
+}
+
 HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<PredictedObstacle>& measured) {
   const std::vector<PredictedObstacle> obstacles = WithinReach(x0, measured);
   const int n = options_.horizon_steps, ne = options_.execute_steps;
@@ -430,7 +459,7 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
   // Every program tried for this horizon shares its cap (the next plan must
   // be ready when T_e ends); a later try gets what is left, at least 5 %.
   const double cap = last_ ? options_.solver.max_cpu_time : options_.cold_start_max_cpu_time;
-  HorizonPlan plan = Solve(x0, obstacles, states, inputs, region_of_step, prune, cap);
+  HorizonPlan plan = SolveHardOrElastic(x0, obstacles, states, inputs, region_of_step, prune, cap);
   auto remaining = [&] { return cap - plan.solve.timing.total - plan.setup_seconds; };
   auto time_left = [&] { return std::max(0.05 * cap, remaining()); };
   // Out of time with a backup at hand: the other programs would get only the

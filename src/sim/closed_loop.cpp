@@ -94,6 +94,7 @@ RunResult RunClosedLoop(const scenario::Scenario& s, nmpc::NmpcController& contr
     h.solver_status = plan.solve.status;
     h.executed = plan.executable;
     h.evasive = plan.evasive;
+    h.elastic = plan.elastic;
     h.escape = plan.escape;
     h.backup = plan.backup;
     h.max_violation = plan.ExecutedViolation();

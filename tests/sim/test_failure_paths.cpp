@@ -588,5 +588,72 @@ TEST(FailurePaths, WithStandingSafetyTheExecutedPartEndsOffTheLineAMoverCanTurnB
   EXPECT_GT(safe.states[static_cast<std::size_t>(ne)].object.x, x1.object.x + 0.02) << "it should still move towards the line";
 }
 
+// A mover that appears where the last plan, shifted, has the team late in
+// the next horizon: the warm start breaks that step's rows.
+struct AfterAMoverAppears {
+  nmpc::HorizonPlan plan;
+  std::vector<nmpc::PredictedObstacle> obstacles;
+  int ne = 0;
+};
+AfterAMoverAppears PlanAfterAMoverAppears(const scenario::Scenario& s, const Team& team, bool elastic, const Eigen::Vector2d& velocity) {
+  AfterAMoverAppears out;
+  out.ne = static_cast<int>(std::lround(s.planner.execute / s.planner.dt));
+  nmpc::ControllerOptions options = Uncapped(s);
+  options.elastic_when_start_breaks_rows = elastic;
+  nmpc::NmpcController controller(team.model, sim::MakeRoute(team.plan), options, solver::MakeSolver(s.planner.solver));
+  const nmpc::HorizonPlan first = controller.Plan(sim::StartState(s, team.formation.robots), {});
+  EXPECT_TRUE(first.executable);
+  const int n = static_cast<int>(first.states.size()) - 1;
+  // The next guess has the object, at its step 20, where this plan has it at
+  // step 20 + T_e/dt; the mover is there then.
+  const int k = 20;
+  const Eigen::Vector2d spot = first.states[static_cast<std::size_t>(std::min(k + out.ne, n))].object.xy();
+  out.obstacles = {{spot - velocity * (k * s.planner.dt), velocity, 0.2}};
+  out.plan = controller.Plan(first.states[static_cast<std::size_t>(out.ne)], out.obstacles);
+  return out;
+}
+
+// Head-on at 0.1 m/s: the elastic program starts where every row holds and
+// ends with its slack at zero, so its plan runs as the hard program's
+// would, clear of the mover's reach over T_e and of its prediction after.
+TEST(FailurePaths, AWarmStartThatBreaksADynamicRowIsSolvedAsTheElasticProgram) {
+  scenario::Scenario s = Load("scenarios/compare.yaml");
+  s.dynamic_obstacles.clear();
+  const Team team = MakeTeam(s);
+  const Eigen::Vector2d head_on(-0.1, 0.0);
+  const AfterAMoverAppears hard = PlanAfterAMoverAppears(s, team, false, head_on);
+  ASSERT_GT(hard.plan.start_violation, 1e-3) << "the test's premise is wrong: the warm start keeps clear of the mover";
+  EXPECT_FALSE(hard.plan.elastic);
+  const AfterAMoverAppears e = PlanAfterAMoverAppears(s, team, true, head_on);
+  ASSERT_TRUE(e.plan.executable) << solver::ToString(e.plan.solve.status);
+  EXPECT_TRUE(e.plan.elastic);
+  EXPECT_FALSE(e.plan.evasive);
+  EXPECT_LE(e.plan.start_violation, 1e-6) << "the elastic program should start where every row holds";
+  EXPECT_LE(e.plan.predicted_intrusion, 1e-6);
+  EXPECT_LE(e.plan.ExecutedViolation(), 1e-6);
+  for (int step = 1; step < static_cast<int>(e.plan.states.size()); ++step) {
+    const double t = step * s.planner.dt;
+    const nmpc::ObstacleDisc disc =
+        step <= e.ne ? e.obstacles[0].Reach(t, s.planner.d_safe_dyn) : e.obstacles[0].Predicted(t, s.planner.d_safe_dyn);
+    EXPECT_TRUE(nmpc::KeepsClearOf(team.model, e.plan.states[static_cast<std::size_t>(step)], disc, 1e-5)) << "step " << step;
+  }
+}
+
+// Walking north across the route at 0.05 m/s: from the warm start the
+// elastic program settles where the team still intrudes (a local optimum
+// of the worst intrusion), so the hard program is solved after it, and its
+// plan runs.
+TEST(FailurePaths, WhereTheElasticProgramStillIntrudesTheHardProgramRuns) {
+  scenario::Scenario s = Load("scenarios/compare.yaml");
+  s.dynamic_obstacles.clear();
+  const Team team = MakeTeam(s);
+  const AfterAMoverAppears a = PlanAfterAMoverAppears(s, team, true, Eigen::Vector2d(0.0, 0.05));
+  ASSERT_TRUE(a.plan.executable) << solver::ToString(a.plan.solve.status);
+  EXPECT_FALSE(a.plan.elastic) << "the test's premise is wrong: the elastic program found a plan clear of the mover";
+  EXPECT_FALSE(a.plan.evasive);
+  EXPECT_GT(a.plan.start_violation, 1e-3) << "not the hard program's plan";
+  EXPECT_LE(a.plan.ExecutedViolation(), 1e-6);
+}
+
 }  // namespace
 }  // namespace coopmmr

@@ -149,6 +149,21 @@ struct ControllerOptions {
   /// strikes on a standing team from 7 to 3 and reached goals from 30 to 35
   /// (docs/algorithms.md section 13; stop 21 measured no gain on the code of then).
   bool escape_when_standing_is_struck = true;
+  /// A warm start that breaks rows (a new prediction crosses the shifted
+  /// plan, by more than 1e-3) is solved first as the elastic program: the
+  /// evasive program with every step's dynamic rows relaxed by its slack,
+  /// none kept hard. Its start meets every row, and where the slack ends at
+  /// most feasibility_tolerance its plan keeps every row of the hard
+  /// program, so it runs as that program's plan; otherwise the hard program
+  /// is solved as before with the time left. The hard program from such a
+  /// start takes the violation at once in its Newton steps, which the input
+  /// bounds cut to 1e-4..1e-2 for tens of iterations. Measured on the
+  /// paper_sim closed loop (bench/README.md "Stop 27"): the five warm starts
+  /// that broke rows (by 0.17-0.68) took 255, 300 (limit), 171, 300 (limit)
+  /// and 214 iterations as the hard program, 96, 127, 110, 300 and 75 as the
+  /// elastic one, which converged to slack <= 2.4e-9 in four. Off when
+  /// evasive_slack_weight is 0. Default true.
+  bool elastic_when_start_breaks_rows = true;
   bool IsValid(std::string* error) const;
 };
 
@@ -174,6 +189,15 @@ struct Route {
 struct HorizonPlan {
   solver::SolveResult solve;
   bool executable = false;             ///< feasible to the tolerance: may be executed
+  /// Largest violation of the program's starting guess (bounds and rows,
+  /// pruned rows left out).
+  double start_violation = 0.0;
+  /// The hard program was not solved: its start broke rows by more than the
+  /// caller allowed (ControllerOptions::elastic_when_start_breaks_rows).
+  bool skipped_infeasible_start = false;
+  /// This plan is the elastic program's, with its slack at most the
+  /// feasibility tolerance: it keeps every row of the hard program.
+  bool elastic = false;
   std::vector<FormationState> states;  ///< k = 0..N
   std::vector<std::vector<Eigen::VectorXd>> inputs;  ///< [k][robot], k < N
   int reference_index = 0;             ///< lambda: the horizon's reference is p_r(lambda + k)
@@ -246,7 +270,14 @@ class NmpcController {
   HorizonPlan Solve(const FormationState& x0, const std::vector<PredictedObstacle>& obstacles,
                     const std::vector<FormationState>& states, const std::vector<std::vector<Eigen::VectorXd>>& inputs,
                     const std::vector<int>& region_of_step, double prune_distance, double max_cpu_time,
-                    double slack_weight = 0.0, bool guard_executed_part = true);
+                    double slack_weight = 0.0, bool guard_executed_part = true, bool soft_from_start = false,
+                    double skip_above_start_violation = solver::kInfinity);
+  /// The hard program; where ControllerOptions::elastic_when_start_breaks_rows
+  /// applies and the warm start breaks its rows, the elastic program first.
+  HorizonPlan SolveHardOrElastic(const FormationState& x0, const std::vector<PredictedObstacle>& obstacles,
+                                 const std::vector<FormationState>& states,
+                                 const std::vector<std::vector<Eigen::VectorXd>>& inputs,
+                                 const std::vector<int>& region_of_step, double prune_distance, double cap);
   /// The region of each step, from where the guess is (docs/algorithms.md
   /// §11): step 0 takes the region the executed state was planned in (or
   /// the nearest one it fits); every later step keeps its predecessor's

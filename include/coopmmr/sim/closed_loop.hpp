@@ -35,6 +35,9 @@ struct HorizonRecord {
   bool executed = false;       ///< false: the robots stopped instead
   bool fell_back = false;      ///< a fallback chain (solver::MakeSolverWithFallback) handed this horizon to Ipopt
   int restorations = 0;        ///< feasibility restoration phases of our solver
+  /// The warm start broke rows and the elastic program's plan, which keeps
+  /// every row of the hard one, ran (ControllerOptions::elastic_when_start_breaks_rows).
+  bool elastic = false;
   /// The hard plan could not run; the evasive one did (controller option
   /// evasive_slack_weight), keeping every guarantee over what was executed.
   bool evasive = false;
