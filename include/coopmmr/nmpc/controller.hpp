@@ -160,9 +160,9 @@ struct ControllerOptions {
   /// bounds cut to 1e-4..1e-2 for tens of iterations. Measured on the
   /// paper_sim closed loop (bench/README.md "Stop 27"): the five warm starts
   /// that broke rows (by 0.17-0.68) took 255, 300 (limit), 171, 300 (limit)
-  /// and 214 iterations as the hard program, 96, 127, 110, 300 and 75 as the
-  /// elastic one, which converged to slack <= 2.4e-9 in four. Off when
-  /// evasive_slack_weight is 0. Default true.
+  /// and 214 iterations as the hard program, 96, 300 (limit), 110, 127 and
+  /// 75 as the elastic one, which ended with slack <= 2.4e-9 in four. Off
+  /// when evasive_slack_weight is 0. Default true.
   bool elastic_when_start_breaks_rows = true;
   bool IsValid(std::string* error) const;
 };
