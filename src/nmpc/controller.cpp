@@ -415,17 +415,22 @@ HorizonPlan NmpcController::SolveHardOrElastic(const FormationState& x0, const s
       last_ && !obstacles.empty() && options_.elastic_when_start_breaks_rows && options_.evasive_slack_weight > 0;
   if (!elastic_allowed) return Solve(x0, obstacles, states, inputs, region_of_step, prune_distance, cap);
   constexpr double kBrokenStart = 1e-3;  // paper_sim's warm starts: <= 1e-8 or >= 0.17
-  HorizonPlan hard = Solve(x0, obstacles, states, inputs, region_of_step, prune_distance, cap, 0.0, true, false, kBrokenStart);
+  HorizonPlan hard = Solve(x0, obstacles, states, inputs, region_of_step, prune_distance, cap, /*slack_weight=*/0.0,
+                           /*guard_executed_part=*/true, /*soft_from_start=*/false, kBrokenStart);
   if (!hard.skipped_infeasible_start) return hard;
   HorizonPlan elastic = Solve(x0, obstacles, states, inputs, region_of_step, solver::kInfinity, cap,
-                              options_.evasive_slack_weight, true, true);
+                              options_.evasive_slack_weight, /*guard_executed_part=*/true, /*soft_from_start=*/true);
   elastic.solve.timing.total += hard.setup_seconds;
   if (elastic.executable && elastic.predicted_intrusion <= options_.feasibility_tolerance) {
     elastic.elastic = true;
     return elastic;
   }
   const double spent = elastic.solve.timing.total + elastic.setup_seconds;
-  hard = Solve(x0, obstacles, states, inputs, region_of_step, prune_distance, std::max(0.05 * cap, cap - spent));
+  // Out of time: the hard program would get the 5 % floor, which alone broke
+  // the 0.25 s period at T_e = T_c on paper_sim (243 of 501 horizons); the
+  // caller's backup rules take a timed-out plan as they take the hard one's.
+  if (elastic.solve.status == solver::SolveStatus::kTimeLimit || cap - spent <= 0.05 * cap) return elastic;
+  hard = Solve(x0, obstacles, states, inputs, region_of_step, prune_distance, cap - spent);
   hard.solve.timing.total += spent;
   return hard;
 }
