@@ -259,8 +259,7 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
                                   const std::vector<FormationState>& states,
                                   const std::vector<std::vector<Eigen::VectorXd>>& inputs,
                                   const std::vector<int>& region_of_step, double prune_distance, double max_cpu_time,
-                                  double slack_weight, bool guard_executed_part, bool soft_from_start,
-                                  double skip_above_start_violation) {
+                                  const ProgramKind& kind) {
   const auto start = std::chrono::steady_clock::now();
   const int n = options_.horizon_steps, robots = static_cast<int>(model_.robots.size());
   const int last = static_cast<int>(route_.samples.size()) - 1;
@@ -289,14 +288,14 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
   data.yaw_weight = options_.yaw_weight;
   data.terminal_yaw_weight = options_.terminal_yaw_weight;
   data.obstacles = obstacles;
-  data.reachable_set_steps = options_.guard_executed_part && guard_executed_part ? options_.execute_steps : 0;
+  data.reachable_set_steps = options_.guard_executed_part && kind.guard_executed_part ? options_.execute_steps : 0;
   data.prediction_spread = options_.prediction_spread;
   data.standing_safe_seconds = options_.standing_safe_seconds;
   data.standing_safe_step = options_.execute_steps;
   data.evaluation_threads = options_.evaluation_threads;
   data.region_of_step = region_of_step;
-  data.dynamic_slack_weight = slack_weight;
-  data.hard_dynamic_steps = soft_from_start ? 0 : options_.execute_steps;
+  data.dynamic_slack_weight = kind.slack_weight;
+  data.hard_dynamic_steps = kind.soft_from_start ? 0 : options_.execute_steps;
   std::vector<double> guess = HorizonLayout(model_, n).Pack(states, inputs);
   if (prune_distance < solver::kInfinity) {
     data.prune_at = guess;
@@ -314,7 +313,7 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
   plan.num_constraints = nlp.num_constraints();
   plan.start_violation = solver::MaxViolation(nlp, guess);
   plan.setup_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (plan.start_violation > skip_above_start_violation) {
+  if (plan.start_violation > kind.skip_above_start_violation) {
     plan.skipped_infeasible_start = true;
     return plan;
   }
@@ -415,11 +414,11 @@ HorizonPlan NmpcController::SolveHardOrElastic(const FormationState& x0, const s
       last_ && !obstacles.empty() && options_.elastic_when_start_breaks_rows && options_.evasive_slack_weight > 0;
   if (!elastic_allowed) return Solve(x0, obstacles, states, inputs, region_of_step, prune_distance, cap);
   constexpr double kBrokenStart = 1e-3;  // paper_sim's warm starts: <= 1e-8 or >= 0.17
-  HorizonPlan hard = Solve(x0, obstacles, states, inputs, region_of_step, prune_distance, cap, /*slack_weight=*/0.0,
-                           /*guard_executed_part=*/true, /*soft_from_start=*/false, kBrokenStart);
+  HorizonPlan hard =
+      Solve(x0, obstacles, states, inputs, region_of_step, prune_distance, cap, {.skip_above_start_violation = kBrokenStart});
   if (!hard.skipped_infeasible_start) return hard;
   HorizonPlan elastic = Solve(x0, obstacles, states, inputs, region_of_step, solver::kInfinity, cap,
-                              options_.evasive_slack_weight, /*guard_executed_part=*/true, /*soft_from_start=*/true);
+                              {.slack_weight = options_.evasive_slack_weight, .soft_from_start = true});
   elastic.solve.timing.total += hard.setup_seconds;
   if (elastic.executable && elastic.predicted_intrusion <= options_.feasibility_tolerance) {
     elastic.elastic = true;
@@ -509,11 +508,12 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
       region_of_step = by_reference;
   }
   if (!plan.executable && !backup_ready && !obstacles.empty() && options_.evasive_slack_weight > 0 &&
-      TryInstead(plan, Solve(x0, obstacles, states, inputs, region_of_step, solver::kInfinity, time_left(), options_.evasive_slack_weight)))
+      TryInstead(plan, Solve(x0, obstacles, states, inputs, region_of_step, solver::kInfinity, time_left(),
+                             {.slack_weight = options_.evasive_slack_weight})))
     plan.evasive = true;
   if (!plan.executable && !backup_ready && escape_allowed &&
       TryInstead(plan, Solve(x0, obstacles, states, inputs, region_of_step, solver::kInfinity, time_left(),
-                             options_.evasive_slack_weight, false)))
+                             {.slack_weight = options_.evasive_slack_weight, .guard_executed_part = false})))
     plan.evasive = plan.escape = true;
   // After a plan that may not run, the next starts from rest. Retrying the
   // same warm start first (with the cold-start caps) was tried: at

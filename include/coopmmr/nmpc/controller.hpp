@@ -235,6 +235,21 @@ struct HorizonPlan {
   std::vector<std::uint64_t> row_keys;   ///< of the NLP solved (HorizonNlp::RowKeys), with warm_start_multipliers
 };
 
+/// Which program a horizon's solve builds: the paper's hard one by default.
+struct ProgramKind {
+  /// > 0: the evasive program (HorizonData::dynamic_slack_weight).
+  double slack_weight = 0.0;
+  /// Steps 1..T_e keep clear of the obstacles' reach (false: of their
+  /// predictions, the escape program).
+  bool guard_executed_part = true;
+  /// With slack_weight > 0: every step's dynamic rows relaxed, none hard (the
+  /// elastic program); otherwise those after T_e only.
+  bool soft_from_start = false;
+  /// Build the program but do not solve it when its start breaks rows by
+  /// more than this (HorizonPlan::skipped_infeasible_start).
+  double skip_above_start_violation = solver::kInfinity;
+};
+
 class NmpcController {
  public:
   /// `model` must outlive the controller.
@@ -270,8 +285,7 @@ class NmpcController {
   HorizonPlan Solve(const FormationState& x0, const std::vector<PredictedObstacle>& obstacles,
                     const std::vector<FormationState>& states, const std::vector<std::vector<Eigen::VectorXd>>& inputs,
                     const std::vector<int>& region_of_step, double prune_distance, double max_cpu_time,
-                    double slack_weight = 0.0, bool guard_executed_part = true, bool soft_from_start = false,
-                    double skip_above_start_violation = solver::kInfinity);
+                    const ProgramKind& kind = {});
   /// The hard program; where ControllerOptions::elastic_when_start_breaks_rows
   /// applies and the warm start breaks its rows, the elastic program first.
   HorizonPlan SolveHardOrElastic(const FormationState& x0, const std::vector<PredictedObstacle>& obstacles,
