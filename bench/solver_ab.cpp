@@ -91,9 +91,10 @@ void PrintRows(std::size_t program, const solver::Nlp& nlp) {
   if (!horizon) return;
   std::fprintf(stderr, "rows of program %zu (%d variables): row kind robot step\n", program, nlp.num_variables());
   const std::vector<std::uint64_t>& keys = horizon->RowKeys();
-  for (std::size_t r = 0; r < keys.size(); ++r)
-    std::fprintf(stderr, "row %zu %d %d %d\n", r, static_cast<int>(keys[r] >> 60), static_cast<int>((keys[r] >> 52) & 0xFF),
-                 static_cast<int>((keys[r] >> 36) & 0xFFFF));
+  for (std::size_t r = 0; r < keys.size(); ++r) {
+    const nmpc::HorizonNlp::RowKeyParts key = nmpc::HorizonNlp::DecodeKey(keys[r]);
+    std::fprintf(stderr, "row %zu %d %d %d\n", r, key.kind, key.robot, key.step);
+  }
 }
 
 // Solves with A and returns A's result; solves with B beside it and keeps both.
@@ -108,12 +109,13 @@ class PairedSolver final : public solver::NlpSolver {
     p.a = inner_->Solve(nlp, options, warm);
     solver::SolverOptions b = options;
     // The controller marks a warm start by its own initial barrier.
-    variant_(b, options.initial_barrier == warm_barrier_);
+    const bool warm_start = options.initial_barrier == warm_barrier_;
+    variant_(b, warm_start);
     if (b.print_level > 0) PrintRows(pairs_.size(), nlp);
     p.b = inner_->Solve(nlp, b, warm);
     // One line per program on stderr: where the two settings differ.
     std::fprintf(stderr, "program %zu %s start: A %s %d iterations %d factorisations, B %s %d iterations %d factorisations\n",
-                 pairs_.size(), options.initial_barrier == warm_barrier_ ? "warm" : "cold", solver::ToString(p.a.status),
+                 pairs_.size(), warm_start ? "warm" : "cold", solver::ToString(p.a.status),
                  p.a.iterations, p.a.timing.factorizations, solver::ToString(p.b.status), p.b.iterations,
                  p.b.timing.factorizations);
     pairs_.push_back(p);

@@ -15,6 +15,13 @@ namespace coopmmr::nmpc {
 
 namespace {
 
+// Every program tried for a horizon shares its cap; a later try gets what is
+// left, at least this share of it.
+constexpr double kLeastShareOfCap = 0.05;
+
+// What a plan's programs took of the horizon's cap: solves and set-ups.
+double Spent(const HorizonPlan& plan) { return plan.solve.timing.total + plan.setup_seconds; }
+
 std::size_t At(int i) { return static_cast<std::size_t>(i); }
 
 // How far inside a disc an active dynamic row of a plan may leave the team,
@@ -342,7 +349,7 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
 }
 
 bool NmpcController::TryInstead(HorizonPlan& plan, HorizonPlan other) {
-  other.solve.timing.total += plan.solve.timing.total + plan.setup_seconds;
+  other.solve.timing.total += Spent(plan);
   if (!other.executable) {
     plan.solve.timing.total = other.solve.timing.total;  // the time of both, the first plan's status
     return false;
@@ -424,11 +431,11 @@ HorizonPlan NmpcController::SolveHardOrElastic(const FormationState& x0, const s
     elastic.elastic = true;
     return elastic;
   }
-  const double spent = elastic.solve.timing.total + elastic.setup_seconds;
-  // Out of time: the hard program would get the 5 % floor, which alone broke
-  // the 0.25 s period at T_e = T_c on paper_sim (243 of 501 horizons); the
-  // caller's backup rules take a timed-out plan as they take the hard one's.
-  if (elastic.solve.status == solver::SolveStatus::kTimeLimit || cap - spent <= 0.05 * cap) return elastic;
+  const double spent = Spent(elastic);
+  // Out of time: the hard program would get the least share, which alone
+  // broke the 0.25 s period at T_e = T_c on paper_sim (243 of 501 horizons);
+  // the caller's backup rules take a timed-out plan as they take the hard one's.
+  if (elastic.solve.status == solver::SolveStatus::kTimeLimit || cap - spent <= kLeastShareOfCap * cap) return elastic;
   hard = Solve(x0, obstacles, states, inputs, region_of_step, prune_distance, cap - spent);
   hard.solve.timing.total += spent;
   return hard;
@@ -464,8 +471,8 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
   // be ready when T_e ends); a later try gets what is left, at least 5 %.
   const double cap = last_ ? options_.solver.max_cpu_time : options_.cold_start_max_cpu_time;
   HorizonPlan plan = SolveHardOrElastic(x0, obstacles, states, inputs, region_of_step, prune, cap);
-  auto remaining = [&] { return cap - plan.solve.timing.total - plan.setup_seconds; };
-  auto time_left = [&] { return std::max(0.05 * cap, remaining()); };
+  auto remaining = [&] { return cap - Spent(plan); };
+  auto time_left = [&] { return std::max(kLeastShareOfCap * cap, remaining()); };
   // Out of time with a backup at hand: the other programs would get only the
   // 5 % floor each, and at T_e = T_c that floor alone breaks the period.
   // Where the team ends the backup it stands if the next plan fails too.
@@ -484,13 +491,13 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
   // Spent is spent however the solve ended: a failed restoration at the cap
   // left 5 % each to three more programs, whose set-up alone (all faces,
   // 10^4 rows on paper_sim) took the horizon to 0.34 s at T_e = T_c.
-  const bool cap_spent = remaining() <= 0.05 * cap;
+  const bool cap_spent = remaining() <= kLeastShareOfCap * cap;
   const bool backup_ready = (backup_may_run || escape_backup_may_run) &&
                             (plan.solve.status == solver::SolveStatus::kTimeLimit || cap_spent);
   const double kept_margin = KeptDynamicMargin(measured, obstacles);
   if (!plan.executable && !backup_ready && plan.full_region_violation > options_.feasibility_tolerance &&
       prune < solver::kInfinity) {
-    const double first_time = plan.solve.timing.total + plan.setup_seconds;
+    const double first_time = Spent(plan);
     plan = Solve(x0, obstacles, states, inputs, region_of_step, solver::kInfinity, time_left());
     plan.resolved_with_all_faces = true;
     plan.solve.timing.total += first_time;

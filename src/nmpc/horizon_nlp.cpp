@@ -105,6 +105,11 @@ HorizonNlp::HorizonNlp(const FormationModel& model, HorizonData data)
 }
 
 // Key layout: kind 4 bits | robot 8 | step 16 | region 16 | row 20.
+HorizonNlp::RowKeyParts HorizonNlp::DecodeKey(std::uint64_t key) {
+  return {static_cast<int>(key >> 60), static_cast<int>((key >> 52) & 0xFF), static_cast<int>((key >> 36) & 0xFFFF),
+          static_cast<int>((key >> 20) & 0xFFFF), static_cast<int>(key & 0xFFFFF)};
+}
+
 std::uint64_t HorizonNlp::ShiftKey(std::uint64_t key, int steps) {
   const std::uint64_t step = (key >> 36) & 0xFFFF;
   return (key & ~(std::uint64_t{0xFFFF} << 36)) | (((step + static_cast<std::uint64_t>(steps)) & 0xFFFF) << 36);

@@ -416,13 +416,12 @@ bool InteriorPointRun::LineSearch(double mu, const Step& d, Filter& filter, doub
   for (int j = 0; j < nf_; ++j) grad_free[j] = scale_f_ * grad_[free_[At(j)]];
   const double slope = (grad_free + detail::BarrierGradient(box_x_, x_, mu)).dot(d.x) +
                        detail::BarrierGradient(box_s_, s_, mu).dot(d.s);
-  const double alpha_max = PrimalStepLimit(d.x, d.s, tau);
-  last_alpha_max_ = alpha_max;
+  // Which bound cuts the step (a variable, or a row's slack) is only printed.
+  int variable = -1, slack = -1;
+  const double ax = detail::MaxPrimalStep(box_x_, x_, d.x, tau, &variable);
+  const double as = detail::MaxPrimalStep(box_s_, s_, d.s, tau, &slack);
+  const double alpha_max = last_alpha_max_ = std::min(ax, as);
   if (options_.print_level > 1) {
-    // Which bound cut the step: a variable (its index in x) or a row's slack.
-    int variable = -1, slack = -1;
-    const double ax = detail::MaxPrimalStep(box_x_, x_, d.x, tau, &variable);
-    const double as = detail::MaxPrimalStep(box_s_, s_, d.s, tau, &slack);
     if (ax <= as && variable >= 0) std::fprintf(stderr, "  step cut to %.1e by the bound of variable %d\n", ax, free_[At(variable)]);
     if (as < ax && slack >= 0) std::fprintf(stderr, "  step cut to %.1e by the bound of row %d\n", as, ineq_[At(slack)]);
   }

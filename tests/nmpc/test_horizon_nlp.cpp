@@ -226,6 +226,34 @@ TEST(HorizonNlp, PredictionSpreadTightensExactlyTheDynamicRows) {
   EXPECT_NE(why.find("prediction_spread"), std::string::npos) << why;
 }
 
+// Every row's key names a known kind, a step of the horizon and a robot of
+// the team; ShiftKey moves the step and nothing else.
+TEST(HorizonNlp, RowKeysDecodeToTheirKindStepAndRobot) {
+  const Fixture f = Make("compare");
+  std::vector<double> x;
+  const int steps = 4;
+  const auto nlp = MakeNlp(f, steps, x, 7);
+  const std::vector<std::uint64_t>& keys = nlp->RowKeys();
+  ASSERT_EQ(static_cast<int>(keys.size()), nlp->num_constraints());
+  std::set<int> kinds;
+  for (std::uint64_t key : keys) {
+    const HorizonNlp::RowKeyParts parts = HorizonNlp::DecodeKey(key);
+    kinds.insert(parts.kind);
+    EXPECT_GE(parts.kind, 1);
+    EXPECT_LE(parts.kind, 6);
+    EXPECT_GE(parts.step, 0);
+    EXPECT_LE(parts.step, steps);
+    EXPECT_LT(parts.robot, static_cast<int>(f.model.robots.size()));
+    const HorizonNlp::RowKeyParts shifted = HorizonNlp::DecodeKey(HorizonNlp::ShiftKey(key, 3));
+    EXPECT_EQ(shifted.step, parts.step + 3);
+    EXPECT_EQ(shifted.kind, parts.kind);
+    EXPECT_EQ(shifted.robot, parts.robot);
+    EXPECT_EQ(shifted.region, parts.region);
+    EXPECT_EQ(shifted.row, parts.row);
+  }
+  EXPECT_TRUE(kinds.count(1) && kinds.count(3) && kinds.count(4) && kinds.count(5)) << "dynamics, grasp and clearance rows";
+}
+
 // Standing safety adds, at its step only, one row per body disc for each
 // disc along each obstacle's line (both ways, over the step's time plus the
 // standing time), the discs at most half their radius apart; a formation

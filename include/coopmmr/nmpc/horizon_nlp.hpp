@@ -178,6 +178,12 @@ class HorizonNlp final : public solver::Nlp {
   /// (after the shift) are the same constraint.
   const std::vector<std::uint64_t>& RowKeys() const { return row_keys_; }
   static std::uint64_t ShiftKey(std::uint64_t key, int steps);
+  /// A row key's parts (kind: 1 base dynamics, 2 joint dynamics, 3 grasp,
+  /// 4 robot clearance, 5 object clearance, 6 pull), for traces.
+  struct RowKeyParts {
+    int kind = 0, robot = 0, step = 0, region = 0, row = 0;
+  };
+  static RowKeyParts DecodeKey(std::uint64_t key);
   int num_pruned_rows() const { return pruned_rows_; }
   /// Index of the evasive program's slack s, or -1 in the hard program.
   int slack_index() const { return slack_index_; }
