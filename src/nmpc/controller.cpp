@@ -207,10 +207,15 @@ solver::Multipliers NmpcController::ShiftedMultipliers(const HorizonNlp& nlp) co
   }
   warm.lower.assign(At(nlp.num_variables()), 0.0);
   warm.upper.assign(At(nlp.num_variables()), 0.0);
+  // Only the stages move: the program's own variables after them (slack,
+  // pull) differ by program kind, so the last and the next program need not
+  // have the same count (an elastic program after a hard one has one more).
+  const HorizonLayout& stages = nlp.layout();
+  if (old.lower.size() < At(stages.num_variables()) || old.upper.size() < At(stages.num_variables())) return warm;
+  const auto stage_end = [&](int k) { return k + 1 <= n ? stages.ObjectIndex(k + 1) : stages.num_variables(); };
   for (int k = 0; k + ne <= n; ++k) {
-    const int first = nlp.ObjectIndex(k), old_first = nlp.ObjectIndex(k + ne);
-    const int size = (k + 1 <= n ? nlp.ObjectIndex(k + 1) : nlp.num_variables()) - first;
-    const int old_size = (k + ne + 1 <= n ? nlp.ObjectIndex(k + ne + 1) : nlp.num_variables()) - old_first;
+    const int first = stages.ObjectIndex(k), old_first = stages.ObjectIndex(k + ne);
+    const int size = stage_end(k) - first, old_size = stage_end(k + ne) - old_first;
     for (int c = 0; c < std::min(size, old_size); ++c) {
       warm.lower[At(first + c)] = old.lower[At(old_first + c)];
       warm.upper[At(first + c)] = old.upper[At(old_first + c)];
