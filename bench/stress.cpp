@@ -3,11 +3,12 @@
 // rate and every failure mode counted (tests/support/stress.hpp).
 //   ./build/bench/stress [PLANS] [RUNS] [ROOM_SIDE_M]        (--help for the whole usage)
 //   ./build/bench/stress --yaml SEED [ROOM_SIDE_M]   prints one run case's scenario
-//   ./build/bench/stress campaign [RUNS] [FIRST_SEED] [ROOM_SIDE_M] [spread=S] [escape=0|1] [standing_safe=SECONDS] [backup_ahead=0|1]
+//   ./build/bench/stress campaign [RUNS] [FIRST_SEED] [ROOM_SIDE_M] [spread=S] [escape=0|1] [standing_safe=SECONDS] [backup_ahead=0|1] [--keep DIR]
 //       the closed-loop campaign (issue 14): default 200 runs from seed
 //       200001, each run alone on the machine with the scenario's real-time
 //       solve caps, reported by verdict, team size, base model and movers,
-//       with every miss's seed and cause
+//       with every miss's seed and cause; --keep DIR writes every miss's
+//       scenario and trajectory for `coopmmr verify` / `coopmmr plot`
 // defaults 2000 plans, 100 runs in 5.5 m rooms with 2-4 obstacles (0: rooms
 // scaled with 3-10 obstacles, as the plan batch).
 
@@ -95,6 +96,10 @@ int main(int argc, char** argv) {
   int runs = 200;
   unsigned long long first = 200001ULL;
   std::vector<std::string> settings;
+  std::string keep;
+  campaign->add_option("--keep", keep,
+                       "write every miss's scenario.yaml, trajectory.csv and summary.json to DIR/seed_<seed>/ "
+                       "(then: coopmmr verify DIR/seed_N/scenario.yaml DIR/seed_N)");
   campaign->add_option("runs", runs, "runs")->capture_default_str()->check(CLI::Range(0, 10000000));
   campaign->add_option("first_seed", first, "first seed")->capture_default_str();
   campaign->add_option("room", room, "room side, m")->capture_default_str()->check(CLI::Range(0.0, 1000.0));
@@ -113,7 +118,7 @@ int main(int argc, char** argv) {
     const Adjust adjust = ParseSettings(settings);  // the controller's defaults unless given
     std::vector<testing::StressCase> ran;
     for (unsigned long long seed = first; seed < first + static_cast<unsigned long long>(runs); ++seed) {
-      ran.push_back(testing::StressRun(seed, RunOptions(room), 0.0, adjust));
+      ran.push_back(testing::StressRun(seed, RunOptions(room), 0.0, adjust, keep));
       const auto& c = ran.back();
       std::fprintf(stderr, "[%zu/%d] seed %llu: %d robots (%s), %d movers: %s (%s) in %.1f s%s%s\n", ran.size(), runs, seed,
                    c.robots, c.holonomic ? "holonomic" : "diff. drive", c.dynamic_obstacles, testing::Verdict(c).c_str(),

@@ -3,8 +3,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <fmt/format.h>
 #include <map>
+#include <stdexcept>
 
 #include "coopmmr/global/from_scenario.hpp"
 #include "coopmmr/io/run_outputs.hpp"
@@ -68,6 +71,20 @@ bool StandingWhenFirstStruck(const sim::RunResult& run, const verify::VerifyRepo
   return false;
 }
 
+void WriteFile(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  if (!out) throw std::runtime_error("cannot write " + path.string());
+}
+
+void KeepMiss(const std::string& dir, const std::string& scenario_yaml, const io::MeasuredRun& m, const StressCase& c) {
+  const std::filesystem::path to = std::filesystem::path(dir) / fmt::format("seed_{}", c.seed);
+  std::filesystem::create_directories(to);
+  WriteFile(to / "scenario.yaml", scenario_yaml);
+  WriteFile(to / "trajectory.csv", io::TableToCsv(m.table));
+  WriteFile(to / "summary.json", m.summary_json);
+}
+
 }  // namespace
 
 StressCase StressPlan(std::uint64_t seed, const scenario::RandomScenarioOptions& options) {
@@ -81,7 +98,8 @@ StressCase StressPlan(std::uint64_t seed, const scenario::RandomScenarioOptions&
 }
 
 StressCase StressRun(std::uint64_t seed, const scenario::RandomScenarioOptions& options, double solve_time_cap,
-                     const std::function<void(nmpc::ControllerOptions&)>& adjust_controller) {
+                     const std::function<void(nmpc::ControllerOptions&)>& adjust_controller,
+                     const std::string& keep_misses_in) {
   const auto t0 = Clock::now();
   StressCase c;
   scenario::Scenario s;
@@ -116,6 +134,7 @@ StressCase StressRun(std::uint64_t seed, const scenario::RandomScenarioOptions& 
         c.detail = what;
       }
     }
+    if (!keep_misses_in.empty() && Verdict(c) != "reached") KeepMiss(keep_misses_in, scenario::RandomScenarioYaml(seed, options), m, c);
   }
   c.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   return c;

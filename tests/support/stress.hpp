@@ -41,8 +41,13 @@ StressCase StressPlan(std::uint64_t seed, const scenario::RandomScenarioOptions&
 /// check but arrival must hold and no number may be NaN. `solve_time_cap`
 /// as `coopmmr run --solve-time-cap` (<= 0: the scenario's).
 /// `adjust_controller` as sim::RunScenarioOptions's.
+/// A miss (any verdict but "reached") with a non-empty `keep_misses_in`
+/// writes scenario.yaml, trajectory.csv and summary.json to
+/// keep_misses_in/seed_<seed>/, so that `coopmmr verify` and `coopmmr plot`
+/// can replay what the campaign saw (real-time runs do not repeat).
 StressCase StressRun(std::uint64_t seed, const scenario::RandomScenarioOptions& options, double solve_time_cap = 0.0,
-                     const std::function<void(nmpc::ControllerOptions&)>& adjust_controller = {});
+                     const std::function<void(nmpc::ControllerOptions&)>& adjust_controller = {},
+                     const std::string& keep_misses_in = {});
 
 /// Counts per outcome, unsafe cases listed with their seeds (Markdown).
 std::string StressReport(const std::vector<StressCase>& cases);
