@@ -380,8 +380,8 @@ NmpcController::Motion NmpcController::ShiftedByExecuted(const std::vector<Forma
   return m;
 }
 
-bool NmpcController::BackupMayRun(const std::vector<FormationState>& states, const std::vector<PredictedObstacle>& obstacles,
-                                  BackupGuard guard) const {
+bool NmpcController::BackupMayRun(const std::vector<FormationState>& states,
+                                  const std::vector<PredictedObstacle>& obstacles) const {
   const int ne = options_.execute_steps, planned = last_->planned_steps - ne;
   if (planned < ne) return false;  // it would run into the standing tail
   // Past the executed T_e, the rest of its planned steps as predicted now: a
@@ -393,7 +393,7 @@ bool NmpcController::BackupMayRun(const std::vector<FormationState>& states, con
     for (const PredictedObstacle& o : obstacles) {
       const double t = k * model_.dt;
       const bool clear =
-          guard == BackupGuard::kReach && k <= ne
+          k <= ne && o.reach_guarded
               ? KeepsClearOf(model_, states[At(k)], o.Reach(t, model_.d_safe_dyn))
               // The plan was made against a prediction, and its active rows
               // hold to the solver's tolerance, not exactly.
@@ -411,11 +411,21 @@ bool NmpcController::StandsClear(const FormationState& s, const std::vector<Pred
   return std::all_of(discs.begin(), discs.end(), [&](const ObstacleDisc& d) { return KeepsClearOf(model_, s, d); });
 }
 
-bool NmpcController::StandingIsStruck(const FormationState& x0, const std::vector<PredictedObstacle>& obstacles) const {
+bool NmpcController::StrikesStanding(const FormationState& x0, const PredictedObstacle& o) const {
   for (int k = 1; k <= options_.horizon_steps; ++k)
-    for (const PredictedObstacle& o : obstacles)
-      if (!KeepsClearOf(model_, x0, o.Predicted(k * model_.dt, model_.d_safe_dyn, options_.prediction_spread))) return true;
+    if (!KeepsClearOf(model_, x0, o.Predicted(k * model_.dt, model_.d_safe_dyn, options_.prediction_spread))) return true;
   return false;
+}
+
+bool NmpcController::StandingIsStruck(const FormationState& x0, const std::vector<PredictedObstacle>& obstacles) const {
+  return std::any_of(obstacles.begin(), obstacles.end(), [&](const PredictedObstacle& o) { return StrikesStanding(x0, o); });
+}
+
+std::vector<PredictedObstacle> NmpcController::EscapingFrom(const FormationState& x0, std::vector<PredictedObstacle> obstacles,
+                                                            bool only_strikers) const {
+  for (PredictedObstacle& o : obstacles)
+    if (!only_strikers || StrikesStanding(x0, o)) o.reach_guarded = false;
+  return obstacles;
 }
 
 HorizonPlan NmpcController::SolveHardOrElastic(const FormationState& x0, const std::vector<PredictedObstacle>& obstacles,
@@ -491,8 +501,18 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
   const bool escape_allowed = !plan.executable && !backup_may_run && !obstacles.empty() &&
                               options_.escape_when_standing_is_struck && options_.evasive_slack_weight > 0 &&
                               StandingIsStruck(x0, obstacles);
+  // The escapes give up the reach guard first against the obstacles that
+  // would strike the standing team only, then against all: one that keeps
+  // clear of every prediction ran into a patrol turning at its lane's end
+  // that would not have struck the team (campaign seed 200044).
+  const std::vector<PredictedObstacle> from_strikers =
+      escape_allowed ? EscapingFrom(x0, obstacles, true) : std::vector<PredictedObstacle>{};
+  const bool strikers_only_differ =
+      std::any_of(from_strikers.begin(), from_strikers.end(), [](const PredictedObstacle& o) { return o.reach_guarded; });
+  const bool strict_escape_backup = escape_allowed && backup_ends_clear && BackupMayRun(backup.states, from_strikers);
   const bool escape_backup_may_run =
-      escape_allowed && backup_ends_clear && BackupMayRun(backup.states, obstacles, BackupGuard::kPrediction);
+      strict_escape_backup ||
+      (escape_allowed && backup_ends_clear && strikers_only_differ && BackupMayRun(backup.states, EscapingFrom(x0, obstacles, false)));
   // Spent is spent however the solve ended: a failed restoration at the cap
   // left 5 % each to three more programs, whose set-up alone (all faces,
   // 10^4 rows on paper_sim) took the horizon to 0.34 s at T_e = T_c.
@@ -523,7 +543,14 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
       TryInstead(plan, Solve(x0, obstacles, states, inputs, region_of_step, solver::kInfinity, time_left(),
                              {.slack_weight = options_.evasive_slack_weight})))
     plan.evasive = true;
-  if (!plan.executable && !backup_ready && escape_allowed &&
+  // The escape program from the strikers keeps every other obstacle's reach
+  // over T_e; without strict_escape_backup's motion at hand it is tried
+  // before the one that keeps clear of the predictions only.
+  if (!plan.executable && !backup_ready && escape_allowed && !strict_escape_backup &&
+      TryInstead(plan, Solve(x0, from_strikers, states, inputs, region_of_step, solver::kInfinity, time_left(),
+                             {.slack_weight = options_.evasive_slack_weight})))
+    plan.evasive = plan.escape = true;
+  if (!plan.executable && !backup_ready && escape_allowed && !strict_escape_backup && strikers_only_differ &&
       TryInstead(plan, Solve(x0, obstacles, states, inputs, region_of_step, solver::kInfinity, time_left(),
                              {.slack_weight = options_.evasive_slack_weight, .guard_executed_part = false})))
     plan.evasive = plan.escape = true;

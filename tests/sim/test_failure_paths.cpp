@@ -529,6 +529,68 @@ TEST(FailurePaths, WhereStandingIsStruckAndNoMotionEscapesTheReachTheEscapeKeeps
   EXPECT_GT(moving, standing + 0.1) << "standing " << standing << " m, escaping " << moving << " m";
 }
 
+// The sprinter above, and a slow bystander that would not strike the team
+// standing, placed where the sprinter's escape enters the bystander's reach
+// over T_e but not its prediction (a patrol turning at its lane's end: the
+// campaign's seed 200044 ran into one). The escape gives up the reach guard
+// against the sprinter only: its executed part keeps clear of the
+// bystander's whole reach.
+TEST(FailurePaths, AnEscapeKeepsClearOfTheReachOfTheObstaclesThatWouldNotStrikeTheTeamStanding) {
+  if (const char* skip = std::getenv("COOPMMR_SKIP_SLOW_FAILURE_PATHS"); skip && std::string(skip) == "1")
+    GTEST_SKIP() << "COOPMMR_SKIP_SLOW_FAILURE_PATHS=1";
+  scenario::Scenario s = Load("scenarios/compare.yaml");
+  s.dynamic_obstacles.clear();
+  const Team team = MakeTeam(s);
+  ASSERT_TRUE(team.plan.ok());
+  const nmpc::FormationState x0 = sim::StartState(s, team.formation.robots);
+  std::size_t front = 0;
+  for (std::size_t i = 1; i < x0.robots.size(); ++i)
+    if (x0.robots[i][0] > x0.robots[front][0]) front = i;
+  const double base = nmpc::MakeRobotCollisionModel(s.robots[0].type).base_radius;
+  const Eigen::Vector2d front_base(x0.robots[front][0], x0.robots[front][1]);
+  const nmpc::PredictedObstacle sprinter{front_base + Eigen::Vector2d(base + 0.2 + s.planner.d_safe_dyn - 0.2, -1.2), {0.0, 1.0}, 0.2};
+  const int n = static_cast<int>(std::lround(s.planner.horizon / s.planner.dt));
+  const int ne = static_cast<int>(std::lround(s.planner.execute / s.planner.dt));
+  const double dt = s.planner.dt, margin = s.planner.d_safe_dyn;
+  auto plan_among = [&](const std::vector<nmpc::PredictedObstacle>& obstacles) {
+    nmpc::NmpcController controller(team.model, sim::MakeRoute(team.plan), Uncapped(s), solver::MakeSolver(s.planner.solver));
+    return controller.Plan(x0, obstacles);
+  };
+  const nmpc::HorizonPlan alone = plan_among({sprinter});
+  ASSERT_TRUE(alone.executable && alone.escape) << "the sprinter's escape did not run: the premise is wrong";
+  auto state = [&](const nmpc::HorizonPlan& p, int k) -> const nmpc::FormationState& { return p.states[static_cast<std::size_t>(k)]; };
+  // The bystander: 0.05 m/s, its prediction clear of the escape and of the
+  // team standing over the horizon, its reach over T_e entered by the escape
+  // by at most 2 cm. Searched on a ring about the escape's end.
+  std::vector<nmpc::PredictedObstacle> found;
+  const Eigen::Vector2d end = state(alone, ne).object.xy();
+  for (double rho = 0.6; rho <= 2.0 && found.empty(); rho += 0.05)
+    for (int a = 0; a < 36 && found.empty(); ++a) {
+      const double th = a * std::numbers::pi / 18;
+      const Eigen::Vector2d dir(std::cos(th), std::sin(th));
+      const nmpc::PredictedObstacle b{end + rho * dir, 0.05 * dir, 0.15};
+      bool predicted_clear = true, standing_clear = true, reach_entered = false, reach_near = true;
+      for (int k = 1; k <= n; ++k) {
+        standing_clear = standing_clear && nmpc::KeepsClearOf(team.model, x0, b.Predicted(k * dt, margin), 1e-3);
+        predicted_clear = predicted_clear && nmpc::KeepsClearOf(team.model, state(alone, k), b.Predicted(k * dt, margin), 1e-3);
+      }
+      for (int k = 1; k <= ne; ++k) {
+        reach_entered = reach_entered || !nmpc::KeepsClearOf(team.model, state(alone, k), b.Reach(k * dt, margin), 0.0);
+        reach_near = reach_near && nmpc::KeepsClearOf(team.model, state(alone, k), b.Reach(k * dt, margin - 0.02), 0.0);
+      }
+      if (predicted_clear && standing_clear && reach_entered && reach_near) found.push_back(b);
+    }
+  ASSERT_EQ(found.size(), 1u) << "no bystander on the ring meets the test's premise";
+  const nmpc::HorizonPlan escape = plan_among({sprinter, found[0]});
+  ASSERT_TRUE(escape.executable) << solver::ToString(escape.solve.status);
+  EXPECT_TRUE(escape.escape);
+  EXPECT_LE(escape.solve.max_violation, 1e-6);
+  for (int k = 1; k <= ne; ++k) {
+    EXPECT_TRUE(nmpc::KeepsClearOf(team.model, state(escape, k), found[0].Reach(k * dt, margin), 1e-5)) << "bystander's reach, step " << k;
+    EXPECT_TRUE(nmpc::KeepsClearOf(team.model, state(escape, k), sprinter.Predicted(k * dt, margin), 1e-5)) << "sprinter, step " << k;
+  }
+}
+
 // A mover beside the route, 1.2 m off and going away at 0.15 m/s, on a
 // line crossing the route just ahead of the team (once it cruises). The paper's prediction lets the team drive onto that line; a
 // patrol that turns back would find it standing there if its next plans

@@ -143,7 +143,9 @@ struct ControllerOptions {
   /// the evasive program with the executed T_e kept clear of the predictions
   /// (the paper's rule) instead of the obstacles' whole reach. Both give up
   /// a guarantee that no motion could keep; standing, the team would be run
-  /// into if the obstacle goes on as predicted. Off when evasive_slack_weight
+  /// into if the obstacle goes on as predicted. Each is tried first giving
+  /// it up only against the obstacles that would strike the team standing
+  /// (the others' reach still kept), then against all. Off when evasive_slack_weight
   /// is 0 (the paper's policy). Default true since stop 25: on 40 random runs
   /// (seeds 400001..400040, bench/stress campaign) the escape program took
   /// strikes on a standing team from 7 to 3 and reached goals from 30 to 35
@@ -315,17 +317,13 @@ class NmpcController {
   /// `states`/`inputs` from T_e on, step 0 at x0, the end held still.
   Motion ShiftedByExecuted(const std::vector<FormationState>& states, const std::vector<std::vector<Eigen::VectorXd>>& inputs,
                            const FormationState& x0) const;
-  /// What a backup's executed steps must keep clear of: every obstacle's
-  /// reach r + d_safe_dyn + |v| t (the guard every executed part keeps), or
-  /// only its prediction, as the escape program's executed part does.
-  enum class BackupGuard { kReach, kPrediction };
   /// Whether the shifted last plan `states` (step 0 at x0) may run as the
   /// backup: its next T_e are planned steps, each of their states keeps
-  /// clear of every obstacle's disc under `guard` at its time, and (with
-  /// ControllerOptions::backup_checks_planned_steps) its later planned steps
-  /// keep clear of the predictions.
-  bool BackupMayRun(const std::vector<FormationState>& states, const std::vector<PredictedObstacle>& obstacles,
-                    BackupGuard guard = BackupGuard::kReach) const;
+  /// clear of every obstacle's reach r + d_safe_dyn + |v| t at its time (of
+  /// its prediction where the obstacle is not reach_guarded: an escape),
+  /// and (with ControllerOptions::backup_checks_planned_steps) its later
+  /// planned steps keep clear of the predictions.
+  bool BackupMayRun(const std::vector<FormationState>& states, const std::vector<PredictedObstacle>& obstacles) const;
   /// Whether `s`, standing, keeps clear of every obstacle along its line
   /// until T_e + standing_safe_seconds (the plans' rows at step T_e): where
   /// a backup ends the team stands if the next plan fails too.
@@ -334,6 +332,12 @@ class NmpcController {
   /// constant-velocity prediction (as the NLP's rows widen it) at a step of
   /// the horizon.
   bool StandingIsStruck(const FormationState& x0, const std::vector<PredictedObstacle>& obstacles) const;
+  /// Whether obstacle `o`'s prediction meets the formation held still at x0.
+  bool StrikesStanding(const FormationState& x0, const PredictedObstacle& o) const;
+  /// `obstacles` as an escape plans against them: not reach_guarded, those
+  /// that strike the team standing at x0 (`only_strikers`) or all of them.
+  std::vector<PredictedObstacle> EscapingFrom(const FormationState& x0, std::vector<PredictedObstacle> obstacles,
+                                              bool only_strikers) const;
   /// Yaw reference of each step: the route's yaw at the sample nearest to
   /// where the guess's object is (searched forward from lambda, monotone),
   /// moved by whole turns to stay continuous from the guess's first yaw.

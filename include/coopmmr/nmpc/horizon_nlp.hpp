@@ -33,6 +33,11 @@ struct PredictedObstacle {
   Vec2 position = Vec2::Zero();
   Vec2 velocity = Vec2::Zero();
   double radius = 0.0;
+  /// Whether the steps within HorizonData::reachable_set_steps keep clear of
+  /// its Reach (true) or of its prediction only (false: an escape from an
+  /// obstacle that would run into the team standing still, which no motion
+  /// may keep clear of its whole reach). Default true.
+  bool reach_guarded = true;
   Vec2 At(double t) const { return position + velocity * t; }
   /// Everywhere it can be t s on at its measured speed, whatever it turns
   /// to or stops, widened by `margin`: radius r + margin + |v| t about position.
@@ -73,8 +78,9 @@ struct HorizonData {
   std::vector<PredictedObstacle> obstacles;
   /// Steps 1..reachable_set_steps keep clear of everywhere each obstacle can
   /// be at its measured speed, whatever it turns to or stops: a disc about
-  /// its position at the start of radius r + |v| t. Later steps take the
-  /// paper's constant-velocity prediction. Default 0 (the paper throughout).
+  /// its position at the start of radius r + |v| t (obstacles with
+  /// reach_guarded false: their prediction). Later steps take the paper's
+  /// constant-velocity prediction. Default 0 (the paper throughout).
   int reachable_set_steps = 0;
   /// The constant-velocity prediction's margin grows along the horizon:
   /// at step k its disc has radius r + d_safe_dyn + prediction_spread |v| k dt.
