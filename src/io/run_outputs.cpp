@@ -154,6 +154,7 @@ std::string SummaryToJson(const sim::RunResult& run, const verify::VerifyReport&
                         {"elastic", h.elastic},
                         {"backup", h.backup},
                         {"escape", h.escape},
+                        {"retreat", h.retreat},
                         {"setup_time_s", h.setup_time},
                         {"evaluation_time_s", h.eval_time},
                         {"linear_solver_time_s", h.linear_solver_time},
@@ -180,6 +181,7 @@ std::string SummaryToJson(const sim::RunResult& run, const verify::VerifyReport&
   j["elastic_horizons"] = std::count_if(run.horizons.begin(), run.horizons.end(), [](const auto& h) { return h.elastic; });
   j["backup_horizons"] = std::count_if(run.horizons.begin(), run.horizons.end(), [](const auto& h) { return h.backup; });
   j["escape_horizons"] = std::count_if(run.horizons.begin(), run.horizons.end(), [](const auto& h) { return h.escape; });
+  j["retreat_horizons"] = std::count_if(run.horizons.begin(), run.horizons.end(), [](const auto& h) { return h.retreat; });
 
   // Table 3's control effort: ||u^k||_2 of the whole team's input at each
   // executed step; its sum, mean and standard deviation.

@@ -19,6 +19,10 @@ namespace {
 // left, at least this share of it.
 constexpr double kLeastShareOfCap = 0.05;
 
+// A start that breaks the program's rows by more than this is broken
+// (paper_sim's warm starts: <= 1e-8 or >= 0.17, nothing between).
+constexpr double kBrokenStart = 1e-3;
+
 // What a plan's programs took of the horizon's cap: solves and set-ups.
 double Spent(const HorizonPlan& plan) { return plan.solve.timing.total + plan.setup_seconds; }
 
@@ -428,6 +432,49 @@ std::vector<PredictedObstacle> NmpcController::EscapingFrom(const FormationState
   return obstacles;
 }
 
+void NmpcController::RecordExecuted(const HorizonPlan& plan, const std::vector<int>& region_of_step) {
+  const int ne = options_.execute_steps;
+  for (int k = 0; k < ne; ++k) executed_.push_back({plan.states[At(k)], plan.inputs[At(k)], region_of_step[At(k)]});
+  while (static_cast<int>(executed_.size()) > options_.horizon_steps) executed_.pop_front();
+  executed_end_ = plan.states[At(ne)];
+}
+
+namespace {
+
+// Largest difference of the object's position and every robot coordinate.
+double Distance(const FormationState& a, const FormationState& b) {
+  double d = (a.object.xy() - b.object.xy()).norm();
+  for (std::size_t i = 0; i < a.robots.size() && i < b.robots.size(); ++i)
+    d = std::max(d, (a.robots[i] - b.robots[i]).cwiseAbs().maxCoeff());
+  return a.robots.size() == b.robots.size() ? d : solver::kInfinity;
+}
+
+}  // namespace
+
+bool NmpcController::RetreatGuess(const FormationState& x0, Motion& motion, std::vector<int>& regions) const {
+  // The closed loop hands back the plan's step T_e integrated by its own RK4.
+  constexpr double kSameState = 1e-3;
+  if (executed_.empty() || !(Distance(x0, executed_end_) <= kSameState)) return false;
+  const int n = options_.horizon_steps, back = std::min(n, static_cast<int>(executed_.size()));
+  motion = {{x0}, {}};
+  regions.assign(1, executed_.back().region);
+  for (int j = 0; j < n; ++j) {
+    if (j < back) {
+      const ExecutedStep& step = executed_[executed_.size() - 1 - At(j)];
+      std::vector<Eigen::VectorXd> reversed;
+      for (const Eigen::VectorXd& u : step.inputs) reversed.push_back(-u);
+      motion.inputs.push_back(std::move(reversed));
+      motion.states.push_back(step.from);
+      regions.push_back(step.region);
+    } else {
+      motion.inputs.push_back(ZeroInputs());
+      motion.states.push_back(motion.states.back());
+      regions.push_back(regions.back());
+    }
+  }
+  return true;
+}
+
 HorizonPlan NmpcController::SolveHardOrElastic(const FormationState& x0, const std::vector<PredictedObstacle>& obstacles,
                                                const std::vector<FormationState>& states,
                                                const std::vector<std::vector<Eigen::VectorXd>>& inputs,
@@ -435,7 +482,6 @@ HorizonPlan NmpcController::SolveHardOrElastic(const FormationState& x0, const s
   const bool elastic_allowed =
       last_ && !obstacles.empty() && options_.elastic_when_start_breaks_rows && options_.evasive_slack_weight > 0;
   if (!elastic_allowed) return Solve(x0, obstacles, states, inputs, region_of_step, prune_distance, cap);
-  constexpr double kBrokenStart = 1e-3;  // paper_sim's warm starts: <= 1e-8 or >= 0.17
   HorizonPlan hard =
       Solve(x0, obstacles, states, inputs, region_of_step, prune_distance, cap, {.skip_above_start_violation = kBrokenStart});
   if (!hard.skipped_infeasible_start) return hard;
@@ -543,6 +589,20 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
       TryInstead(plan, Solve(x0, obstacles, states, inputs, region_of_step, solver::kInfinity, time_left(),
                              {.slack_weight = options_.evasive_slack_weight})))
     plan.evasive = true;
+  // Back the way the team came, every guard kept: before the escapes, which
+  // give one up. Only where the way back is clear at the start: a mover
+  // coming down a lane the team crossed blocks it, and from such a start the
+  // solve is one from rest (seed 200046: start violation 1.27-1.38, 314-421
+  // iterations, infeasible every time).
+  Motion retreat;
+  std::vector<int> retreat_regions;
+  if (!plan.executable && !backup_ready && escape_allowed && options_.retreat_when_standing_is_struck &&
+      RetreatGuess(x0, retreat, retreat_regions) &&
+      TryInstead(plan, Solve(x0, obstacles, retreat.states, retreat.inputs, retreat_regions, solver::kInfinity, time_left(),
+                             {.slack_weight = options_.evasive_slack_weight, .skip_above_start_violation = kBrokenStart}))) {
+    plan.evasive = plan.retreat = true;
+    region_of_step = retreat_regions;
+  }
   // The escape program from the strikers keeps every other obstacle's reach
   // over T_e; without strict_escape_backup's motion at hand it is tried
   // before the one that keeps clear of the predictions only.
@@ -573,7 +633,10 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
     plan.row_keys.clear();
     planned_steps = last_->planned_steps - ne;
   }
-  if (plan.executable) region_now_ = region_of_step[At(ne)];
+  if (plan.executable) {
+    region_now_ = region_of_step[At(ne)];
+    RecordExecuted(plan, region_of_step);
+  }
   if (plan.executable)
     last_ = std::make_unique<LastPlan>(
         LastPlan{plan.states, plan.inputs, region_of_step, plan.row_keys,

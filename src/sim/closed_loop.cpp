@@ -96,6 +96,7 @@ RunResult RunClosedLoop(const scenario::Scenario& s, nmpc::NmpcController& contr
     h.evasive = plan.evasive;
     h.elastic = plan.elastic;
     h.escape = plan.escape;
+    h.retreat = plan.retreat;
     h.backup = plan.backup;
     h.max_violation = plan.ExecutedViolation();
     h.num_variables = plan.num_variables;

@@ -17,6 +17,7 @@
 #include "coopmmr/io/run_outputs.hpp"
 #include "coopmmr/nmpc/collision_model.hpp"
 #include "coopmmr/solver/nlp_solver.hpp"
+#include "coopmmr/nmpc/horizon_nlp.hpp"
 #include "coopmmr/nmpc/obstacle_clearance.hpp"
 #include "coopmmr/scenario/load.hpp"
 #include "coopmmr/sim/closed_loop.hpp"
@@ -589,6 +590,74 @@ TEST(FailurePaths, AnEscapeKeepsClearOfTheReachOfTheObstaclesThatWouldNotStrikeT
     EXPECT_TRUE(nmpc::KeepsClearOf(team.model, state(escape, k), found[0].Reach(k * dt, margin), 1e-5)) << "bystander's reach, step " << k;
     EXPECT_TRUE(nmpc::KeepsClearOf(team.model, state(escape, k), sprinter.Predicted(k * dt, margin), 1e-5)) << "sprinter, step " << k;
   }
+}
+
+// Fails every solve after the first whose start moves the object forward
+// over the horizon (along +x, short_hop's direction): a stand-in for a team
+// whose every plan onward is infeasible. Only a start back the way the team
+// came is solved.
+class OnlyBackwardsSolver : public solver::NlpSolver {
+ public:
+  solver::SolveResult Solve(const solver::Nlp& nlp, const solver::SolverOptions& options, const solver::Multipliers* warm) override {
+    const auto* horizon = dynamic_cast<const nmpc::HorizonNlp*>(&nlp);
+    std::vector<double> x(static_cast<std::size_t>(nlp.num_variables()));
+    nlp.InitialPoint(x.data());
+    const bool onward = horizon && x[static_cast<std::size_t>(horizon->ObjectIndex(horizon->steps()))] >=
+                                       x[static_cast<std::size_t>(horizon->ObjectIndex(0))];
+    if (++calls_ == 1 || !onward) return inner_->Solve(nlp, options, warm);
+    solver::SolveResult r;
+    r.status = solver::SolveStatus::kFailed;
+    return r;
+  }
+  std::string name() const override { return "only backwards"; }
+
+ private:
+  std::unique_ptr<solver::NlpSolver> inner_ = solver::MakeSolver("");
+  int calls_ = 0;
+};
+
+// A mover head-on, predicted into the team standing after its first T_e,
+// placed so that the first T_e run backwards keeps clear of its reach. With
+// every solve from an onward start failing, the retreat program, started
+// back the way the team came, gives a plan whose executed part keeps clear
+// of the mover's whole reach (measured: its optimum then moved on, 8.5 cm,
+// which the real evasive program might have found too; the stand-in solver
+// refuses that start). Without it (the escapes start onward too) the team
+// stands.
+TEST(FailurePaths, WhereStandingIsStruckAndNoPlanFromOnwardRunsTheRetreatProgramStartsFromTheWayBack) {
+  const AfterOnePlan t;
+  ASSERT_TRUE(t.first.executable);
+  auto back = [&](int k) -> const nmpc::FormationState& { return t.first.states[static_cast<std::size_t>(std::max(0, t.ne - k))]; };
+  std::vector<nmpc::PredictedObstacle> found;
+  for (double gap = 0.05; gap <= 0.6 && found.empty(); gap += 0.01) {
+    const nmpc::FormationState& here = t.State(0);
+    double front = -1e9;
+    for (const auto& r : here.robots) front = std::max(front, r[0]);
+    const nmpc::PredictedObstacle o{{front + 0.18 + 0.15 + t.margin + gap, here.object.y}, {-0.15, 0.0}, 0.15};
+    bool struck = false, retreat_clear = true;
+    for (int k = 1; k <= t.n; ++k) struck = struck || !nmpc::KeepsClearOf(t.team.model, here, o.Predicted(k * t.dt, t.margin));
+    for (int k = 1; k <= t.ne; ++k) retreat_clear = retreat_clear && nmpc::KeepsClearOf(t.team.model, back(k), o.Reach(k * t.dt, t.margin), -0.02);
+    if (struck && retreat_clear) found.push_back(o);
+  }
+  ASSERT_EQ(found.size(), 1u) << "no head-on mover meets the test's premise";
+  auto plan_with = [&](bool retreat) {
+    nmpc::ControllerOptions options = Uncapped(t.s);
+    options.retreat_when_standing_is_struck = retreat;
+    nmpc::NmpcController controller(t.team.model, sim::MakeRoute(t.team.plan), options, std::make_unique<OnlyBackwardsSolver>());
+    EXPECT_TRUE(controller.Plan(t.x0, {}).executable);
+    return controller.Plan(t.State(0), found);
+  };
+  const nmpc::HorizonPlan without = plan_with(false);
+  EXPECT_FALSE(without.executable) << "a plan ran without the retreat: the premise is wrong";
+  const nmpc::HorizonPlan with = plan_with(true);
+  ASSERT_TRUE(with.executable);
+  EXPECT_TRUE(with.retreat);
+  EXPECT_TRUE(with.evasive);
+  EXPECT_FALSE(with.escape);
+  EXPECT_LE(with.solve.max_violation, 1e-6);
+  for (int k = 1; k <= t.ne; ++k)
+    EXPECT_TRUE(nmpc::KeepsClearOf(t.team.model, with.states[static_cast<std::size_t>(k)], found[0].Reach(k * t.dt, t.margin), 1e-5))
+        << "the mover's reach, step " << k;
 }
 
 // A mover beside the route, 1.2 m off and going away at 0.15 m/s, on a

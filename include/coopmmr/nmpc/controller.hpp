@@ -5,6 +5,7 @@
 // reference), solve, and say whether the plan may be executed.
 
 #include <algorithm>
+#include <deque>
 #include <memory>
 #include <string>
 #include <vector>
@@ -166,6 +167,15 @@ struct ControllerOptions {
   /// 75 as the elastic one, which ended with slack <= 2.4e-9 in four. Off
   /// when evasive_slack_weight is 0. Default true.
   bool elastic_when_start_breaks_rows = true;
+  /// When standing would be struck and no plan may run, try before the
+  /// escapes the retreat program: the evasive program (every guard kept)
+  /// started from the team's last executed steps run backwards, in the
+  /// regions they were planned in. The way the team came was free of the
+  /// static obstacles when it passed, so its start is near-feasible where
+  /// a plan from rest is not (seed 200046: twelve plans from rest in a row
+  /// hit the iteration limit while a mover came down on the standing team).
+  /// Off when evasive_slack_weight is 0. Default true.
+  bool retreat_when_standing_is_struck = true;
   bool IsValid(std::string* error) const;
 };
 
@@ -217,6 +227,9 @@ struct HorizonPlan {
   /// This executable plan is the escape program's
   /// (ControllerOptions::escape_when_standing_is_struck); evasive too.
   bool escape = false;
+  /// This executable plan is the retreat program's
+  /// (ControllerOptions::retreat_when_standing_is_struck); evasive too.
+  bool retreat = false;
   /// No program's plan could run; this is the last executed plan shifted by
   /// T_e (ControllerOptions::backup_from_remainder). `solve` is the failed
   /// solve's; `backup_violation` the largest violation of the plan that runs.
@@ -376,6 +389,21 @@ class NmpcController {
     Motion unfinished;
   };
   std::unique_ptr<LastPlan> last_;
+  /// The steps executed so far, the latest last (at most N): where each
+  /// started, its inputs and the region it was planned in.
+  struct ExecutedStep {
+    FormationState from;
+    std::vector<Eigen::VectorXd> inputs;
+    int region = 0;
+  };
+  std::deque<ExecutedStep> executed_;
+  FormationState executed_end_;  ///< where the last executed step ended
+  /// Appends plan's first T_e to executed_.
+  void RecordExecuted(const HorizonPlan& plan, const std::vector<int>& region_of_step);
+  /// The retreat program's start from x0: executed_ backwards (inputs
+  /// negated), then standing; false when nothing was executed or x0 is not
+  /// where the last executed step ended (to 1e-3).
+  bool RetreatGuess(const FormationState& x0, Motion& motion, std::vector<int>& regions) const;
 };
 
 std::vector<Face> FacesOf(const geometry::HPolygon& p);

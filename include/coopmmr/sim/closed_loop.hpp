@@ -45,6 +45,9 @@ struct HorizonRecord {
   /// predictions, not of the obstacles' whole reach
   /// (ControllerOptions::escape_when_standing_is_struck).
   bool escape = false;
+  /// Of those, the retreat program's: back the way the team came
+  /// (ControllerOptions::retreat_when_standing_is_struck).
+  bool retreat = false;
   /// Every program failed; the last executed plan's next T_e ran instead
   /// (ControllerOptions::backup_from_remainder).
   bool backup = false;
