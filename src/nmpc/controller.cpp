@@ -496,7 +496,14 @@ HorizonPlan NmpcController::SolveHardOrElastic(const FormationState& x0, const s
   // Out of time: the hard program would get the least share, which alone
   // broke the 0.25 s period at T_e = T_c on paper_sim (243 of 501 horizons);
   // the caller's backup rules take a timed-out plan as they take the hard one's.
-  if (elastic.solve.status == solver::SolveStatus::kTimeLimit || cap - spent <= kLeastShareOfCap * cap) return elastic;
+  // Its rows hold with the slack, so with the slack above the tolerance its
+  // plan may intrude anywhere, T_e included: it never runs (campaign seed
+  // 200184: such a plan ran at t = 26 s, acceptable at 3.4e-7 with the cap
+  // spent, and the team was struck while moving).
+  if (elastic.solve.status == solver::SolveStatus::kTimeLimit || cap - spent <= kLeastShareOfCap * cap) {
+    elastic.executable = false;
+    return elastic;
+  }
   hard = Solve(x0, obstacles, states, inputs, region_of_step, prune_distance, cap - spent);
   hard.solve.timing.total += spent;
   return hard;

@@ -466,6 +466,19 @@ TEST(FailurePaths, AnIntrusionNoPlanAvoidsIsPutOffByTheEvasiveProgram) {
   EXPECT_GT(moving, standing + 0.1) << "standing " << standing << " m, evasive " << moving << " m";
 }
 
+// A 1 m/s runner of radius 0.2 m, 1.2 m to the side of the front base (the
+// one with the largest x) at x0, whose constant-velocity line cuts 0.2 m
+// into that base's margin d_safe_dyn.
+nmpc::PredictedObstacle SprinterAcrossTheFront(const scenario::Scenario& s, const nmpc::FormationState& x0) {
+  std::size_t front = 0;
+  for (std::size_t i = 1; i < x0.robots.size(); ++i)
+    if (x0.robots[i][0] > x0.robots[front][0]) front = i;
+  const double radius = 0.2, speed = 1.0;
+  const double base = nmpc::MakeRobotCollisionModel(s.robots[0].type).base_radius;
+  const Eigen::Vector2d front_base(x0.robots[front][0], x0.robots[front][1]);
+  return {front_base + Eigen::Vector2d(base + radius + s.planner.d_safe_dyn - 0.2, -1.2), {0.0, speed}, radius};
+}
+
 // A sprinter (1 m/s, the bases 0.3 m/s) crossing the team's front: its
 // constant-velocity line cuts 0.2 m into the front base's margin, 1.2 m
 // from it. Within T_e = 3 s it can reach anywhere within 3 m more, so no
@@ -483,15 +496,8 @@ TEST(FailurePaths, WhereStandingIsStruckAndNoMotionEscapesTheReachTheEscapeKeeps
   const Team team = MakeTeam(s);
   ASSERT_TRUE(team.plan.ok());
   const nmpc::FormationState x0 = sim::StartState(s, team.formation.robots);
-  std::size_t front = 0;
-  for (std::size_t i = 1; i < x0.robots.size(); ++i)
-    if (x0.robots[i][0] > x0.robots[front][0]) front = i;
-  const double radius = 0.2, speed = 1.0;
-  const double base = nmpc::MakeRobotCollisionModel(s.robots[0].type).base_radius;
-  const double reach = base + radius + s.planner.d_safe_dyn;
-  const Eigen::Vector2d front_base(x0.robots[front][0], x0.robots[front][1]);
-  const std::vector<nmpc::PredictedObstacle> obstacles{
-      {front_base + Eigen::Vector2d(reach - 0.2, -1.2), {0.0, speed}, radius}};
+  const std::vector<nmpc::PredictedObstacle> obstacles{SprinterAcrossTheFront(s, x0)};
+  const double radius = obstacles[0].radius;
 
   auto plan_with = [&](bool escape) {
     nmpc::ControllerOptions options = Uncapped(s);
@@ -544,12 +550,7 @@ TEST(FailurePaths, AnEscapeKeepsClearOfTheReachOfTheObstaclesThatWouldNotStrikeT
   const Team team = MakeTeam(s);
   ASSERT_TRUE(team.plan.ok());
   const nmpc::FormationState x0 = sim::StartState(s, team.formation.robots);
-  std::size_t front = 0;
-  for (std::size_t i = 1; i < x0.robots.size(); ++i)
-    if (x0.robots[i][0] > x0.robots[front][0]) front = i;
-  const double base = nmpc::MakeRobotCollisionModel(s.robots[0].type).base_radius;
-  const Eigen::Vector2d front_base(x0.robots[front][0], x0.robots[front][1]);
-  const nmpc::PredictedObstacle sprinter{front_base + Eigen::Vector2d(base + 0.2 + s.planner.d_safe_dyn - 0.2, -1.2), {0.0, 1.0}, 0.2};
+  const nmpc::PredictedObstacle sprinter = SprinterAcrossTheFront(s, x0);
   const int n = static_cast<int>(std::lround(s.planner.horizon / s.planner.dt));
   const int ne = static_cast<int>(std::lround(s.planner.execute / s.planner.dt));
   const double dt = s.planner.dt, margin = s.planner.d_safe_dyn;
@@ -726,12 +727,14 @@ struct AfterAMoverAppears {
   std::vector<nmpc::PredictedObstacle> obstacles;
   int ne = 0;
 };
-AfterAMoverAppears PlanAfterAMoverAppears(const scenario::Scenario& s, const Team& team, bool elastic, const Eigen::Vector2d& velocity) {
+AfterAMoverAppears PlanAfterAMoverAppears(const scenario::Scenario& s, const Team& team, bool elastic, const Eigen::Vector2d& velocity,
+                                          std::unique_ptr<solver::NlpSolver> solver = nullptr) {
   AfterAMoverAppears out;
   out.ne = static_cast<int>(std::lround(s.planner.execute / s.planner.dt));
   nmpc::ControllerOptions options = Uncapped(s);
   options.elastic_when_start_breaks_rows = elastic;
-  nmpc::NmpcController controller(team.model, sim::MakeRoute(team.plan), options, solver::MakeSolver(s.planner.solver));
+  nmpc::NmpcController controller(team.model, sim::MakeRoute(team.plan), options,
+                                  solver ? std::move(solver) : solver::MakeSolver(s.planner.solver));
   const nmpc::HorizonPlan first = controller.Plan(sim::StartState(s, team.formation.robots), {});
   EXPECT_TRUE(first.executable);
   const int n = static_cast<int>(first.states.size()) - 1;
@@ -784,6 +787,50 @@ TEST(FailurePaths, WhereTheElasticProgramStillIntrudesTheHardProgramRuns) {
   EXPECT_FALSE(a.plan.evasive);
   EXPECT_GT(a.plan.start_violation, 1e-3) << "not the hard program's plan";
   EXPECT_LE(a.plan.ExecutedViolation(), 1e-6);
+}
+
+// Solves every program, but reports the elastic one (every dynamic row
+// soft) as out of time, with its optimum as the last iterate.
+class ElasticOutOfTimeSolver : public solver::NlpSolver {
+ public:
+  solver::SolveResult Solve(const solver::Nlp& nlp, const solver::SolverOptions& options, const solver::Multipliers* warm) override {
+    solver::SolveResult r = inner_->Solve(nlp, options, warm);
+    const auto* horizon = dynamic_cast<const nmpc::HorizonNlp*>(&nlp);
+    if (horizon && horizon->slack_index() >= 0 && horizon->data().hard_dynamic_steps == 0) {
+      r.status = solver::SolveStatus::kTimeLimit;
+      ++elastic_solves;
+    }
+    return r;
+  }
+  std::string name() const override { return "elastic out of time"; }
+  int elastic_solves = 0;
+
+ private:
+  std::unique_ptr<solver::NlpSolver> inner_ = solver::MakeSolver("");
+};
+
+// The crossing mover above, the elastic program out of time with a plan
+// that still intrudes (its rows hold only with the slack): that plan goes
+// to the backup rules and the programs after it, and never runs. Whatever
+// runs keeps the mover's reach over T_e, and its prediction after unless
+// it is the evasive program's.
+TEST(FailurePaths, AnElasticPlanOutOfTimeThatStillIntrudesNeverRuns) {
+  scenario::Scenario s = Load("scenarios/compare.yaml");
+  s.dynamic_obstacles.clear();
+  const Team team = MakeTeam(s);
+  auto solver = std::make_unique<ElasticOutOfTimeSolver>();
+  const ElasticOutOfTimeSolver* seen = solver.get();
+  const AfterAMoverAppears a = PlanAfterAMoverAppears(s, team, true, Eigen::Vector2d(0.0, 0.05), std::move(solver));
+  ASSERT_EQ(seen->elastic_solves, 1) << "the test's premise is wrong: no elastic program was solved";
+  EXPECT_FALSE(a.plan.elastic);
+  ASSERT_TRUE(a.plan.executable) << "a program after the elastic one should run (uncapped)";
+  for (int step = 1; step < static_cast<int>(a.plan.states.size()); ++step) {
+    if (step > a.ne && a.plan.evasive) break;
+    const double t = step * s.planner.dt;
+    const nmpc::ObstacleDisc disc =
+        step <= a.ne ? a.obstacles[0].Reach(t, s.planner.d_safe_dyn) : a.obstacles[0].Predicted(t, s.planner.d_safe_dyn);
+    EXPECT_TRUE(nmpc::KeepsClearOf(team.model, a.plan.states[static_cast<std::size_t>(step)], disc, 1e-5)) << "step " << step;
+  }
 }
 
 }  // namespace
