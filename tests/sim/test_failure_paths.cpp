@@ -466,6 +466,17 @@ TEST(FailurePaths, AnIntrusionNoPlanAvoidsIsPutOffByTheEvasiveProgram) {
   EXPECT_GT(moving, standing + 0.1) << "standing " << standing << " m, evasive " << moving << " m";
 }
 
+// compare's team at its start, its walker removed.
+struct CompareAtStart {
+  scenario::Scenario s = [] {
+    scenario::Scenario loaded = Load("scenarios/compare.yaml");
+    loaded.dynamic_obstacles.clear();
+    return loaded;
+  }();
+  Team team = MakeTeam(s);
+  nmpc::FormationState x0 = sim::StartState(s, team.formation.robots);
+};
+
 // A 1 m/s runner of radius 0.2 m, 1.2 m to the side of the front base (the
 // one with the largest x) at x0, whose constant-velocity line cuts 0.2 m
 // into that base's margin d_safe_dyn.
@@ -491,11 +502,9 @@ TEST(FailurePaths, WhereStandingIsStruckAndNoMotionEscapesTheReachTheEscapeKeeps
   // pass leaves it out with the other slow failure paths.
   if (const char* skip = std::getenv("COOPMMR_SKIP_SLOW_FAILURE_PATHS"); skip && std::string(skip) == "1")
     GTEST_SKIP() << "COOPMMR_SKIP_SLOW_FAILURE_PATHS=1";
-  scenario::Scenario s = Load("scenarios/compare.yaml");
-  s.dynamic_obstacles.clear();
-  const Team team = MakeTeam(s);
+  const CompareAtStart c;
+  const auto& [s, team, x0] = c;
   ASSERT_TRUE(team.plan.ok());
-  const nmpc::FormationState x0 = sim::StartState(s, team.formation.robots);
   const std::vector<nmpc::PredictedObstacle> obstacles{SprinterAcrossTheFront(s, x0)};
   const double radius = obstacles[0].radius;
 
@@ -545,11 +554,9 @@ TEST(FailurePaths, WhereStandingIsStruckAndNoMotionEscapesTheReachTheEscapeKeeps
 TEST(FailurePaths, AnEscapeKeepsClearOfTheReachOfTheObstaclesThatWouldNotStrikeTheTeamStanding) {
   if (const char* skip = std::getenv("COOPMMR_SKIP_SLOW_FAILURE_PATHS"); skip && std::string(skip) == "1")
     GTEST_SKIP() << "COOPMMR_SKIP_SLOW_FAILURE_PATHS=1";
-  scenario::Scenario s = Load("scenarios/compare.yaml");
-  s.dynamic_obstacles.clear();
-  const Team team = MakeTeam(s);
+  const CompareAtStart c;
+  const auto& [s, team, x0] = c;
   ASSERT_TRUE(team.plan.ok());
-  const nmpc::FormationState x0 = sim::StartState(s, team.formation.robots);
   const nmpc::PredictedObstacle sprinter = SprinterAcrossTheFront(s, x0);
   const int n = static_cast<int>(std::lround(s.planner.horizon / s.planner.dt));
   const int ne = static_cast<int>(std::lround(s.planner.execute / s.planner.dt));
