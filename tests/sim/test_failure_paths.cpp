@@ -797,22 +797,24 @@ TEST(FailurePaths, WhereTheElasticProgramStillIntrudesTheHardProgramRuns) {
 }
 
 // Solves every program, but reports the elastic one (every dynamic row
-// soft) as out of time, with its optimum as the last iterate.
+// soft) as out of time, with its optimum as the last iterate, and counts
+// those in *elastic_solves (which must outlive the solver's controller).
 class ElasticOutOfTimeSolver : public solver::NlpSolver {
  public:
+  explicit ElasticOutOfTimeSolver(int* elastic_solves) : elastic_solves_(elastic_solves) {}
   solver::SolveResult Solve(const solver::Nlp& nlp, const solver::SolverOptions& options, const solver::Multipliers* warm) override {
     solver::SolveResult r = inner_->Solve(nlp, options, warm);
     const auto* horizon = dynamic_cast<const nmpc::HorizonNlp*>(&nlp);
     if (horizon && horizon->slack_index() >= 0 && horizon->data().hard_dynamic_steps == 0) {
       r.status = solver::SolveStatus::kTimeLimit;
-      ++elastic_solves;
+      ++*elastic_solves_;
     }
     return r;
   }
   std::string name() const override { return "elastic out of time"; }
-  int elastic_solves = 0;
 
  private:
+  int* elastic_solves_;
   std::unique_ptr<solver::NlpSolver> inner_ = solver::MakeSolver("");
 };
 
@@ -825,10 +827,10 @@ TEST(FailurePaths, AnElasticPlanOutOfTimeThatStillIntrudesNeverRuns) {
   scenario::Scenario s = Load("scenarios/compare.yaml");
   s.dynamic_obstacles.clear();
   const Team team = MakeTeam(s);
-  auto solver = std::make_unique<ElasticOutOfTimeSolver>();
-  const ElasticOutOfTimeSolver* seen = solver.get();
-  const AfterAMoverAppears a = PlanAfterAMoverAppears(s, team, true, Eigen::Vector2d(0.0, 0.05), std::move(solver));
-  ASSERT_EQ(seen->elastic_solves, 1) << "the test's premise is wrong: no elastic program was solved";
+  int elastic_solves = 0;
+  const AfterAMoverAppears a = PlanAfterAMoverAppears(s, team, true, Eigen::Vector2d(0.0, 0.05),
+                                                      std::make_unique<ElasticOutOfTimeSolver>(&elastic_solves));
+  ASSERT_EQ(elastic_solves, 1) << "the test's premise is wrong: no elastic program was solved";
   EXPECT_FALSE(a.plan.elastic);
   ASSERT_TRUE(a.plan.executable) << "a program after the elastic one should run (uncapped)";
   for (int step = 1; step < static_cast<int>(a.plan.states.size()); ++step) {
