@@ -354,6 +354,15 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
   plan.full_region_violation = std::max(0.0, nlp.FullViolation(plan.solve.x));
   if (plan.full_region_violation > options_.feasibility_tolerance) plan.executable = false;
   if (nlp.slack_index() >= 0) plan.predicted_intrusion = plan.solve.x[At(nlp.slack_index())];
+  // Every dynamic row relaxed (the elastic program): its rows hold with the
+  // slack, so its plan may intrude anywhere, T_e included, unless the slack
+  // ended at the tolerance; then it keeps every row of the hard program
+  // (campaign seed 200184: an elastic plan "acceptable" at 3.4e-7 with its
+  // slack above that ran, and the team was struck while moving).
+  if (kind.soft_from_start) {
+    plan.executable = plan.executable && plan.predicted_intrusion <= options_.feasibility_tolerance;
+    plan.elastic = plan.executable;
+  }
   return plan;
 }
 
@@ -421,10 +430,6 @@ bool NmpcController::StrikesStanding(const FormationState& x0, const PredictedOb
   return false;
 }
 
-bool NmpcController::StandingIsStruck(const FormationState& x0, const std::vector<PredictedObstacle>& obstacles) const {
-  return std::any_of(obstacles.begin(), obstacles.end(), [&](const PredictedObstacle& o) { return StrikesStanding(x0, o); });
-}
-
 std::vector<PredictedObstacle> NmpcController::EscapingFrom(const FormationState& x0, std::vector<PredictedObstacle> obstacles,
                                                             bool only_strikers) const {
   for (PredictedObstacle& o : obstacles)
@@ -488,22 +493,13 @@ HorizonPlan NmpcController::SolveHardOrElastic(const FormationState& x0, const s
   HorizonPlan elastic = Solve(x0, obstacles, states, inputs, region_of_step, solver::kInfinity, cap,
                               {.slack_weight = options_.evasive_slack_weight, .soft_from_start = true});
   elastic.solve.timing.total += hard.setup_seconds;
-  if (elastic.executable && elastic.predicted_intrusion <= options_.feasibility_tolerance) {
-    elastic.elastic = true;
-    return elastic;
-  }
+  if (elastic.executable) return elastic;
   const double spent = Spent(elastic);
   // Out of time: the hard program would get the least share, which alone
   // broke the 0.25 s period at T_e = T_c on paper_sim (243 of 501 horizons);
-  // the caller's backup rules take a timed-out plan as they take the hard one's.
-  // Its rows hold with the slack, so with the slack above the tolerance its
-  // plan may intrude anywhere, T_e included: it never runs (campaign seed
-  // 200184: such a plan ran at t = 26 s, acceptable at 3.4e-7 with the cap
-  // spent, and the team was struck while moving).
-  if (elastic.solve.status == solver::SolveStatus::kTimeLimit || cap - spent <= kLeastShareOfCap * cap) {
-    elastic.executable = false;
-    return elastic;
-  }
+  // the caller's backup rules take a timed-out plan as they take the hard one's
+  // (Solve left it not executable).
+  if (elastic.solve.status == solver::SolveStatus::kTimeLimit || cap - spent <= kLeastShareOfCap * cap) return elastic;
   hard = Solve(x0, obstacles, states, inputs, region_of_step, prune_distance, cap - spent);
   hard.solve.timing.total += spent;
   return hard;
@@ -551,17 +547,17 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
   // reach: the escapes, which keep clear of the predictions only. The last
   // plan's next T_e is one that needs no solve (what a robot still holding
   // that plan does when the next one is late).
-  const bool escape_allowed = !plan.executable && !backup_may_run && !obstacles.empty() &&
-                              options_.escape_when_standing_is_struck && options_.evasive_slack_weight > 0 &&
-                              StandingIsStruck(x0, obstacles);
+  const bool escape_considered = !plan.executable && !backup_may_run && !obstacles.empty() &&
+                                 options_.escape_when_standing_is_struck && options_.evasive_slack_weight > 0;
   // The escapes give up the reach guard first against the obstacles that
   // would strike the standing team only, then against all: one that keeps
   // clear of every prediction ran into a patrol turning at its lane's end
   // that would not have struck the team (campaign seed 200044).
   const std::vector<PredictedObstacle> from_strikers =
-      escape_allowed ? EscapingFrom(x0, obstacles, true) : std::vector<PredictedObstacle>{};
-  const bool strikers_only_differ =
-      std::any_of(from_strikers.begin(), from_strikers.end(), [](const PredictedObstacle& o) { return o.reach_guarded; });
+      escape_considered ? EscapingFrom(x0, obstacles, true) : std::vector<PredictedObstacle>{};
+  auto striker = [](const PredictedObstacle& o) { return !o.reach_guarded; };
+  const bool escape_allowed = std::any_of(from_strikers.begin(), from_strikers.end(), striker);
+  const bool strikers_only_differ = !std::all_of(from_strikers.begin(), from_strikers.end(), striker);
   const bool strict_escape_backup = escape_allowed && backup_ends_clear && BackupMayRun(backup.states, from_strikers);
   const bool escape_backup_may_run =
       strict_escape_backup ||
@@ -642,7 +638,7 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
   }
   if (plan.executable) {
     region_now_ = region_of_step[At(ne)];
-    RecordExecuted(plan, region_of_step);
+    if (options_.retreat_when_standing_is_struck) RecordExecuted(plan, region_of_step);
   }
   if (plan.executable)
     last_ = std::make_unique<LastPlan>(

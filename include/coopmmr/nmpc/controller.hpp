@@ -341,11 +341,8 @@ class NmpcController {
   /// until T_e + standing_safe_seconds (the plans' rows at step T_e): where
   /// a backup ends the team stands if the next plan fails too.
   bool StandsClear(const FormationState& s, const std::vector<PredictedObstacle>& obstacles) const;
-  /// Whether the formation held still at x0 meets some obstacle's
-  /// constant-velocity prediction (as the NLP's rows widen it) at a step of
-  /// the horizon.
-  bool StandingIsStruck(const FormationState& x0, const std::vector<PredictedObstacle>& obstacles) const;
-  /// Whether obstacle `o`'s prediction meets the formation held still at x0.
+  /// Whether obstacle `o`'s constant-velocity prediction (as the NLP's rows
+  /// widen it) meets the formation held still at x0 at a step of the horizon.
   bool StrikesStanding(const FormationState& x0, const PredictedObstacle& o) const;
   /// `obstacles` as an escape plans against them: not reach_guarded, those
   /// that strike the team standing at x0 (`only_strikers`) or all of them.
