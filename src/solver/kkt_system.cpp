@@ -49,9 +49,10 @@ KktSystem::KktSystem(int n, int m, const SparsityPattern& hessian, const Sparsit
 // copy says where every original entry went.
 void KktSystem::Permute(Eigen::SparseMatrix<double> k) {
   {
-    const Eigen::SparseMatrix<double> full = k.selfadjointView<Eigen::Lower>();
+    // The self-adjoint overload: the general one first forms A + A^T of
+    // the full matrix (half of the ordering's time on compare).
     Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> inverse;
-    Eigen::AMDOrdering<int>()(full, inverse);
+    Eigen::AMDOrdering<int>()(k.selfadjointView<Eigen::Lower>(), inverse);
     permutation_ = inverse.inverse();
   }
   for (Eigen::Index e = 0; e < k.nonZeros(); ++e) k.valuePtr()[e] = static_cast<double>(e + 1);
