@@ -23,6 +23,7 @@
 #include "coopmmr/scenario/load.hpp"
 #include "coopmmr/sim/closed_loop.hpp"
 #include "coopmmr/sim/from_scenario.hpp"
+#include "coopmmr/solver/retained_memory.hpp"
 
 using namespace coopmmr;
 
@@ -242,6 +243,7 @@ void ScalingHeader() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  coopmmr::solver::RetainFreedMemory();  // as the CLI does: the same solve times
   const std::string what = argc > 1 ? argv[1] : "all";
   try {
     if (what == "table3" || what == "all") Table3();

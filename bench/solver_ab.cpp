@@ -35,6 +35,7 @@
 #include "coopmmr/sim/closed_loop.hpp"
 #include "coopmmr/sim/from_scenario.hpp"
 #include "coopmmr/sim/pipeline.hpp"
+#include "coopmmr/solver/retained_memory.hpp"
 
 using namespace coopmmr;
 
@@ -171,6 +172,7 @@ void Report(const std::string& scenario, const std::string& variant, const sim::
 }  // namespace
 
 int main(int argc, char** argv) {
+  coopmmr::solver::RetainFreedMemory();  // as the CLI does: the same solve times
   if (argc < 3) {
     std::cerr << "usage: solver_ab VARIANT SCENARIO...   (VARIANT: " << kVariants << ")\n";
     return 2;

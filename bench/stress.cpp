@@ -22,6 +22,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "coopmmr/solver/retained_memory.hpp"
 #include "support/stress.hpp"
 
 namespace {
@@ -78,6 +79,7 @@ Adjust ParseSettings(const std::vector<std::string>& settings) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  coopmmr::solver::RetainFreedMemory();  // as the CLI does: the same solve times
   using namespace coopmmr;
   CLI::App app{"Randomized stress: the offline batch (seeds 1..PLANS), then the closed-loop run + verify batch "
                "(seeds 100001..); or one run case's scenario YAML; or the closed-loop campaign."};

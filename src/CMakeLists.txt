@@ -70,7 +70,8 @@ else()
     solver/kkt_system.cpp
     solver/restoration_nlp.cpp
     solver/interior_point_solver.cpp
-    solver/ipopt_solver.cpp)
+    solver/ipopt_solver.cpp
+    solver/retained_memory.cpp)
   add_library(coopmmr::solver ALIAS coopmmr_solver)
   target_include_directories(coopmmr_solver PUBLIC
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>

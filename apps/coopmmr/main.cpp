@@ -4,9 +4,12 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "coopmmr/solver/retained_memory.hpp"
 
 int main(int argc, char** argv) {
   using namespace coopmmr::app;
+  // The closed loop frees and rebuilds its solver's buffers every horizon.
+  coopmmr::solver::RetainFreedMemory();
   CLI::App app{
       "coopmmr: plans how several mobile manipulators carry one rigid object together through a room with "
       "static and moving obstacles.\n\n"
