@@ -336,7 +336,11 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
 
   solver::SolverOptions solver_options = options_.solver;
   solver_options.max_cpu_time = max_cpu_time;
-  if (last_) solver_options.initial_barrier = options_.warm_start_barrier;
+  if (last_) {
+    solver_options.initial_barrier = options_.warm_start_barrier;
+    solver_options.perturb_after_perturbed =
+        solver_options.perturb_after_perturbed || options_.warm_start_perturb_after_perturbed;
+  }
   if (!last_) solver_options.max_iterations = options_.cold_start_max_iterations;
   const solver::Multipliers warm = last_ && options_.warm_start_multipliers ? ShiftedMultipliers(nlp) : solver::Multipliers{};
   plan.solve = solver_->Solve(nlp, solver_options, warm.empty() ? nullptr : &warm);

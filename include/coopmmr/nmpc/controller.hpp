@@ -38,6 +38,16 @@ struct ControllerOptions {
   /// for good (a standing plan, shifted, is a local optimum a low barrier
   /// never leaves).
   double warm_start_barrier = 1e-2;
+  /// Warm-started solves take SolverOptions::perturb_after_perturbed (after
+  /// an iteration that needed a Hessian perturbation, the next starts from
+  /// it instead of first factorising unperturbed); plans from rest keep
+  /// solver.perturb_after_perturbed. Default true. Paired on the same
+  /// programs (bench/solver_ab warm_perturb_after_perturbed): paper_sim
+  /// 207.5 -> 143.9 factorisations and 0.609 -> 0.485 s per program, 3 more
+  /// of its 47 programs converged and none fewer; compare 0.037 -> 0.032 s,
+  /// hairpin_five 0.114 -> 0.103 s. Off for plans from rest, where it once
+  /// took a plan past a test's 150-iteration cap (bench/README.md, stop 27).
+  bool warm_start_perturb_after_perturbed = true;
   /// Threads evaluating the NLP's derivatives (HorizonData). Default 2.
   int evaluation_threads = 2;
   /// Start a warm solve from the last plan's multipliers shifted by T_e
