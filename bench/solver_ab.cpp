@@ -16,7 +16,10 @@
 //                            level 2) on stderr, and each program's rows
 //   adaptive                 Mehrotra's probing barrier
 //   perturb_after_perturbed  SolverOptions::perturb_after_perturbed on
-//   warm_perturb_after_perturbed  the same on warm starts only
+//   textbook_inertia         perturb_after_perturbed off on every start (the
+//                            controller turns it on for warm starts: B is
+//                            the setting before ControllerOptions::
+//                            warm_start_perturb_after_perturbed)
 //   warm_barrier=X           warm starts begin at barrier X
 //   cold_push=X              plans from rest with bound_push X
 //   decrease=X, power=X      the monotone barrier update's kappa and theta
@@ -45,15 +48,14 @@ namespace {
 using Variant = std::function<void(solver::SolverOptions&, bool warm_start)>;
 
 constexpr const char* kVariants =
-    "monotone | trace | adaptive | perturb_after_perturbed | warm_perturb_after_perturbed | warm_barrier=X | cold_push=X | decrease=X | power=X";
+    "monotone | trace | adaptive | perturb_after_perturbed | textbook_inertia | warm_barrier=X | cold_push=X | decrease=X | power=X";
 
 Variant ParseVariant(const std::string& name) {
   if (name == "monotone") return [](solver::SolverOptions&, bool) {};
   if (name == "trace") return [](solver::SolverOptions& o, bool) { o.print_level = 2; };
   if (name == "adaptive") return [](solver::SolverOptions& o, bool) { o.barrier = solver::BarrierStrategy::kAdaptive; };
   if (name == "perturb_after_perturbed") return [](solver::SolverOptions& o, bool) { o.perturb_after_perturbed = true; };
-  if (name == "warm_perturb_after_perturbed")
-    return [](solver::SolverOptions& o, bool warm_start) { o.perturb_after_perturbed = warm_start; };
+  if (name == "textbook_inertia") return [](solver::SolverOptions& o, bool) { o.perturb_after_perturbed = false; };
   // KEY=X: one number, to the program starts the setting names.
   struct Numeric {
     const char* key;

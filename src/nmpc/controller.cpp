@@ -340,8 +340,9 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
     solver_options.initial_barrier = options_.warm_start_barrier;
     solver_options.perturb_after_perturbed =
         solver_options.perturb_after_perturbed || options_.warm_start_perturb_after_perturbed;
+  } else {
+    solver_options.max_iterations = options_.cold_start_max_iterations;
   }
-  if (!last_) solver_options.max_iterations = options_.cold_start_max_iterations;
   const solver::Multipliers warm = last_ && options_.warm_start_multipliers ? ShiftedMultipliers(nlp) : solver::Multipliers{};
   plan.solve = solver_->Solve(nlp, solver_options, warm.empty() ? nullptr : &warm);
   if (options_.warm_start_multipliers) plan.row_keys = nlp.RowKeys();  // only the next warm start reads them

@@ -14,7 +14,9 @@ bool RetainFreedMemory() {
   // setting it also stops glibc's own adjustment of the threshold.
   constexpr int kMmapThreshold = 32 * 1024 * 1024;
   constexpr int kTrimThreshold = 512 * 1024 * 1024;
-  return mallopt(M_MMAP_THRESHOLD, kMmapThreshold) == 1 && mallopt(M_TRIM_THRESHOLD, kTrimThreshold) == 1;
+  const bool mmap_set = mallopt(M_MMAP_THRESHOLD, kMmapThreshold) == 1;
+  const bool trim_set = mallopt(M_TRIM_THRESHOLD, kTrimThreshold) == 1;
+  return mmap_set && trim_set;
 #else
   return false;
 #endif

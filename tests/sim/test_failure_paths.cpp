@@ -418,12 +418,21 @@ TEST(FailurePaths, ADynamicObstacleFasterThanTheRobotsIsWaitedFor) {
 // the plan and every hard plan is infeasible. Within T_e = 3 s it does not.
 // The paper's policy stands still and waits to be hit; the evasive program
 // keeps the executed T_e clear and backs away, shrinking the intrusion.
+// compare's team at its start, its walker removed.
+struct CompareAtStart {
+  scenario::Scenario s = [] {
+    scenario::Scenario loaded = Load("scenarios/compare.yaml");
+    loaded.dynamic_obstacles.clear();
+    return loaded;
+  }();
+  Team team = MakeTeam(s);
+  nmpc::FormationState x0 = sim::StartState(s, team.formation.robots);
+};
+
 TEST(FailurePaths, AnIntrusionNoPlanAvoidsIsPutOffByTheEvasiveProgram) {
-  scenario::Scenario s = Load("scenarios/compare.yaml");
-  s.dynamic_obstacles.clear();
-  const Team team = MakeTeam(s);
+  const CompareAtStart c;
+  const auto& [s, team, x0] = c;
   ASSERT_TRUE(team.plan.ok());
-  const nmpc::FormationState x0 = sim::StartState(s, team.formation.robots);
   double front = -1e9;
   for (const auto& r : team.formation.robots) front = std::max(front, r.x);
   const double radius = 2.3, speed = 0.6, gap = 2.0;  // gap: front base disc to obstacle disc, m
@@ -465,17 +474,6 @@ TEST(FailurePaths, AnIntrusionNoPlanAvoidsIsPutOffByTheEvasiveProgram) {
   EXPECT_LT(standing, 0.0);
   EXPECT_GT(moving, standing + 0.1) << "standing " << standing << " m, evasive " << moving << " m";
 }
-
-// compare's team at its start, its walker removed.
-struct CompareAtStart {
-  scenario::Scenario s = [] {
-    scenario::Scenario loaded = Load("scenarios/compare.yaml");
-    loaded.dynamic_obstacles.clear();
-    return loaded;
-  }();
-  Team team = MakeTeam(s);
-  nmpc::FormationState x0 = sim::StartState(s, team.formation.robots);
-};
 
 // A 1 m/s runner of radius 0.2 m, 1.2 m to the side of the front base (the
 // one with the largest x) at x0, whose constant-velocity line cuts 0.2 m
@@ -675,10 +673,8 @@ TEST(FailurePaths, WhereStandingIsStruckAndNoPlanFromOnwardRunsTheRetreatProgram
 // keeps clear of everywhere along the mover's line it can be until T_e + S,
 // going on or turning back.
 TEST(FailurePaths, WithStandingSafetyTheExecutedPartEndsOffTheLineAMoverCanTurnBackOn) {
-  scenario::Scenario s = Load("scenarios/compare.yaml");
-  s.dynamic_obstacles.clear();
-  const Team team = MakeTeam(s);
-  const nmpc::FormationState x0 = sim::StartState(s, team.formation.robots);
+  const CompareAtStart c;
+  const auto& [s, team, x0] = c;
   const int ne = static_cast<int>(std::lround(s.planner.execute / s.planner.dt));
   const double standing_seconds = 5.0;
   // Controllers alike up to the plan that meets the mover: `cruise` free
@@ -758,9 +754,9 @@ AfterAMoverAppears PlanAfterAMoverAppears(const scenario::Scenario& s, const Tea
 // ends with its slack at zero, so its plan runs as the hard program's
 // would, clear of the mover's reach over T_e and of its prediction after.
 TEST(FailurePaths, AWarmStartThatBreaksADynamicRowIsSolvedAsTheElasticProgram) {
-  scenario::Scenario s = Load("scenarios/compare.yaml");
-  s.dynamic_obstacles.clear();
-  const Team team = MakeTeam(s);
+  const CompareAtStart c;
+  const scenario::Scenario& s = c.s;
+  const Team& team = c.team;
   const Eigen::Vector2d head_on(-0.1, 0.0);
   const AfterAMoverAppears hard = PlanAfterAMoverAppears(s, team, false, head_on);
   ASSERT_GT(hard.plan.start_violation, 1e-3) << "the test's premise is wrong: the warm start keeps clear of the mover";
@@ -785,9 +781,9 @@ TEST(FailurePaths, AWarmStartThatBreaksADynamicRowIsSolvedAsTheElasticProgram) {
 // of the worst intrusion), so the hard program is solved after it, and its
 // plan runs.
 TEST(FailurePaths, WhereTheElasticProgramStillIntrudesTheHardProgramRuns) {
-  scenario::Scenario s = Load("scenarios/compare.yaml");
-  s.dynamic_obstacles.clear();
-  const Team team = MakeTeam(s);
+  const CompareAtStart c;
+  const scenario::Scenario& s = c.s;
+  const Team& team = c.team;
   const AfterAMoverAppears a = PlanAfterAMoverAppears(s, team, true, Eigen::Vector2d(0.0, 0.05));
   ASSERT_TRUE(a.plan.executable) << solver::ToString(a.plan.solve.status);
   EXPECT_FALSE(a.plan.elastic) << "the test's premise is wrong: the elastic program found a plan clear of the mover";
@@ -824,9 +820,9 @@ class ElasticOutOfTimeSolver : public solver::NlpSolver {
 // runs keeps the mover's reach over T_e, and its prediction after unless
 // it is the evasive program's.
 TEST(FailurePaths, AnElasticPlanOutOfTimeThatStillIntrudesNeverRuns) {
-  scenario::Scenario s = Load("scenarios/compare.yaml");
-  s.dynamic_obstacles.clear();
-  const Team team = MakeTeam(s);
+  const CompareAtStart c;
+  const scenario::Scenario& s = c.s;
+  const Team& team = c.team;
   int elastic_solves = 0;
   const AfterAMoverAppears a = PlanAfterAMoverAppears(s, team, true, Eigen::Vector2d(0.0, 0.05),
                                                       std::make_unique<ElasticOutOfTimeSolver>(&elastic_solves));

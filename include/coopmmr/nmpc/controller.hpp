@@ -42,7 +42,7 @@ struct ControllerOptions {
   /// an iteration that needed a Hessian perturbation, the next starts from
   /// it instead of first factorising unperturbed); plans from rest keep
   /// solver.perturb_after_perturbed. Default true. Paired on the same
-  /// programs (bench/solver_ab warm_perturb_after_perturbed): paper_sim
+  /// programs (bench/solver_ab textbook_inertia, A and B swapped): paper_sim
   /// 207.5 -> 143.9 factorisations and 0.609 -> 0.485 s per program, 3 more
   /// of its 47 programs converged and none fewer; compare 0.037 -> 0.032 s,
   /// hairpin_five 0.114 -> 0.103 s. Off for plans from rest, where it once

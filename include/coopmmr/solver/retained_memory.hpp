@@ -14,7 +14,8 @@ namespace coopmmr::solver {
 /// process keeps its peak heap for its lifetime.
 ///
 /// Call once at the start of main(), before other threads start. Returns
-/// false (and changes nothing) where the allocator is not glibc's.
+/// false where the allocator is not glibc's (nothing changes) or glibc
+/// refused one of the two settings.
 bool RetainFreedMemory();
 
 }  // namespace coopmmr::solver
