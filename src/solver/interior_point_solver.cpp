@@ -689,6 +689,7 @@ SolveResult InteriorPointRun::Run() {
     }
   }
   result_.x.assign(full_x_.data(), full_x_.data() + n_);
+  result_.barrier = mu;
   ReportMultipliers();
   result_.cost = f_;
   result_.max_violation = MaxViolation(nlp_, result_.x);

@@ -355,6 +355,39 @@ TEST(InteriorPoint, AgreesWithIpoptOnRandomConvexPrograms) {
   }
 }
 
+// A solve stopped three quarters of the way goes on from its iterate, multipliers and
+// barrier (what the NMPC does after a period out of time) about where it
+// stopped; restarted from the same point at the default barrier with fresh
+// multipliers it redoes the barrier sequence.
+TEST(InteriorPoint, AStoppedSolveResumesFromItsBarrierAndMultipliers) {
+  int whole = 0, resumed = 0, restarted = 0;
+  for (unsigned seed = 1; seed <= 20; ++seed) {
+    DenseNlp p = RandomConvex(seed);
+    SolverOptions options;
+    options.tolerance = 1e-8;
+    const SolveResult full = MakeInteriorPointSolver()->Solve(p, options);
+    ASSERT_TRUE(full.converged()) << seed;
+    options.max_iterations = full.iterations * 3 / 4;
+    const SolveResult stopped = MakeInteriorPointSolver()->Solve(p, options);
+    ASSERT_EQ(stopped.status, SolveStatus::kIterationLimit) << seed;
+    ASSERT_GT(stopped.barrier, 0.0) << seed;
+    EXPECT_LT(stopped.barrier, options.initial_barrier) << seed;
+    p.x0 = stopped.x;
+    options.max_iterations = SolverOptions{}.max_iterations;
+    const SolveResult fresh = MakeInteriorPointSolver()->Solve(p, options);
+    options.initial_barrier = stopped.barrier;
+    const SolveResult going_on = MakeInteriorPointSolver()->Solve(p, options, &stopped.multipliers);
+    ASSERT_TRUE(going_on.converged() && fresh.converged()) << seed;
+    EXPECT_NEAR(going_on.cost, full.cost, 1e-6 * std::max(1.0, std::abs(full.cost))) << seed;
+    whole += full.iterations;
+    resumed += stopped.iterations + going_on.iterations;
+    restarted += stopped.iterations + fresh.iterations;
+  }
+  EXPECT_LT(resumed, restarted);
+  EXPECT_LE(resumed, whole + whole / 5) << "restarted: " << restarted;
+  std::printf("iterations over 20 programs: whole %d, resumed %d, restarted %d\n", whole, resumed, restarted);
+}
+
 TEST(InteriorPoint, ReportsTheIterationLimit) {
   const DenseNlp p = Hs071();
   SolverOptions options;

@@ -94,6 +94,11 @@ struct SolveResult {
   double cost = 0.0;
   double max_violation = 0.0;  ///< of x, as measured by MaxViolation
   int iterations = 0;
+  /// Barrier parameter mu of the last iterate (own solver; 0 from Ipopt): a
+  /// solve that ran out of time goes on from x, its multipliers and this
+  /// mu (SolverOptions::initial_barrier) rather than redoing its barrier
+  /// sequence from the top.
+  double barrier = 0.0;
   SolveTiming timing;
   bool fell_back = false;  ///< the fallback backend produced this result
   int restorations = 0;    ///< feasibility restoration phases (own solver only)
