@@ -3,7 +3,7 @@
 // rate and every failure mode counted (tests/support/stress.hpp).
 //   ./build/bench/stress [PLANS] [RUNS] [ROOM_SIDE_M]        (--help for the whole usage)
 //   ./build/bench/stress --yaml SEED [ROOM_SIDE_M]   prints one run case's scenario
-//   ./build/bench/stress campaign [RUNS] [FIRST_SEED] [ROOM_SIDE_M] [spread=S] [escape=0|1] [standing_safe=SECONDS] [backup_ahead=0|1] [retreat=0|1] [elastic=0|1] [--keep DIR]
+//   ./build/bench/stress campaign [RUNS] [FIRST_SEED] [ROOM_SIDE_M] [spread=S] [escape=0|1] [standing_safe=SECONDS] [backup_ahead=0|1] [retreat=0|1] [elastic=0|1] [resume=0|1] [--keep DIR]
 //       the closed-loop campaign (issue 14): default 200 runs from seed
 //       200001, each run alone on the machine with the scenario's real-time
 //       solve caps, reported by verdict, team size, base model and movers,
@@ -56,6 +56,7 @@ Adjust ParseSettings(const std::vector<std::string>& settings) {
       {"backup_ahead", [](Options& o, double v) { o.backup_checks_planned_steps = v != 0; }},
       {"retreat", [](Options& o, double v) { o.retreat_when_standing_is_struck = v != 0; }},
       {"elastic", [](Options& o, double v) { o.elastic_when_start_breaks_rows = v != 0; }},
+      {"resume", [](Options& o, double v) { o.resume_unfinished_solves = v != 0; }},
   };
   std::vector<std::pair<void (*)(Options&, double), double>> given;
   for (const std::string& s : settings) {
@@ -66,7 +67,7 @@ Adjust ParseSettings(const std::vector<std::string>& settings) {
     char* end = nullptr;
     const double value = found ? std::strtod(s.c_str() + eq + 1, &end) : 0.0;
     if (!found || end == s.c_str() + eq + 1 || *end != '\0') {
-      std::fprintf(stderr, "bad setting %s (spread=S, escape=0|1, standing_safe=SECONDS, backup_ahead=0|1, retreat=0|1, elastic=0|1)\n", s.c_str());
+      std::fprintf(stderr, "bad setting %s (spread=S, escape=0|1, standing_safe=SECONDS, backup_ahead=0|1, retreat=0|1, elastic=0|1, resume=0|1)\n", s.c_str());
       std::exit(2);
     }
     given.emplace_back(found->set, value);
@@ -107,7 +108,7 @@ int main(int argc, char** argv) {
   campaign->add_option("runs", runs, "runs")->capture_default_str()->check(CLI::Range(0, 10000000));
   campaign->add_option("first_seed", first, "first seed")->capture_default_str();
   campaign->add_option("room", room, "room side, m")->capture_default_str()->check(CLI::Range(0.0, 1000.0));
-  campaign->add_option("settings", settings, "controller settings: spread=S, escape=0|1, standing_safe=SECONDS, backup_ahead=0|1, retreat=0|1, elastic=0|1");
+  campaign->add_option("settings", settings, "controller settings: spread=S, escape=0|1, standing_safe=SECONDS, backup_ahead=0|1, retreat=0|1, elastic=0|1, resume=0|1");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <stdexcept>
 #include <numbers>
 #include <unordered_map>
@@ -197,14 +196,13 @@ std::vector<int> NmpcController::RegionsPerStep(const std::vector<FormationState
 
 // The last plan's multipliers moved by T_e: rows by their keys, bound
 // multipliers by stage (the layout of a stage does not change).
-solver::Multipliers NmpcController::ShiftedMultipliers(const HorizonNlp& nlp) const {
+solver::Multipliers NmpcController::ShiftedMultipliers(const HorizonNlp& nlp, const solver::Multipliers& old,
+                                                      const std::vector<std::uint64_t>& old_keys) const {
   solver::Multipliers warm;
-  const solver::Multipliers& old = last_->multipliers;
   if (old.empty()) return warm;
   const int n = options_.horizon_steps, ne = options_.execute_steps;
   std::unordered_map<std::uint64_t, double> by_key;
-  for (std::size_t r = 0; r < last_->row_keys.size() && r < old.constraints.size(); ++r)
-    by_key.emplace(last_->row_keys[r], old.constraints[r]);
+  for (std::size_t r = 0; r < old_keys.size() && r < old.constraints.size(); ++r) by_key.emplace(old_keys[r], old.constraints[r]);
   for (std::uint64_t key : nlp.RowKeys()) {
     const auto it = by_key.find(HorizonNlp::ShiftKey(key, ne));
     warm.constraints.push_back(it == by_key.end() ? 0.0 : it->second);
@@ -271,6 +269,12 @@ double NmpcController::KeptDynamicMargin(const std::vector<PredictedObstacle>& m
   return kept;
 }
 
+const NmpcController::UnfinishedSolve* NmpcController::Resumed() const {
+  const bool resumable = options_.resume_unfinished_solves && last_ && !last_->unfinished.motion.states.empty() &&
+                         last_->unfinished.barrier > 0;
+  return resumable ? &last_->unfinished : nullptr;
+}
+
 HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<PredictedObstacle>& obstacles,
                                   const std::vector<FormationState>& states,
                                   const std::vector<std::vector<Eigen::VectorXd>>& inputs,
@@ -329,23 +333,34 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
   plan.num_constraints = nlp.num_constraints();
   plan.start_violation = solver::MaxViolation(nlp, guess);
   plan.setup_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (plan.start_violation > kind.skip_above_start_violation) {
+  // Only the inequality rows decide: the elastic program relaxes the
+  // obstacles' rows, not the dynamics a resumed iterate breaks where x0 is
+  // the backup's (paper_sim at T_e = T_c: dynamics broken by 0.01-0.34,
+  // every row else met, 35 elastic solves in a row out of time).
+  if (kind.skip_above_start_violation < solver::kInfinity && nlp.FullViolation(guess) > kind.skip_above_start_violation) {
     plan.skipped_infeasible_start = true;
     return plan;
   }
 
   solver::SolverOptions solver_options = options_.solver;
   solver_options.max_cpu_time = max_cpu_time;
+  const UnfinishedSolve* resumed = kind.resumes_unfinished ? Resumed() : nullptr;
+  solver::Multipliers warm;
   if (last_) {
-    solver_options.initial_barrier = options_.warm_start_barrier;
+    solver_options.initial_barrier = resumed ? resumed->barrier : options_.warm_start_barrier;
     solver_options.perturb_after_perturbed =
         solver_options.perturb_after_perturbed || options_.warm_start_perturb_after_perturbed;
+    if (resumed)
+      warm = ShiftedMultipliers(nlp, resumed->multipliers, resumed->row_keys);
+    else if (options_.warm_start_multipliers)
+      warm = ShiftedMultipliers(nlp, last_->multipliers, last_->row_keys);
   } else {
     solver_options.max_iterations = options_.cold_start_max_iterations;
   }
-  const solver::Multipliers warm = last_ && options_.warm_start_multipliers ? ShiftedMultipliers(nlp) : solver::Multipliers{};
   plan.solve = solver_->Solve(nlp, solver_options, warm.empty() ? nullptr : &warm);
-  if (options_.warm_start_multipliers) plan.row_keys = nlp.RowKeys();  // only the next warm start reads them
+  // Only a later warm start reads them.
+  if (options_.warm_start_multipliers || (options_.resume_unfinished_solves && plan.solve.status == solver::SolveStatus::kTimeLimit))
+    plan.row_keys = nlp.RowKeys();
   // A broken iterate (wrong size, NaN or infinity) is no plan: the robots stop.
   if (plan.solve.x.size() != At(nlp.num_variables()) ||
       !std::all_of(plan.solve.x.begin(), plan.solve.x.end(), [](double v) { return std::isfinite(v); }))
@@ -525,7 +540,8 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
   Motion backup, guess;
   if (last_) {
     backup = ShiftedByExecuted(last_->states, last_->inputs, x0);
-    guess = last_->unfinished.states.empty() ? backup : ShiftedByExecuted(last_->unfinished.states, last_->unfinished.inputs, x0);
+    const Motion& unfinished = last_->unfinished.motion;
+    guess = unfinished.states.empty() ? backup : ShiftedByExecuted(unfinished.states, unfinished.inputs, x0);
   } else {
     guess.states = GuessFromRest(x0);
     guess.states[0] = x0;
@@ -607,7 +623,9 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
   if (!plan.executable && !backup_ready && escape_allowed && options_.retreat_when_standing_is_struck &&
       RetreatGuess(x0, retreat, retreat_regions) &&
       TryInstead(plan, Solve(x0, obstacles, retreat.states, retreat.inputs, retreat_regions, solver::kInfinity, time_left(),
-                             {.slack_weight = options_.evasive_slack_weight, .skip_above_start_violation = kBrokenStart}))) {
+                             {.slack_weight = options_.evasive_slack_weight,
+                              .skip_above_start_violation = kBrokenStart,
+                              .resumes_unfinished = false}))) {
     plan.evasive = plan.retreat = true;
     region_of_step = retreat_regions;
   }
@@ -627,10 +645,10 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
   // paper_sim's corridor mouth it settled into a plan that never moved.
   plan.kept_dynamic_margin = kept_margin;
   int planned_steps = n;
-  Motion unfinished;
+  UnfinishedSolve unfinished;
   if (!plan.executable && (backup_may_run || escape_backup_may_run)) {
     if (plan.solve.status == solver::SolveStatus::kTimeLimit && plan.states.size() == At(n + 1))
-      unfinished = {std::move(plan.states), std::move(plan.inputs)};
+      unfinished = {{std::move(plan.states), std::move(plan.inputs)}, plan.solve.multipliers, plan.row_keys, plan.solve.barrier};
     plan.executable = plan.backup = true;
     plan.escape = !backup_may_run;
     plan.backup_violation = last_->max_violation;

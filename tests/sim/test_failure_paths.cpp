@@ -206,6 +206,79 @@ TEST(FailurePaths, TheBackupIsTheLastPlanShiftedAndNotTakenWhereAnObstacleCanRea
   }
 }
 
+// The default backend, but its `stopped`th solve stops after `iterations`
+// iterations and says it ran out of time; each solve's start is recorded.
+class StoppedOnceSolver : public solver::NlpSolver {
+ public:
+  struct Call {
+    double initial_barrier = 0.0;
+    bool warm = false;     ///< started from given multipliers
+    bool elastic = false;  ///< the program has the evasive slack
+    solver::SolveResult result;
+  };
+  StoppedOnceSolver(int stopped, int iterations, std::vector<Call>* calls)
+      : stopped_(stopped), iterations_(iterations), calls_(calls) {}
+  solver::SolveResult Solve(const solver::Nlp& nlp, const solver::SolverOptions& options, const solver::Multipliers* warm) override {
+    const bool stop = static_cast<int>(calls_->size()) + 1 == stopped_;
+    solver::SolverOptions o = options;
+    if (stop) o.max_iterations = iterations_;
+    solver::SolveResult r = inner_->Solve(nlp, o, warm);
+    if (stop) r.status = solver::SolveStatus::kTimeLimit;
+    const auto* horizon = dynamic_cast<const nmpc::HorizonNlp*>(&nlp);
+    calls_->push_back({options.initial_barrier, warm != nullptr, horizon && horizon->slack_index() >= 0, r});
+    return r;
+  }
+  std::string name() const override { return "stopped once"; }
+
+ private:
+  int stopped_, iterations_;
+  std::vector<Call>* calls_;
+  std::unique_ptr<solver::NlpSolver> inner_ = solver::MakeSolver("");
+};
+
+// short_hop's second plan out of time after a few iterations: its backup
+// runs, and the third plan goes on from that solve's iterate. With
+// resume_unfinished_solves (the default) it starts at that solve's barrier
+// and multipliers. Its start breaks the dynamics at step 0 (x0 is where the
+// backup took the team, not the iterate's), and only those: it is solved as
+// the hard program, not the elastic one, which relaxes obstacle rows.
+TEST(FailurePaths, ASolveOutOfTimeIsResumedNextPeriodAsTheHardProgram) {
+  const scenario::Scenario s = Load("tests/data/short_hop.yaml");
+  const Team team = MakeTeam(s);
+  const int ne = sim::MakeControllerOptions(s).execute_steps;
+  // Far from the route: it only makes the elastic program possible.
+  const std::vector<nmpc::PredictedObstacle> parked{{{3.8, 0.2}, {0.0, 0.0}, 0.1}};
+  auto third_plan = [&](bool resume, std::vector<StoppedOnceSolver::Call>* calls) {
+    nmpc::ControllerOptions options = Uncapped(s);
+    options.resume_unfinished_solves = resume;
+    nmpc::NmpcController controller(team.model, sim::MakeRoute(team.plan), options,
+                                    std::make_unique<StoppedOnceSolver>(2, 5, calls));
+    const nmpc::HorizonPlan first = controller.Plan(sim::StartState(s, team.formation.robots), parked);
+    EXPECT_TRUE(first.executable);
+    const nmpc::HorizonPlan second = controller.Plan(first.states[static_cast<std::size_t>(ne)], parked);
+    EXPECT_TRUE(second.backup) << "the test's premise is wrong: the backup did not run";
+    EXPECT_EQ(calls->size(), 2u) << "a solve out of time with a backup at hand should be the period's only one";
+    return controller.Plan(second.states[static_cast<std::size_t>(ne)], parked);
+  };
+  std::vector<StoppedOnceSolver::Call> calls;
+  const nmpc::HorizonPlan third = third_plan(true, &calls);
+  ASSERT_EQ(calls.size(), 3u);
+  const solver::SolveResult& stopped = calls[1].result;
+  ASSERT_GT(stopped.barrier, 0.0);
+  ASSERT_GT(third.start_violation, 1e-3) << "the test's premise is wrong: the resumed start meets the dynamics";
+  EXPECT_FALSE(calls[2].elastic);
+  EXPECT_EQ(calls[2].initial_barrier, stopped.barrier);
+  EXPECT_TRUE(calls[2].warm);
+  ASSERT_TRUE(third.executable) << solver::ToString(third.solve.status);
+  EXPECT_LE(third.ExecutedViolation(), 1e-6);
+
+  std::vector<StoppedOnceSolver::Call> without;
+  third_plan(false, &without);
+  ASSERT_EQ(without.size(), 3u);
+  EXPECT_EQ(without[2].initial_barrier, sim::MakeControllerOptions(s).warm_start_barrier);
+  EXPECT_FALSE(without[2].warm);
+}
+
 // short_hop's team after one plan from rest, with controllers whose solves
 // all fail after their first: what a backup is made of.
 struct AfterOnePlan {

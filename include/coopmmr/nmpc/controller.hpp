@@ -55,6 +55,13 @@ struct ControllerOptions {
   /// estimates. Backends that cannot take them ignore this. Default false:
   /// it pays only with a low warm_start_barrier (see there).
   bool warm_start_multipliers = false;
+  /// While a backup runs after a solve that ran out of time, the next solve
+  /// goes on from that solve's last iterate with its multipliers (shifted by
+  /// T_e) and its barrier parameter, where otherwise it starts at
+  /// warm_start_barrier with least-squares multipliers and redoes the same
+  /// first iterations each period. Backends that report no barrier (Ipopt)
+  /// start at warm_start_barrier. Default true.
+  bool resume_unfinished_solves = true;
   /// Inequalities (region faces, wedges, dynamic obstacles) with at least
   /// this slack at the warm start are left out of its NLP; the solution is
   /// then checked against all of them and solved again in full if it breaks
@@ -214,8 +221,8 @@ struct HorizonPlan {
   /// Largest violation of the program's starting guess (bounds and rows,
   /// pruned rows left out).
   double start_violation = 0.0;
-  /// The hard program was not solved: its start broke rows by more than the
-  /// caller allowed (ControllerOptions::elastic_when_start_breaks_rows).
+  /// The hard program was not solved: its start broke inequality rows by
+  /// more than the caller allowed (ControllerOptions::elastic_when_start_breaks_rows).
   bool skipped_infeasible_start = false;
   /// This plan is the elastic program's, with its slack at most the
   /// feasibility tolerance: it keeps every row of the hard program.
@@ -257,7 +264,9 @@ struct HorizonPlan {
   /// plan kept this much instead (m, the smallest over such obstacles;
   /// infinity when none was).
   double kept_dynamic_margin = solver::kInfinity;
-  std::vector<std::uint64_t> row_keys;   ///< of the NLP solved (HorizonNlp::RowKeys), with warm_start_multipliers
+  /// Of the NLP solved (HorizonNlp::RowKeys), with warm_start_multipliers
+  /// or a solve out of time (resume_unfinished_solves).
+  std::vector<std::uint64_t> row_keys;
 };
 
 /// Which program a horizon's solve builds: the paper's hard one by default.
@@ -270,9 +279,14 @@ struct ProgramKind {
   /// With slack_weight > 0: every step's dynamic rows relaxed, none hard (the
   /// elastic program); otherwise those after T_e only.
   bool soft_from_start = false;
-  /// Build the program but do not solve it when its start breaks rows by
-  /// more than this (HorizonPlan::skipped_infeasible_start).
+  /// Build the program but do not solve it when its start breaks an
+  /// inequality row (clearance of faces, wedges, obstacles) by more than this
+  /// (HorizonPlan::skipped_infeasible_start); broken dynamics do not count.
   double skip_above_start_violation = solver::kInfinity;
+  /// The start is the horizon's guess, so a solve that ran out of time last
+  /// period may be resumed (ControllerOptions::resume_unfinished_solves);
+  /// false for a start of its own (the retreat's).
+  bool resumes_unfinished = true;
 };
 
 class NmpcController {
@@ -367,7 +381,9 @@ class NmpcController {
   std::vector<PredictedObstacle> WithinReach(const FormationState& x0, std::vector<PredictedObstacle> obstacles) const;
   /// The margin WithinReach kept (HorizonPlan::kept_dynamic_margin).
   double KeptDynamicMargin(const std::vector<PredictedObstacle>& measured, const std::vector<PredictedObstacle>& planned) const;
-  solver::Multipliers ShiftedMultipliers(const HorizonNlp& nlp) const;
+  /// `old` (of a program with rows `old_keys`) moved by T_e onto `nlp`.
+  solver::Multipliers ShiftedMultipliers(const HorizonNlp& nlp, const solver::Multipliers& old,
+                                         const std::vector<std::uint64_t>& old_keys) const;
   /// The cold-start guess: the formation held still at x0 for the whole
   /// horizon. It satisfies every dynamics, grasp, limit and static row, so
   /// the solver starts feasible; measured on compare.yaml it converges in
@@ -383,6 +399,14 @@ class NmpcController {
   int lead_ = 0;     ///< ControllerOptions::reference_lead, in samples
   bool planned_ = false;
   int region_now_ = 0;  ///< the region the state being planned from was planned in
+  /// A solve's last iterate as motion, its multipliers, their rows and its
+  /// barrier parameter (ControllerOptions::resume_unfinished_solves).
+  struct UnfinishedSolve {
+    Motion motion;
+    solver::Multipliers multipliers;
+    std::vector<std::uint64_t> row_keys;
+    double barrier = 0.0;
+  };
   struct LastPlan {
     std::vector<FormationState> states;
     std::vector<std::vector<Eigen::VectorXd>> inputs;
@@ -391,11 +415,14 @@ class NmpcController {
     solver::Multipliers multipliers;
     int planned_steps = 0;  ///< of `states`, the rest holds the last one (a backup's shifted tail)
     double max_violation = 0.0;  ///< of the plan when it was made
-    /// With a backup: the last iterate of the solve that ran out of time,
-    /// the next warm start (empty otherwise).
-    Motion unfinished;
+    /// With a backup: the solve that ran out of time, the next warm start
+    /// (its motion empty otherwise).
+    UnfinishedSolve unfinished;
   };
   std::unique_ptr<LastPlan> last_;
+  /// The solve the next one goes on from (resume_unfinished_solves), or
+  /// nullptr.
+  const UnfinishedSolve* Resumed() const;
   /// The steps executed so far, the latest last (at most N): where each
   /// started, its inputs and the region it was planned in.
   struct ExecutedStep {
