@@ -21,6 +21,8 @@ constexpr double kLeastShareOfCap = 0.05;
 // A start that breaks the program's rows by more than this is broken
 // (paper_sim's warm starts: <= 1e-8 or >= 0.17, nothing between).
 constexpr double kBrokenStart = 1e-3;
+// Zero inputs integrate to the same state (to rounding): the team stood still.
+constexpr double kStoodStill = 1e-9;
 
 // What a plan's programs took of the horizon's cap: solves and set-ups.
 double Spent(const HorizonPlan& plan) { return plan.solve.timing.total + plan.setup_seconds; }
@@ -194,13 +196,13 @@ std::vector<int> NmpcController::RegionsPerStep(const std::vector<FormationState
   return chosen;
 }
 
-// The last plan's multipliers moved by T_e: rows by their keys, bound
+// A program's multipliers moved by ne steps: rows by their keys, bound
 // multipliers by stage (the layout of a stage does not change).
 solver::Multipliers NmpcController::ShiftedMultipliers(const HorizonNlp& nlp, const solver::Multipliers& old,
-                                                      const std::vector<std::uint64_t>& old_keys) const {
+                                                      const std::vector<std::uint64_t>& old_keys, int ne) const {
   solver::Multipliers warm;
   if (old.empty()) return warm;
-  const int n = options_.horizon_steps, ne = options_.execute_steps;
+  const int n = options_.horizon_steps;
   std::unordered_map<std::uint64_t, double> by_key;
   for (std::size_t r = 0; r < old_keys.size() && r < old.constraints.size(); ++r) by_key.emplace(old_keys[r], old.constraints[r]);
   for (std::uint64_t key : nlp.RowKeys()) {
@@ -270,9 +272,9 @@ double NmpcController::KeptDynamicMargin(const std::vector<PredictedObstacle>& m
 }
 
 const NmpcController::UnfinishedSolve* NmpcController::Resumed() const {
-  const bool resumable = options_.resume_unfinished_solves && last_ && !last_->unfinished.motion.states.empty() &&
-                         last_->unfinished.barrier > 0;
-  return resumable ? &last_->unfinished : nullptr;
+  const UnfinishedSolve* u = last_ ? &last_->unfinished : resting_ ? &*resting_ : nullptr;
+  const bool resumable = options_.resume_unfinished_solves && u && !u->motion.states.empty() && u->barrier > 0;
+  return resumable ? u : nullptr;
 }
 
 HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<PredictedObstacle>& obstacles,
@@ -351,11 +353,16 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
     solver_options.perturb_after_perturbed =
         solver_options.perturb_after_perturbed || options_.warm_start_perturb_after_perturbed;
     if (resumed)
-      warm = ShiftedMultipliers(nlp, resumed->multipliers, resumed->row_keys);
+      warm = ShiftedMultipliers(nlp, resumed->multipliers, resumed->row_keys, options_.execute_steps);
     else if (options_.warm_start_multipliers)
-      warm = ShiftedMultipliers(nlp, last_->multipliers, last_->row_keys);
+      warm = ShiftedMultipliers(nlp, last_->multipliers, last_->row_keys, options_.execute_steps);
   } else {
     solver_options.max_iterations = options_.cold_start_max_iterations;
+    // The team stood still since: the same steps, nothing to shift.
+    if (resumed) {
+      solver_options.initial_barrier = resumed->barrier;
+      warm = ShiftedMultipliers(nlp, resumed->multipliers, resumed->row_keys, 0);
+    }
   }
   plan.solve = solver_->Solve(nlp, solver_options, warm.empty() ? nullptr : &warm);
   // Only a later warm start reads them.
@@ -542,7 +549,11 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
     backup = ShiftedByExecuted(last_->states, last_->inputs, x0);
     const Motion& unfinished = last_->unfinished.motion;
     guess = unfinished.states.empty() ? backup : ShiftedByExecuted(unfinished.states, unfinished.inputs, x0);
+  } else if (resting_ && options_.resume_unfinished_solves && Distance(resting_->motion.states[0], x0) <= kStoodStill) {
+    guess = resting_->motion;  // a plan from rest out of time, the team standing since
+    guess.states[0] = x0;
   } else {
+    resting_.reset();
     guess.states = GuessFromRest(x0);
     guess.states[0] = x0;
     guess.inputs.assign(At(n), ZeroInputs());
@@ -668,8 +679,14 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
         LastPlan{plan.states, plan.inputs, region_of_step, plan.row_keys,
                  options_.warm_start_multipliers && !plan.backup ? plan.solve.multipliers : solver::Multipliers{},
                  planned_steps, plan.ExecutedViolation(), std::move(unfinished)});
-  else
-    last_.reset();
+  // A plan from rest out of time goes on next period from where it stopped
+  // while the team stands (with a cap of one period: every solve stays
+  // within it, at the price of standing the periods it takes).
+  const bool from_rest = !last_;
+  resting_.reset();
+  if (from_rest && !plan.executable && plan.solve.status == solver::SolveStatus::kTimeLimit && plan.states.size() == At(n + 1))
+    resting_ = UnfinishedSolve{{plan.states, plan.inputs}, plan.solve.multipliers, plan.row_keys, plan.solve.barrier};
+  if (!plan.executable) last_.reset();
   return plan;
 }
 

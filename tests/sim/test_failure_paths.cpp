@@ -279,6 +279,41 @@ TEST(FailurePaths, ASolveOutOfTimeIsResumedNextPeriodAsTheHardProgram) {
   EXPECT_FALSE(without[2].warm);
 }
 
+// A plan from rest out of time: the team stands, and the next plan from
+// the same state goes on from that solve's iterate, barrier and multipliers
+// (what lets a cap of one period bind plans from rest too).
+TEST(FailurePaths, APlanFromRestOutOfTimeIsResumedWhileTheTeamStands) {
+  const scenario::Scenario s = Load("tests/data/short_hop.yaml");
+  const Team team = MakeTeam(s);
+  const nmpc::FormationState x0 = sim::StartState(s, team.formation.robots);
+  auto second_plan = [&](bool resume, std::vector<StoppedOnceSolver::Call>* calls) {
+    nmpc::ControllerOptions options = Uncapped(s);
+    options.resume_unfinished_solves = resume;
+    nmpc::NmpcController controller(team.model, sim::MakeRoute(team.plan), options,
+                                    std::make_unique<StoppedOnceSolver>(1, 5, calls));
+    const nmpc::HorizonPlan first = controller.Plan(x0, {});
+    EXPECT_FALSE(first.executable) << "the test's premise is wrong: 5 iterations from rest gave a plan";
+    EXPECT_EQ(calls->size(), 1u);
+    return controller.Plan(x0, {});
+  };
+  std::vector<StoppedOnceSolver::Call> calls;
+  const nmpc::HorizonPlan second = second_plan(true, &calls);
+  ASSERT_EQ(calls.size(), 2u);
+  ASSERT_GT(calls[0].result.barrier, 0.0);
+  EXPECT_EQ(calls[1].initial_barrier, calls[0].result.barrier);
+  EXPECT_TRUE(calls[1].warm);
+  ASSERT_TRUE(second.executable) << solver::ToString(second.solve.status);
+  EXPECT_LE(second.ExecutedViolation(), 1e-6);
+
+  std::vector<StoppedOnceSolver::Call> without;
+  EXPECT_TRUE(second_plan(false, &without).executable);
+  ASSERT_EQ(without.size(), 2u);
+  EXPECT_EQ(without[1].initial_barrier, Uncapped(s).solver.initial_barrier);
+  EXPECT_FALSE(without[1].warm);
+  std::printf("iterations from rest: stopped at 5, then %d resumed, %d restarted\n", calls[1].result.iterations,
+              without[1].result.iterations);
+}
+
 // short_hop's team after one plan from rest, with controllers whose solves
 // all fail after their first: what a backup is made of.
 struct AfterOnePlan {

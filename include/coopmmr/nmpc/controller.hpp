@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <deque>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -59,8 +60,12 @@ struct ControllerOptions {
   /// goes on from that solve's last iterate with its multipliers (shifted by
   /// T_e) and its barrier parameter, where otherwise it starts at
   /// warm_start_barrier with least-squares multipliers and redoes the same
-  /// first iterations each period. Backends that report no barrier (Ipopt)
-  /// start at warm_start_barrier. Default true.
+  /// first iterations each period. Likewise a plan from rest out of time
+  /// (cold_start_max_cpu_time) goes on, unshifted, next period while the
+  /// team still stands where it started, instead of starting from rest
+  /// again: with the cold cap at one period every solve keeps to it, and the
+  /// team stands the periods the plan takes. Backends that report no barrier
+  /// (Ipopt) start afresh. Default true.
   bool resume_unfinished_solves = true;
   /// Inequalities (region faces, wedges, dynamic obstacles) with at least
   /// this slack at the warm start are left out of its NLP; the solution is
@@ -381,9 +386,9 @@ class NmpcController {
   std::vector<PredictedObstacle> WithinReach(const FormationState& x0, std::vector<PredictedObstacle> obstacles) const;
   /// The margin WithinReach kept (HorizonPlan::kept_dynamic_margin).
   double KeptDynamicMargin(const std::vector<PredictedObstacle>& measured, const std::vector<PredictedObstacle>& planned) const;
-  /// `old` (of a program with rows `old_keys`) moved by T_e onto `nlp`.
+  /// `old` (of a program with rows `old_keys`) moved by `steps` onto `nlp`.
   solver::Multipliers ShiftedMultipliers(const HorizonNlp& nlp, const solver::Multipliers& old,
-                                         const std::vector<std::uint64_t>& old_keys) const;
+                                         const std::vector<std::uint64_t>& old_keys, int steps) const;
   /// The cold-start guess: the formation held still at x0 for the whole
   /// horizon. It satisfies every dynamics, grasp, limit and static row, so
   /// the solver starts feasible; measured on compare.yaml it converges in
@@ -420,6 +425,9 @@ class NmpcController {
     UnfinishedSolve unfinished;
   };
   std::unique_ptr<LastPlan> last_;
+  /// A plan from rest that ran out of time, resumed by the next plan from
+  /// rest if the team still stands where it started.
+  std::optional<UnfinishedSolve> resting_;
   /// The solve the next one goes on from (resume_unfinished_solves), or
   /// nullptr.
   const UnfinishedSolve* Resumed() const;
