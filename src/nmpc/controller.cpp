@@ -600,15 +600,21 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
   const bool cap_spent = remaining() <= kLeastShareOfCap * cap;
   const bool backup_ready = (backup_may_run || escape_backup_may_run) &&
                             (plan.solve.status == solver::SolveStatus::kTimeLimit || cap_spent);
+  // Likewise a plan from rest out of time that goes on next period, where
+  // standing is not struck: the other programs, each with its 5 % floor and
+  // set-up, took 22 such periods to 0.26-0.28 s at T_e = T_c on paper_sim.
+  const bool resume_ready = !last_ && options_.resume_unfinished_solves && !escape_allowed &&
+                            plan.solve.status == solver::SolveStatus::kTimeLimit && plan.states.size() == At(n + 1);
+  const bool other_programs = !backup_ready && !resume_ready;
   const double kept_margin = KeptDynamicMargin(measured, obstacles);
-  if (!plan.executable && !backup_ready && plan.full_region_violation > options_.feasibility_tolerance &&
+  if (!plan.executable && other_programs && plan.full_region_violation > options_.feasibility_tolerance &&
       prune < solver::kInfinity) {
     const double first_time = Spent(plan);
     plan = Solve(x0, obstacles, states, inputs, region_of_step, solver::kInfinity, time_left());
     plan.resolved_with_all_faces = true;
     plan.solve.timing.total += first_time;
   }
-  if (!plan.executable && !backup_ready && !obstacles.empty()) {
+  if (!plan.executable && other_programs && !obstacles.empty()) {
     // Another structure before giving up on a hard plan near a dynamic
     // obstacle: the steps in the regions of their reference samples, which
     // lets later steps be where the guess is not yet (a way past or away
@@ -620,7 +626,7 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
     if (by_reference != region_of_step && TryInstead(plan, Solve(x0, obstacles, states, inputs, by_reference, solver::kInfinity, time_left())))
       region_of_step = by_reference;
   }
-  if (!plan.executable && !backup_ready && !obstacles.empty() && options_.evasive_slack_weight > 0 &&
+  if (!plan.executable && other_programs && !obstacles.empty() && options_.evasive_slack_weight > 0 &&
       TryInstead(plan, Solve(x0, obstacles, states, inputs, region_of_step, solver::kInfinity, time_left(),
                              {.slack_weight = options_.evasive_slack_weight})))
     plan.evasive = true;
@@ -631,7 +637,7 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
   // iterations, infeasible every time).
   Motion retreat;
   std::vector<int> retreat_regions;
-  if (!plan.executable && !backup_ready && escape_allowed && options_.retreat_when_standing_is_struck &&
+  if (!plan.executable && other_programs && escape_allowed && options_.retreat_when_standing_is_struck &&
       RetreatGuess(x0, retreat, retreat_regions) &&
       TryInstead(plan, Solve(x0, obstacles, retreat.states, retreat.inputs, retreat_regions, solver::kInfinity, time_left(),
                              {.slack_weight = options_.evasive_slack_weight,
@@ -643,11 +649,11 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
   // The escape program from the strikers keeps every other obstacle's reach
   // over T_e; without strict_escape_backup's motion at hand it is tried
   // before the one that keeps clear of the predictions only.
-  if (!plan.executable && !backup_ready && escape_allowed && !strict_escape_backup &&
+  if (!plan.executable && other_programs && escape_allowed && !strict_escape_backup &&
       TryInstead(plan, Solve(x0, from_strikers, states, inputs, region_of_step, solver::kInfinity, time_left(),
                              {.slack_weight = options_.evasive_slack_weight})))
     plan.evasive = plan.escape = true;
-  if (!plan.executable && !backup_ready && escape_allowed && !strict_escape_backup && strikers_only_differ &&
+  if (!plan.executable && other_programs && escape_allowed && !strict_escape_backup && strikers_only_differ &&
       TryInstead(plan, Solve(x0, obstacles, states, inputs, region_of_step, solver::kInfinity, time_left(),
                              {.slack_weight = options_.evasive_slack_weight, .guard_executed_part = false})))
     plan.evasive = plan.escape = true;

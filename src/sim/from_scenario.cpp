@@ -79,6 +79,12 @@ nmpc::ControllerOptions MakeControllerOptions(const scenario::Scenario& s) {
   o.execute_steps = static_cast<int>(std::lround(s.planner.execute / s.planner.dt));
   // The next plan must be ready when this one's executed part ends.
   o.solver.max_cpu_time = std::max(0.1, 0.9 * s.planner.execute);
+  // Re-planning every control period, a plan from rest keeps to the period
+  // too: one out of time goes on next period while the team stands
+  // (ControllerOptions::resume_unfinished_solves), with the obstacles as
+  // measured then. With longer T_e the team would stand a whole T_e per
+  // try, so the plan from rest keeps its own cap there.
+  if (o.execute_steps == 1) o.cold_start_max_cpu_time = o.solver.max_cpu_time;
   return o;
 }
 
