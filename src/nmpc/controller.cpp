@@ -349,20 +349,18 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
   const UnfinishedSolve* resumed = kind.resumes_unfinished ? Resumed() : nullptr;
   solver::Multipliers warm;
   if (last_) {
-    solver_options.initial_barrier = resumed ? resumed->barrier : options_.warm_start_barrier;
+    solver_options.initial_barrier = options_.warm_start_barrier;
     solver_options.perturb_after_perturbed =
         solver_options.perturb_after_perturbed || options_.warm_start_perturb_after_perturbed;
-    if (resumed)
-      warm = ShiftedMultipliers(nlp, resumed->multipliers, resumed->row_keys, options_.execute_steps);
-    else if (options_.warm_start_multipliers)
+    if (options_.warm_start_multipliers)
       warm = ShiftedMultipliers(nlp, last_->multipliers, last_->row_keys, options_.execute_steps);
   } else {
     solver_options.max_iterations = options_.cold_start_max_iterations;
-    // The team stood still since: the same steps, nothing to shift.
-    if (resumed) {
-      solver_options.initial_barrier = resumed->barrier;
-      warm = ShiftedMultipliers(nlp, resumed->multipliers, resumed->row_keys, 0);
-    }
+  }
+  if (resumed) {
+    solver_options.initial_barrier = resumed->barrier;
+    // From rest the team stood still since: the same steps, nothing to shift.
+    warm = ShiftedMultipliers(nlp, resumed->multipliers, resumed->row_keys, last_ ? options_.execute_steps : 0);
   }
   plan.solve = solver_->Solve(nlp, solver_options, warm.empty() ? nullptr : &warm);
   // Only a later warm start reads them.
@@ -549,7 +547,7 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
     backup = ShiftedByExecuted(last_->states, last_->inputs, x0);
     const Motion& unfinished = last_->unfinished.motion;
     guess = unfinished.states.empty() ? backup : ShiftedByExecuted(unfinished.states, unfinished.inputs, x0);
-  } else if (resting_ && options_.resume_unfinished_solves && Distance(resting_->motion.states[0], x0) <= kStoodStill) {
+  } else if (resting_ && Distance(resting_->motion.states[0], x0) <= kStoodStill) {
     guess = resting_->motion;  // a plan from rest out of time, the team standing since
     guess.states[0] = x0;
   } else {
@@ -603,8 +601,12 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
   // Likewise a plan from rest out of time that goes on next period, where
   // standing is not struck: the other programs, each with its 5 % floor and
   // set-up, took 22 such periods to 0.26-0.28 s at T_e = T_c on paper_sim.
-  const bool resume_ready = !last_ && options_.resume_unfinished_solves && !escape_allowed &&
-                            plan.solve.status == solver::SolveStatus::kTimeLimit && plan.states.size() == At(n + 1);
+  // A solve stopped by its cap with a whole iterate to go on from, and that iterate.
+  auto out_of_time = [&] { return plan.solve.status == solver::SolveStatus::kTimeLimit && plan.states.size() == At(n + 1); };
+  auto unfinished_of = [&] {
+    return UnfinishedSolve{{plan.states, plan.inputs}, plan.solve.multipliers, plan.row_keys, plan.solve.barrier};
+  };
+  const bool resume_ready = !last_ && options_.resume_unfinished_solves && !escape_allowed && out_of_time();
   const bool other_programs = !backup_ready && !resume_ready;
   const double kept_margin = KeptDynamicMargin(measured, obstacles);
   if (!plan.executable && other_programs && plan.full_region_violation > options_.feasibility_tolerance &&
@@ -664,8 +666,7 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
   int planned_steps = n;
   UnfinishedSolve unfinished;
   if (!plan.executable && (backup_may_run || escape_backup_may_run)) {
-    if (plan.solve.status == solver::SolveStatus::kTimeLimit && plan.states.size() == At(n + 1))
-      unfinished = {{std::move(plan.states), std::move(plan.inputs)}, plan.solve.multipliers, plan.row_keys, plan.solve.barrier};
+    if (out_of_time()) unfinished = unfinished_of();
     plan.executable = plan.backup = true;
     plan.escape = !backup_may_run;
     plan.backup_violation = last_->max_violation;
@@ -676,23 +677,21 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
     plan.row_keys.clear();
     planned_steps = last_->planned_steps - ne;
   }
+  resting_.reset();
   if (plan.executable) {
     region_now_ = region_of_step[At(ne)];
     if (options_.retreat_when_standing_is_struck) RecordExecuted(plan, region_of_step);
-  }
-  if (plan.executable)
     last_ = std::make_unique<LastPlan>(
         LastPlan{plan.states, plan.inputs, region_of_step, plan.row_keys,
                  options_.warm_start_multipliers && !plan.backup ? plan.solve.multipliers : solver::Multipliers{},
                  planned_steps, plan.ExecutedViolation(), std::move(unfinished)});
+    return plan;
+  }
   // A plan from rest out of time goes on next period from where it stopped
   // while the team stands (with a cap of one period: every solve stays
   // within it, at the price of standing the periods it takes).
-  const bool from_rest = !last_;
-  resting_.reset();
-  if (from_rest && !plan.executable && plan.solve.status == solver::SolveStatus::kTimeLimit && plan.states.size() == At(n + 1))
-    resting_ = UnfinishedSolve{{plan.states, plan.inputs}, plan.solve.multipliers, plan.row_keys, plan.solve.barrier};
-  if (!plan.executable) last_.reset();
+  if (!last_ && options_.resume_unfinished_solves && out_of_time()) resting_ = unfinished_of();
+  last_.reset();
   return plan;
 }
 
