@@ -14,6 +14,7 @@
 #include <cmath>
 #include <algorithm>
 #include <limits>
+#include <utility>
 
 #include "box.hpp"
 #include "restoration_nlp.hpp"
@@ -614,6 +615,11 @@ SolveResult InteriorPointRun::Run() {
     recent_errors.clear();
     return true;
   };
+  // An iteration that would end past the cap, at the last one's pace, is
+  // not begun: the cap is what is left of a control period, and iterations
+  // begun just before it (8 ms each on paper_sim, longer with a restoration)
+  // took solves to 0.25-0.26 s at T_e = T_c = 0.25 s.
+  double checked_at = Seconds(start_), pace = 0.0;
   for (int it = result_.iterations;; it = ++result_.iterations) {
     double dual = 0, primal = 0, compl_err = 0;
     const double error = OptimalityError(0.0, &dual, &primal, &compl_err);
@@ -628,7 +634,9 @@ SolveResult InteriorPointRun::Run() {
       result_.status = SolveStatus::kAcceptable;
       break;
     }
-    if (it >= options_.max_iterations || Seconds(start_) >= options_.max_cpu_time) {
+    const double now = Seconds(start_);
+    pace = now - std::exchange(checked_at, now);
+    if (it >= options_.max_iterations || now + pace >= options_.max_cpu_time) {
       const bool out_of_time = it < options_.max_iterations;
       result_.status = acceptable_point ? SolveStatus::kAcceptable
                        : out_of_time    ? SolveStatus::kTimeLimit

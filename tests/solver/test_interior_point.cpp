@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <chrono>
 #include <random>
+#include <thread>
 
 #include "coopmmr/solver/kkt_system.hpp"
 #include "coopmmr/solver/nlp_solver.hpp"
@@ -393,6 +395,24 @@ TEST(InteriorPoint, ReportsTheIterationLimit) {
   SolverOptions options;
   options.max_iterations = 2;
   EXPECT_EQ(MakeInteriorPointSolver()->Solve(p, options).status, SolveStatus::kIterationLimit);
+}
+
+// Each iteration made slow (a 50 ms Hessian): with a cap of 2.6 iterations
+// the solve stops before the third, which would end past the cap, instead
+// of beginning it because the cap has not yet passed.
+TEST(InteriorPoint, DoesNotBeginAnIterationThatWouldEndPastTheTimeCap) {
+  DenseNlp p = Hs071();
+  const auto fast = p.hess;
+  p.hess = [fast](const double* x, double s, const double* l, double* h) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    fast(x, s, l, h);
+  };
+  SolverOptions options;
+  options.max_cpu_time = 0.13;
+  const SolveResult r = MakeInteriorPointSolver()->Solve(p, options);
+  EXPECT_EQ(r.status, SolveStatus::kTimeLimit);
+  EXPECT_GE(r.iterations, 1);
+  EXPECT_LE(r.timing.total, options.max_cpu_time);
 }
 
 // Waechter & Biegler's (2000) example where interior-point methods with a

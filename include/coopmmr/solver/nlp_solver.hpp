@@ -30,7 +30,10 @@ struct SolverOptions {
   int max_iterations = 300;            ///< Default 300 (the time cap binds first in the NMPC).
   double tolerance = 1e-6;             ///< optimality (scaled KKT error). Default 1e-6.
   double constraint_tolerance = 1e-8;  ///< absolute constraint violation at convergence. Default 1e-8.
-  double max_cpu_time = 2.5;           ///< s per solve; keep below T_e. Default 2.5.
+  /// s per solve; keep below T_e. The interior-point solver does not begin
+  /// an iteration that, at the pace of the last one, would end past it.
+  /// Default 2.5.
+  double max_cpu_time = 2.5;
   int print_level = 0;                 ///< backend's own output, 0 = silent. Default 0.
   /// Starting barrier parameter mu of an interior-point backend. Ipopt's
   /// adaptive rule (used here) ignores it: measured on compare.yaml, warm
