@@ -17,12 +17,19 @@ namespace {
 // Every program tried for a horizon shares its cap; a later try gets what is
 // left, at least this share of it.
 constexpr double kLeastShareOfCap = 0.05;
+// Where no backup could run, the first program leaves this share of the cap
+// to each fallback it would leave to try (its set-up and 5 % floor).
+constexpr double kFallbackShareOfCap = 0.1;
 
 // A start that breaks the program's rows by more than this is broken
 // (paper_sim's warm starts: <= 1e-8 or >= 0.17, nothing between).
 constexpr double kBrokenStart = 1e-3;
 // Zero inputs integrate to the same state (to rounding): the team stood still.
 constexpr double kStoodStill = 1e-9;
+// Where the last executed plan ended, to this (largest coordinate
+// difference): the closed loop hands back the plan's step T_e integrated by
+// its own RK4.
+constexpr double kSameState = 1e-3;
 
 // What a plan's programs took of the horizon's cap: solves and set-ups.
 double Spent(const HorizonPlan& plan) { return plan.solve.timing.total + plan.setup_seconds; }
@@ -419,14 +426,14 @@ NmpcController::Motion NmpcController::ShiftedByExecuted(const std::vector<Forma
 }
 
 bool NmpcController::BackupMayRun(const std::vector<FormationState>& states,
-                                  const std::vector<PredictedObstacle>& obstacles) const {
+                                  const std::vector<PredictedObstacle>& obstacles, bool executed_part_only) const {
   const int ne = options_.execute_steps, planned = last_->planned_steps - ne;
   if (planned < ne) return false;  // it would run into the standing tail
   // Past the executed T_e, the rest of its planned steps as predicted now: a
   // plan made against older predictions, or an evasive one that intrudes
   // after T_e, is not followed into a mover's path (paper_sim at T_e = T_c:
   // backups took the team into `crossing`'s lane, where it was struck standing).
-  const int checked = options_.backup_checks_planned_steps ? planned : ne;
+  const int checked = options_.backup_checks_planned_steps && !executed_part_only ? planned : ne;
   for (int k = 1; k <= checked; ++k)
     for (const PredictedObstacle& o : obstacles) {
       const double t = k * model_.dt;
@@ -482,8 +489,6 @@ double Distance(const FormationState& a, const FormationState& b) {
 }  // namespace
 
 bool NmpcController::RetreatGuess(const FormationState& x0, Motion& motion, std::vector<int>& regions) const {
-  // The closed loop hands back the plan's step T_e integrated by its own RK4.
-  constexpr double kSameState = 1e-3;
   if (executed_.empty() || !(Distance(x0, executed_end_) <= kSameState)) return false;
   const int n = options_.horizon_steps, back = std::min(n, static_cast<int>(executed_.size()));
   motion = {{x0}, {}};
@@ -530,6 +535,24 @@ HorizonPlan NmpcController::SolveHardOrElastic(const FormationState& x0, const s
   return hard;
 }
 
+int NmpcController::FallbacksWithoutBackup(const FormationState& x0, const std::vector<PredictedObstacle>& obstacles,
+                                           const Motion& backup) const {
+  if (obstacles.empty() || !(options_.evasive_slack_weight > 0)) return 0;
+  const int ne = options_.execute_steps;
+  const bool backup_possible = last_ && options_.backup_from_remainder &&
+                               StandsClear(backup.states[At(ne)], obstacles) &&
+                               BackupMayRun(backup.states, obstacles, /*executed_part_only=*/true);
+  const auto strikes = [&](const PredictedObstacle& o) { return StrikesStanding(x0, o); };
+  const int strikers = options_.escape_when_standing_is_struck
+                           ? static_cast<int>(std::count_if(obstacles.begin(), obstacles.end(), strikes))
+                           : 0;
+  if (backup_possible || strikers == 0) return backup_possible || !last_ ? 0 : 1;  // from rest: stand (Plan)
+  const bool retreat = options_.retreat_when_standing_is_struck && !executed_.empty() &&
+                       Distance(x0, executed_end_) <= kSameState;
+  const bool all_strike = strikers == static_cast<int>(obstacles.size());
+  return 1 + (retreat ? 1 : 0) + 1 + (all_strike ? 0 : 1);  // evasive, retreat, escapes (Plan's order)
+}
+
 HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<PredictedObstacle>& measured) {
   const std::vector<PredictedObstacle> obstacles = WithinReach(x0, measured);
   const int n = options_.horizon_steps, ne = options_.execute_steps;
@@ -564,9 +587,18 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
   // Every program tried for this horizon shares its cap (the next plan must
   // be ready when T_e ends); a later try gets what is left, at least 5 %.
   const double cap = last_ ? options_.solver.max_cpu_time : options_.cold_start_max_cpu_time;
-  HorizonPlan plan = SolveHardOrElastic(x0, obstacles, states, inputs, region_of_step, prune, cap);
+  // Where no backup could run, the fallbacks that follow a failed solve
+  // came, each with its set-up and 5 % floor, on top of a solve that had
+  // used the whole cap (paper_sim at T_e = T_c: 0.26-0.35 s a period): the
+  // first solve leaves each its share, and each leaves the later ones theirs.
+  int fallbacks_left = FallbacksWithoutBackup(x0, obstacles, backup);
+  const double share = kFallbackShareOfCap * cap;
+  HorizonPlan plan = SolveHardOrElastic(x0, obstacles, states, inputs, region_of_step, prune, cap - fallbacks_left * share);
   auto remaining = [&] { return cap - Spent(plan); };
-  auto time_left = [&] { return std::max(kLeastShareOfCap * cap, remaining()); };
+  auto time_left = [&] {
+    fallbacks_left = std::max(0, fallbacks_left - 1);
+    return std::max(kLeastShareOfCap * cap, remaining() - fallbacks_left * share);
+  };
   // Out of time with a backup at hand: the other programs would get only the
   // 5 % floor each, and at T_e = T_c that floor alone breaks the period.
   // Where the team ends the backup it stands if the next plan fails too.
@@ -596,27 +628,42 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
   // left 5 % each to three more programs, whose set-up alone (all faces,
   // 10^4 rows on paper_sim) took the horizon to 0.34 s at T_e = T_c.
   const bool cap_spent = remaining() <= kLeastShareOfCap * cap;
-  const bool backup_ready = (backup_may_run || escape_backup_may_run) &&
-                            (plan.solve.status == solver::SolveStatus::kTimeLimit || cap_spent);
-  // Likewise a plan from rest out of time that goes on next period, where
-  // standing is not struck: the other programs, each with its 5 % floor and
-  // set-up, took 22 such periods to 0.26-0.28 s at T_e = T_c on paper_sim.
   // A solve stopped by its cap with a whole iterate to go on from, and that iterate.
   auto out_of_time = [&] { return plan.solve.status == solver::SolveStatus::kTimeLimit && plan.states.size() == At(n + 1); };
   auto unfinished_of = [&] {
     return UnfinishedSolve{{plan.states, plan.inputs}, plan.solve.multipliers, plan.row_keys, plan.solve.barrier};
   };
-  const bool resume_ready = !last_ && options_.resume_unfinished_solves && !escape_allowed && out_of_time();
-  const bool other_programs = !backup_ready && !resume_ready;
+  // Out of time, a backup refused only for its steps after T_e is the
+  // evasive program's own start, its executed part kept clear of every
+  // reach: with the 5 % floor that program executed that start after 0
+  // iterations, 0.25-0.30 s into the period, 34 periods of paper_sim at
+  // T_e = T_c, each next solve restarting from it rather than going on.
+  const bool no_time_left = out_of_time() || cap_spent;
+  const bool evasive_backup_may_run = !plan.executable && !backup_may_run && backup_ends_clear && no_time_left &&
+                                      options_.evasive_slack_weight > 0 &&
+                                      BackupMayRun(backup.states, obstacles, /*executed_part_only=*/true);
+  const bool backup_ready = evasive_backup_may_run || ((backup_may_run || escape_backup_may_run) &&
+                                                       (plan.solve.status == solver::SolveStatus::kTimeLimit || cap_spent));
+  // Likewise a plan from rest out of time, where standing is not struck
+  // (it goes on next period, ControllerOptions::resume_unfinished_solves):
+  // the other programs, each with its 5 % floor and set-up, took 22 such
+  // periods to 0.26-0.28 s at T_e = T_c on paper_sim. From rest their
+  // starts are standing still, which the team does anyway.
+  const bool rest_out_of_time = !last_ && !escape_allowed && no_time_left;
+  const bool other_programs = !backup_ready && !rest_out_of_time;
   const double kept_margin = KeptDynamicMargin(measured, obstacles);
-  if (!plan.executable && other_programs && plan.full_region_violation > options_.feasibility_tolerance &&
+  // The hard program again from the same guess (with all faces, or in the
+  // reference's regions) cannot finish in the 5 % floor where its first
+  // solve used up the time.
+  const bool hard_again = other_programs && !no_time_left;
+  if (!plan.executable && hard_again && plan.full_region_violation > options_.feasibility_tolerance &&
       prune < solver::kInfinity) {
     const double first_time = Spent(plan);
     plan = Solve(x0, obstacles, states, inputs, region_of_step, solver::kInfinity, time_left());
     plan.resolved_with_all_faces = true;
     plan.solve.timing.total += first_time;
   }
-  if (!plan.executable && other_programs && !obstacles.empty()) {
+  if (!plan.executable && hard_again && !obstacles.empty()) {
     // Another structure before giving up on a hard plan near a dynamic
     // obstacle: the steps in the regions of their reference samples, which
     // lets later steps be where the guess is not yet (a way past or away
@@ -665,10 +712,11 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
   plan.kept_dynamic_margin = kept_margin;
   int planned_steps = n;
   UnfinishedSolve unfinished;
-  if (!plan.executable && (backup_may_run || escape_backup_may_run)) {
+  if (!plan.executable && (backup_may_run || evasive_backup_may_run || escape_backup_may_run)) {
     if (out_of_time()) unfinished = unfinished_of();
     plan.executable = plan.backup = true;
-    plan.escape = !backup_may_run;
+    plan.evasive = !backup_may_run && evasive_backup_may_run;
+    plan.escape = !backup_may_run && !evasive_backup_may_run;
     plan.backup_violation = last_->max_violation;
     plan.states = backup.states;
     plan.inputs = backup.inputs;

@@ -342,14 +342,10 @@ struct AfterOnePlan {
   }
 };
 
-// An obstacle that no executed step can reach within T_e, predicted onto a
-// later planned step of the last plan: that plan is not followed into its
-// path as the backup (with backup_checks_planned_steps, the default); without
-// the check it is. Searched for on a grid, as below.
-TEST(FailurePaths, TheBackupIsRefusedWhereTheRestOfItsPlanMeetsAPrediction) {
-  const AfterOnePlan t;
-  ASSERT_TRUE(t.defaults.backup_checks_planned_steps);
-  ASSERT_TRUE(t.first.executable);
+// An obstacle that no executed step of the backup can reach within T_e,
+// predicted onto one of its later planned steps. Searched for on a grid, each
+// condition checked with the controller's own clearance test.
+std::vector<nmpc::PredictedObstacle> OnTheBackupsLaterSteps(const AfterOnePlan& t) {
   std::vector<nmpc::PredictedObstacle> found;
   const Eigen::Vector2d target = t.State(t.n - t.ne).object.xy();
   for (double rho = 0.3; rho <= 1.5 && found.empty(); rho += 0.1)
@@ -364,6 +360,17 @@ TEST(FailurePaths, TheBackupIsRefusedWhereTheRestOfItsPlanMeetsAPrediction) {
         later_clear = later_clear && nmpc::KeepsClearOf(t.team.model, t.State(k), o.Predicted(k * t.dt, t.margin), 1e-3);
       if (executed_clear && !later_clear) found.push_back(o);
     }
+  return found;
+}
+
+// Such an obstacle: the last plan is not followed into its path as the
+// backup (with backup_checks_planned_steps, the default); without the check
+// it is.
+TEST(FailurePaths, TheBackupIsRefusedWhereTheRestOfItsPlanMeetsAPrediction) {
+  const AfterOnePlan t;
+  ASSERT_TRUE(t.defaults.backup_checks_planned_steps);
+  ASSERT_TRUE(t.first.executable);
+  const std::vector<nmpc::PredictedObstacle> found = OnTheBackupsLaterSteps(t);
   ASSERT_EQ(found.size(), 1u) << "no obstacle on the grid meets the test's premise";
   auto backup_alone = [](bool check) {
     return [check](nmpc::ControllerOptions& o) {
@@ -376,6 +383,95 @@ TEST(FailurePaths, TheBackupIsRefusedWhereTheRestOfItsPlanMeetsAPrediction) {
   const nmpc::HorizonPlan checked = t.Second(backup_alone(true), found);
   EXPECT_FALSE(checked.executable);
   EXPECT_FALSE(checked.backup);
+}
+
+// The same obstacle with the second solve out of time: the evasive program
+// would get only its floor and execute its own start, the backup, whose
+// executed part keeps clear of every reach. The backup runs as the evasive
+// plan without that program, and the next solve goes on from the stopped one.
+TEST(FailurePaths, OutOfTimeABackupRefusedOnlyAfterItsExecutedPartRunsAsTheEvasivePlan) {
+  const AfterOnePlan t;
+  ASSERT_TRUE(t.first.executable);
+  const std::vector<nmpc::PredictedObstacle> found = OnTheBackupsLaterSteps(t);
+  ASSERT_EQ(found.size(), 1u) << "no obstacle on the grid meets the test's premise";
+  std::vector<StoppedOnceSolver::Call> calls;
+  nmpc::ControllerOptions options = Uncapped(t.s);
+  options.escape_when_standing_is_struck = false;
+  nmpc::NmpcController controller(t.team.model, sim::MakeRoute(t.team.plan), options,
+                                  std::make_unique<StoppedOnceSolver>(2, 5, &calls));
+  ASSERT_TRUE(controller.Plan(t.x0, {}).executable);
+  const nmpc::HorizonPlan second = controller.Plan(t.State(0), found);
+  ASSERT_TRUE(second.executable);
+  EXPECT_TRUE(second.backup);
+  EXPECT_TRUE(second.evasive);
+  EXPECT_FALSE(second.escape);
+  EXPECT_EQ(calls.size(), 2u) << "a program was tried after the solve out of time";
+  for (int k = 0; k + t.ne <= t.n; ++k)
+    EXPECT_NEAR((second.states[static_cast<std::size_t>(k)].object.xy() - t.State(k).object.xy()).norm(), 0.0, 1e-12) << k;
+  controller.Plan(second.states[static_cast<std::size_t>(t.ne)], found);
+  ASSERT_EQ(calls.size(), 3u);
+  ASSERT_GT(calls[1].result.barrier, 0.0);
+  EXPECT_EQ(calls[2].initial_barrier, calls[1].result.barrier) << "the next solve did not go on from the stopped one";
+}
+
+// The default backend, each solve after the first stopped after 3
+// iterations and reporting that it used all the time it was given.
+class UsesItsWholeCapSolver : public solver::NlpSolver {
+ public:
+  explicit UsesItsWholeCapSolver(std::vector<double>* caps) : caps_(caps) {}
+  solver::SolveResult Solve(const solver::Nlp& nlp, const solver::SolverOptions& options, const solver::Multipliers* warm) override {
+    if (++calls_ == 1) return inner_->Solve(nlp, options, warm);
+    caps_->push_back(options.max_cpu_time);
+    solver::SolverOptions o = options;
+    o.max_iterations = 3;
+    solver::SolveResult r = inner_->Solve(nlp, o, warm);
+    r.status = solver::SolveStatus::kTimeLimit;
+    r.timing.total = options.max_cpu_time;
+    return r;
+  }
+  std::string name() const override { return "uses its whole cap"; }
+
+ private:
+  std::vector<double>* caps_;
+  int calls_ = 0;
+  std::unique_ptr<solver::NlpSolver> inner_ = solver::MakeSolver("");
+};
+
+// An obstacle whose reach covers the backup's executed part and whose
+// prediction keeps clear of the team standing (searched for on a grid):
+// no backup may run, and the programs tried after a solve that used its
+// whole cap share that cap with it instead of adding their 5 % floors to it
+// (which broke the period at T_e = T_c).
+TEST(FailurePaths, WhereNoBackupCouldRunTheFallbacksShareThePeriodsCap) {
+  const AfterOnePlan t;
+  ASSERT_TRUE(t.first.executable);
+  const nmpc::FormationState& here = t.State(0);
+  std::vector<nmpc::PredictedObstacle> found;
+  for (double rho = 0.4; rho <= 1.5 && found.empty(); rho += 0.05)
+    for (int a = 0; a < 24 && found.empty(); ++a)
+      for (int b = 0; b < 24 && found.empty(); ++b) {
+        const double speed = 0.3, th = a * std::numbers::pi / 12, ph = b * std::numbers::pi / 12;
+        const nmpc::PredictedObstacle o{here.object.xy() + rho * Eigen::Vector2d(std::cos(th), std::sin(th)),
+                                        speed * Eigen::Vector2d(std::cos(ph), std::sin(ph)), 0.15};
+        bool reach_clear = true, standing_clear = true;
+        for (int k = 1; k <= t.ne; ++k)
+          reach_clear = reach_clear && nmpc::KeepsClearOf(t.team.model, t.State(k), o.Reach(k * t.dt, t.margin), -1e-3);
+        for (int k = 1; k <= t.n; ++k)
+          standing_clear = standing_clear && nmpc::KeepsClearOf(t.team.model, here, o.Predicted(k * t.dt, t.margin), 1e-3);
+        if (!reach_clear && standing_clear) found.push_back(o);
+      }
+  ASSERT_EQ(found.size(), 1u) << "no obstacle on the grid meets the test's premise";
+  std::vector<double> caps;
+  nmpc::ControllerOptions options = Uncapped(t.s);
+  nmpc::NmpcController controller(t.team.model, sim::MakeRoute(t.team.plan), options,
+                                  std::make_unique<UsesItsWholeCapSolver>(&caps));
+  ASSERT_TRUE(controller.Plan(t.x0, {}).executable);
+  const nmpc::HorizonPlan second = controller.Plan(here, found);
+  EXPECT_FALSE(second.backup);
+  ASSERT_GE(caps.size(), 2u) << "no fallback was tried";
+  double given = 0;
+  for (double c : caps) given += c;
+  EXPECT_LE(given, options.solver.max_cpu_time);
 }
 
 // An obstacle the team standing would meet, near enough that its reach

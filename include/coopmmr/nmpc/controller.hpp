@@ -363,9 +363,17 @@ class NmpcController {
   /// backup: its next T_e are planned steps, each of their states keeps
   /// clear of every obstacle's reach r + d_safe_dyn + |v| t at its time (of
   /// its prediction where the obstacle is not reach_guarded: an escape),
-  /// and (with ControllerOptions::backup_checks_planned_steps) its later
-  /// planned steps keep clear of the predictions.
-  bool BackupMayRun(const std::vector<FormationState>& states, const std::vector<PredictedObstacle>& obstacles) const;
+  /// and (with ControllerOptions::backup_checks_planned_steps, unless
+  /// `executed_part_only`) its later planned steps keep clear of the
+  /// predictions.
+  bool BackupMayRun(const std::vector<FormationState>& states, const std::vector<PredictedObstacle>& obstacles,
+                    bool executed_part_only = false) const;
+  /// How many fallback programs a first solve that runs out of time would
+  /// leave to try: none where a backup could run (or a plan from rest would
+  /// go on next period), else the evasive program, and the escapes where
+  /// standing is struck. The first solve leaves each a share of the cap.
+  int FallbacksWithoutBackup(const FormationState& x0, const std::vector<PredictedObstacle>& obstacles,
+                             const Motion& backup) const;
   /// Whether `s`, standing, keeps clear of every obstacle along its line
   /// until T_e + standing_safe_seconds (the plans' rows at step T_e): where
   /// a backup ends the team stands if the next plan fails too.
