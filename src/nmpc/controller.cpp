@@ -535,22 +535,42 @@ HorizonPlan NmpcController::SolveHardOrElastic(const FormationState& x0, const s
   return hard;
 }
 
-int NmpcController::FallbacksWithoutBackup(const FormationState& x0, const std::vector<PredictedObstacle>& obstacles,
-                                           const Motion& backup) const {
-  if (obstacles.empty() || !(options_.evasive_slack_weight > 0)) return 0;
+NmpcController::Fallbacks NmpcController::FallbacksAt(const FormationState& x0,
+                                                     const std::vector<PredictedObstacle>& obstacles,
+                                                     const Motion& backup) const {
   const int ne = options_.execute_steps;
-  const bool backup_possible = last_ && options_.backup_from_remainder &&
-                               StandsClear(backup.states[At(ne)], obstacles) &&
-                               BackupMayRun(backup.states, obstacles, /*executed_part_only=*/true);
-  const auto strikes = [&](const PredictedObstacle& o) { return StrikesStanding(x0, o); };
-  const int strikers = options_.escape_when_standing_is_struck
-                           ? static_cast<int>(std::count_if(obstacles.begin(), obstacles.end(), strikes))
-                           : 0;
-  if (backup_possible || strikers == 0) return backup_possible || !last_ ? 0 : 1;  // from rest: stand (Plan)
+  const bool evasive = !obstacles.empty() && options_.evasive_slack_weight > 0;
+  Fallbacks f;
+  // Where the team ends the backup it stands if the next plan fails too.
+  f.backup_ends_clear = last_ && options_.backup_from_remainder && StandsClear(backup.states[At(ne)], obstacles);
+  f.backup_may_run = f.backup_ends_clear && BackupMayRun(backup.states, obstacles);
+  f.evasive_backup_may_run = f.backup_ends_clear && !f.backup_may_run && evasive &&
+                             BackupMayRun(backup.states, obstacles, /*executed_part_only=*/true);
+  // Standing would be struck and nothing runs that keeps clear of the
+  // reach: the escapes, which keep clear of the predictions only. The last
+  // plan's next T_e is one that needs no solve (what a robot still holding
+  // that plan does when the next one is late). They give up the reach guard
+  // first against the obstacles that would strike the standing team only,
+  // then against all: one that keeps clear of every prediction ran into a
+  // patrol turning at its lane's end that would not have struck the team
+  // (campaign seed 200044).
+  if (!f.backup_may_run && evasive && options_.escape_when_standing_is_struck) f.from_strikers = EscapingFrom(x0, obstacles, true);
+  auto striker = [](const PredictedObstacle& o) { return !o.reach_guarded; };
+  f.escape_allowed = std::any_of(f.from_strikers.begin(), f.from_strikers.end(), striker);
+  f.strikers_only_differ = !std::all_of(f.from_strikers.begin(), f.from_strikers.end(), striker);
+  f.strict_escape_backup = f.escape_allowed && f.backup_ends_clear && BackupMayRun(backup.states, f.from_strikers);
+  f.escape_backup_may_run = f.strict_escape_backup || (f.escape_allowed && f.backup_ends_clear && f.strikers_only_differ &&
+                                                       BackupMayRun(backup.states, EscapingFrom(x0, obstacles, false)));
+  // The programs left to try after a first solve out of time, in Plan's
+  // order: none where a motion runs without a solve, nor from rest unless
+  // standing is struck (the team stands, which is those programs' start).
+  const bool without_a_solve = f.backup_may_run || f.evasive_backup_may_run || f.escape_backup_may_run;
   const bool retreat = options_.retreat_when_standing_is_struck && !executed_.empty() &&
                        Distance(x0, executed_end_) <= kSameState;
-  const bool all_strike = strikers == static_cast<int>(obstacles.size());
-  return 1 + (retreat ? 1 : 0) + 1 + (all_strike ? 0 : 1);  // evasive, retreat, escapes (Plan's order)
+  if (without_a_solve || !evasive || (!last_ && !f.escape_allowed)) f.programs_after_timeout = 0;
+  else if (!f.escape_allowed) f.programs_after_timeout = 1;
+  else f.programs_after_timeout = 1 + (retreat ? 1 : 0) + 1 + (f.strikers_only_differ ? 1 : 0);
+  return f;
 }
 
 HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<PredictedObstacle>& measured) {
@@ -587,11 +607,13 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
   // Every program tried for this horizon shares its cap (the next plan must
   // be ready when T_e ends); a later try gets what is left, at least 5 %.
   const double cap = last_ ? options_.solver.max_cpu_time : options_.cold_start_max_cpu_time;
-  // Where no backup could run, the fallbacks that follow a failed solve
-  // came, each with its set-up and 5 % floor, on top of a solve that had
-  // used the whole cap (paper_sim at T_e = T_c: 0.26-0.35 s a period): the
-  // first solve leaves each its share, and each leaves the later ones theirs.
-  int fallbacks_left = FallbacksWithoutBackup(x0, obstacles, backup);
+  // Where nothing could run without a solve, the fallbacks that follow a
+  // failed one came, each with its set-up and 5 % floor, on top of a solve
+  // that had used the whole cap (paper_sim at T_e = T_c: 0.26-0.35 s a
+  // period): the first solve leaves each its share, and each leaves the
+  // later ones theirs.
+  const Fallbacks fallbacks = FallbacksAt(x0, obstacles, backup);
+  int fallbacks_left = fallbacks.programs_after_timeout;
   const double share = kFallbackShareOfCap * cap;
   HorizonPlan plan = SolveHardOrElastic(x0, obstacles, states, inputs, region_of_step, prune, cap - fallbacks_left * share);
   auto remaining = [&] { return cap - Spent(plan); };
@@ -599,31 +621,10 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
     fallbacks_left = std::max(0, fallbacks_left - 1);
     return std::max(kLeastShareOfCap * cap, remaining() - fallbacks_left * share);
   };
-  // Out of time with a backup at hand: the other programs would get only the
-  // 5 % floor each, and at T_e = T_c that floor alone breaks the period.
-  // Where the team ends the backup it stands if the next plan fails too.
-  const bool backup_ends_clear = !plan.executable && last_ && options_.backup_from_remainder &&
-                                 StandsClear(backup.states[At(ne)], obstacles);
-  const bool backup_may_run = backup_ends_clear && BackupMayRun(backup.states, obstacles);
-  // Standing would be struck and nothing runs that keeps clear of the
-  // reach: the escapes, which keep clear of the predictions only. The last
-  // plan's next T_e is one that needs no solve (what a robot still holding
-  // that plan does when the next one is late).
-  const bool escape_considered = !plan.executable && !backup_may_run && !obstacles.empty() &&
-                                 options_.escape_when_standing_is_struck && options_.evasive_slack_weight > 0;
-  // The escapes give up the reach guard first against the obstacles that
-  // would strike the standing team only, then against all: one that keeps
-  // clear of every prediction ran into a patrol turning at its lane's end
-  // that would not have struck the team (campaign seed 200044).
-  const std::vector<PredictedObstacle> from_strikers =
-      escape_considered ? EscapingFrom(x0, obstacles, true) : std::vector<PredictedObstacle>{};
-  auto striker = [](const PredictedObstacle& o) { return !o.reach_guarded; };
-  const bool escape_allowed = std::any_of(from_strikers.begin(), from_strikers.end(), striker);
-  const bool strikers_only_differ = !std::all_of(from_strikers.begin(), from_strikers.end(), striker);
-  const bool strict_escape_backup = escape_allowed && backup_ends_clear && BackupMayRun(backup.states, from_strikers);
-  const bool escape_backup_may_run =
-      strict_escape_backup ||
-      (escape_allowed && backup_ends_clear && strikers_only_differ && BackupMayRun(backup.states, EscapingFrom(x0, obstacles, false)));
+  const bool backup_may_run = !plan.executable && fallbacks.backup_may_run;
+  const std::vector<PredictedObstacle>& from_strikers = fallbacks.from_strikers;
+  const bool escape_allowed = fallbacks.escape_allowed, strict_escape_backup = fallbacks.strict_escape_backup;
+  const bool escape_backup_may_run = !plan.executable && fallbacks.escape_backup_may_run;
   // Spent is spent however the solve ended: a failed restoration at the cap
   // left 5 % each to three more programs, whose set-up alone (all faces,
   // 10^4 rows on paper_sim) took the horizon to 0.34 s at T_e = T_c.
@@ -639,9 +640,9 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
   // iterations, 0.25-0.30 s into the period, 34 periods of paper_sim at
   // T_e = T_c, each next solve restarting from it rather than going on.
   const bool no_time_left = out_of_time() || cap_spent;
-  const bool evasive_backup_may_run = !plan.executable && !backup_may_run && backup_ends_clear && no_time_left &&
-                                      options_.evasive_slack_weight > 0 &&
-                                      BackupMayRun(backup.states, obstacles, /*executed_part_only=*/true);
+  const bool evasive_backup_may_run = !plan.executable && fallbacks.evasive_backup_may_run && no_time_left;
+  // Out of time with a backup at hand: the other programs would get only the
+  // 5 % floor each, and at T_e = T_c that floor alone breaks the period.
   const bool backup_ready = evasive_backup_may_run || ((backup_may_run || escape_backup_may_run) &&
                                                        (plan.solve.status == solver::SolveStatus::kTimeLimit || cap_spent));
   // Likewise a plan from rest out of time, where standing is not struck
@@ -702,7 +703,7 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
       TryInstead(plan, Solve(x0, from_strikers, states, inputs, region_of_step, solver::kInfinity, time_left(),
                              {.slack_weight = options_.evasive_slack_weight})))
     plan.evasive = plan.escape = true;
-  if (!plan.executable && other_programs && escape_allowed && !strict_escape_backup && strikers_only_differ &&
+  if (!plan.executable && other_programs && escape_allowed && !strict_escape_backup && fallbacks.strikers_only_differ &&
       TryInstead(plan, Solve(x0, obstacles, states, inputs, region_of_step, solver::kInfinity, time_left(),
                              {.slack_weight = options_.evasive_slack_weight, .guard_executed_part = false})))
     plan.evasive = plan.escape = true;

@@ -480,9 +480,7 @@ TEST(FailurePaths, WhereNoBackupCouldRunTheFallbacksShareThePeriodsCap) {
 // escape runs the last plan's next part instead of stopping in its path.
 // The obstacle is searched for on a grid, each condition checked with the
 // controller's own clearance test.
-TEST(FailurePaths, WhereStandingIsStruckAndEverySolveFailsTheLastPlanRunsOnIfItKeepsClearOfThePrediction) {
-  const AfterOnePlan t;
-  ASSERT_TRUE(t.first.executable);
+std::vector<nmpc::PredictedObstacle> StrikingTheTeamStandingButNotTheBackup(const AfterOnePlan& t) {
   const nmpc::FormationState& here = t.State(0);
   std::vector<nmpc::PredictedObstacle> found;
   for (double rho = 0.4; rho <= 1.2 && found.empty(); rho += 0.05)
@@ -500,6 +498,13 @@ TEST(FailurePaths, WhereStandingIsStruckAndEverySolveFailsTheLastPlanRunsOnIfItK
           standing_clear = standing_clear && nmpc::KeepsClearOf(t.team.model, here, o.Predicted(k * t.dt, t.margin), 1e-3);
         if (predicted_clear && !reach_clear && !standing_clear) found.push_back(o);
       }
+  return found;
+}
+
+TEST(FailurePaths, WhereStandingIsStruckAndEverySolveFailsTheLastPlanRunsOnIfItKeepsClearOfThePrediction) {
+  const AfterOnePlan t;
+  ASSERT_TRUE(t.first.executable);
+  const std::vector<nmpc::PredictedObstacle> found = StrikingTheTeamStandingButNotTheBackup(t);
   ASSERT_EQ(found.size(), 1u) << "no obstacle on the grid meets the test's premise";
   auto escape = [](bool on) { return [on](nmpc::ControllerOptions& o) { o.escape_when_standing_is_struck = on; }; };
   const nmpc::HorizonPlan without = t.Second(escape(false), found);
@@ -511,6 +516,26 @@ TEST(FailurePaths, WhereStandingIsStruckAndEverySolveFailsTheLastPlanRunsOnIfItK
   EXPECT_FALSE(with.solve.converged());
   for (int k = 0; k + t.ne <= t.n; ++k)
     EXPECT_NEAR((with.states[static_cast<std::size_t>(k)].object.xy() - t.State(k).object.xy()).norm(), 0.0, 1e-12) << k;
+}
+
+// Where the backup may run as the escape (the obstacle above), it needs no
+// solve: the first solve keeps the whole cap (campaign seed 200117 was
+// struck standing when its solves were cut to leave time to the escape
+// programs that such a backup makes needless).
+TEST(FailurePaths, WhereTheBackupMayRunAsTheEscapeTheFirstSolveKeepsTheWholeCap) {
+  const AfterOnePlan t;
+  ASSERT_TRUE(t.first.executable);
+  const std::vector<nmpc::PredictedObstacle> found = StrikingTheTeamStandingButNotTheBackup(t);
+  ASSERT_EQ(found.size(), 1u) << "no obstacle on the grid meets the test's premise";
+  std::vector<double> caps;
+  const nmpc::ControllerOptions options = Uncapped(t.s);
+  nmpc::NmpcController controller(t.team.model, sim::MakeRoute(t.team.plan), options,
+                                  std::make_unique<UsesItsWholeCapSolver>(&caps));
+  ASSERT_TRUE(controller.Plan(t.x0, {}).executable);
+  const nmpc::HorizonPlan second = controller.Plan(t.State(0), found);
+  ASSERT_FALSE(caps.empty());
+  EXPECT_EQ(caps.front(), options.solver.max_cpu_time);
+  EXPECT_TRUE(second.backup && second.escape);
 }
 
 TEST(FailurePaths, ASolverThatAlwaysFailsEndsTheRunStandingStill) {

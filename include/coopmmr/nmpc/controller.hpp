@@ -368,12 +368,27 @@ class NmpcController {
   /// predictions.
   bool BackupMayRun(const std::vector<FormationState>& states, const std::vector<PredictedObstacle>& obstacles,
                     bool executed_part_only = false) const;
-  /// How many fallback programs a first solve that runs out of time would
-  /// leave to try: none where a backup could run (or a plan from rest would
-  /// go on next period), else the evasive program, and the escapes where
-  /// standing is struck. The first solve leaves each a share of the cap.
-  int FallbacksWithoutBackup(const FormationState& x0, const std::vector<PredictedObstacle>& obstacles,
-                             const Motion& backup) const;
+  /// What may run if this period's solves fail without needing a solve,
+  /// and what the escapes may give up: none of it depends on the solve, so
+  /// it is known before the first one (which leaves time for the programs
+  /// that would follow it).
+  struct Fallbacks {
+    bool backup_ends_clear = false;       ///< the team stands clear where the backup's T_e ends
+    bool backup_may_run = false;          ///< BackupMayRun, its planned steps checked
+    bool evasive_backup_may_run = false;  ///< refused only after its executed part: the evasive program's start
+    std::vector<PredictedObstacle> from_strikers;  ///< the obstacles, reach guard given up against the strikers
+    bool escape_allowed = false;          ///< standing would be struck (escape_when_standing_is_struck)
+    bool strikers_only_differ = false;    ///< some obstacle would not strike the team standing
+    bool strict_escape_backup = false;    ///< the backup keeps every non-striker's reach
+    bool escape_backup_may_run = false;   ///< the backup keeps clear of the predictions at least
+    /// Programs a first solve out of time would leave to try: none where a
+    /// motion runs without a solve, or from rest where standing is not
+    /// struck; else the evasive program, and the retreat and escapes where
+    /// standing is struck.
+    int programs_after_timeout = 0;
+  };
+  Fallbacks FallbacksAt(const FormationState& x0, const std::vector<PredictedObstacle>& obstacles,
+                        const Motion& backup) const;
   /// Whether `s`, standing, keeps clear of every obstacle along its line
   /// until T_e + standing_safe_seconds (the plans' rows at step T_e): where
   /// a backup ends the team stands if the next plan fails too.
