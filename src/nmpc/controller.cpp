@@ -488,8 +488,12 @@ double Distance(const FormationState& a, const FormationState& b) {
 
 }  // namespace
 
+bool NmpcController::AtExecutedEnd(const FormationState& x0) const {
+  return !executed_.empty() && Distance(x0, executed_end_) <= kSameState;
+}
+
 bool NmpcController::RetreatGuess(const FormationState& x0, Motion& motion, std::vector<int>& regions) const {
-  if (executed_.empty() || !(Distance(x0, executed_end_) <= kSameState)) return false;
+  if (!AtExecutedEnd(x0)) return false;
   const int n = options_.horizon_steps, back = std::min(n, static_cast<int>(executed_.size()));
   motion = {{x0}, {}};
   regions.assign(1, executed_.back().region);
@@ -542,9 +546,9 @@ NmpcController::Fallbacks NmpcController::FallbacksAt(const FormationState& x0,
   const bool evasive = !obstacles.empty() && options_.evasive_slack_weight > 0;
   Fallbacks f;
   // Where the team ends the backup it stands if the next plan fails too.
-  f.backup_ends_clear = last_ && options_.backup_from_remainder && StandsClear(backup.states[At(ne)], obstacles);
-  f.backup_may_run = f.backup_ends_clear && BackupMayRun(backup.states, obstacles);
-  f.evasive_backup_may_run = f.backup_ends_clear && !f.backup_may_run && evasive &&
+  const bool ends_clear = last_ && options_.backup_from_remainder && StandsClear(backup.states[At(ne)], obstacles);
+  f.backup_may_run = ends_clear && BackupMayRun(backup.states, obstacles);
+  f.evasive_backup_may_run = ends_clear && !f.backup_may_run && evasive &&
                              BackupMayRun(backup.states, obstacles, /*executed_part_only=*/true);
   // Standing would be struck and nothing runs that keeps clear of the
   // reach: the escapes, which keep clear of the predictions only. The last
@@ -558,15 +562,14 @@ NmpcController::Fallbacks NmpcController::FallbacksAt(const FormationState& x0,
   auto striker = [](const PredictedObstacle& o) { return !o.reach_guarded; };
   f.escape_allowed = std::any_of(f.from_strikers.begin(), f.from_strikers.end(), striker);
   f.strikers_only_differ = !std::all_of(f.from_strikers.begin(), f.from_strikers.end(), striker);
-  f.strict_escape_backup = f.escape_allowed && f.backup_ends_clear && BackupMayRun(backup.states, f.from_strikers);
-  f.escape_backup_may_run = f.strict_escape_backup || (f.escape_allowed && f.backup_ends_clear && f.strikers_only_differ &&
+  f.strict_escape_backup = f.escape_allowed && ends_clear && BackupMayRun(backup.states, f.from_strikers);
+  f.escape_backup_may_run = f.strict_escape_backup || (f.escape_allowed && ends_clear && f.strikers_only_differ &&
                                                        BackupMayRun(backup.states, EscapingFrom(x0, obstacles, false)));
   // The programs left to try after a first solve out of time, in Plan's
   // order: none where a motion runs without a solve, nor from rest unless
   // standing is struck (the team stands, which is those programs' start).
   const bool without_a_solve = f.backup_may_run || f.evasive_backup_may_run || f.escape_backup_may_run;
-  const bool retreat = options_.retreat_when_standing_is_struck && !executed_.empty() &&
-                       Distance(x0, executed_end_) <= kSameState;
+  const bool retreat = options_.retreat_when_standing_is_struck && AtExecutedEnd(x0);
   if (without_a_solve || !evasive || (!last_ && !f.escape_allowed)) f.programs_after_timeout = 0;
   else if (!f.escape_allowed) f.programs_after_timeout = 1;
   else f.programs_after_timeout = 1 + (retreat ? 1 : 0) + 1 + (f.strikers_only_differ ? 1 : 0);
@@ -621,10 +624,10 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
     fallbacks_left = std::max(0, fallbacks_left - 1);
     return std::max(kLeastShareOfCap * cap, remaining() - fallbacks_left * share);
   };
-  const bool backup_may_run = !plan.executable && fallbacks.backup_may_run;
-  const std::vector<PredictedObstacle>& from_strikers = fallbacks.from_strikers;
+  // Every use below is for a plan that may not run, so the fallbacks' own
+  // flags serve as they are.
+  const bool backup_may_run = fallbacks.backup_may_run, escape_backup_may_run = fallbacks.escape_backup_may_run;
   const bool escape_allowed = fallbacks.escape_allowed, strict_escape_backup = fallbacks.strict_escape_backup;
-  const bool escape_backup_may_run = !plan.executable && fallbacks.escape_backup_may_run;
   // Spent is spent however the solve ended: a failed restoration at the cap
   // left 5 % each to three more programs, whose set-up alone (all faces,
   // 10^4 rows on paper_sim) took the horizon to 0.34 s at T_e = T_c.
@@ -640,7 +643,7 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
   // iterations, 0.25-0.30 s into the period, 34 periods of paper_sim at
   // T_e = T_c, each next solve restarting from it rather than going on.
   const bool no_time_left = out_of_time() || cap_spent;
-  const bool evasive_backup_may_run = !plan.executable && fallbacks.evasive_backup_may_run && no_time_left;
+  const bool evasive_backup_may_run = fallbacks.evasive_backup_may_run && no_time_left;
   // Out of time with a backup at hand: the other programs would get only the
   // 5 % floor each, and at T_e = T_c that floor alone breaks the period.
   const bool backup_ready = evasive_backup_may_run || ((backup_may_run || escape_backup_may_run) &&
@@ -700,7 +703,7 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
   // over T_e; without strict_escape_backup's motion at hand it is tried
   // before the one that keeps clear of the predictions only.
   if (!plan.executable && other_programs && escape_allowed && !strict_escape_backup &&
-      TryInstead(plan, Solve(x0, from_strikers, states, inputs, region_of_step, solver::kInfinity, time_left(),
+      TryInstead(plan, Solve(x0, fallbacks.from_strikers, states, inputs, region_of_step, solver::kInfinity, time_left(),
                              {.slack_weight = options_.evasive_slack_weight})))
     plan.evasive = plan.escape = true;
   if (!plan.executable && other_programs && escape_allowed && !strict_escape_backup && fallbacks.strikers_only_differ &&

@@ -342,6 +342,39 @@ struct AfterOnePlan {
   }
 };
 
+// Whether each of the backup's executed steps keeps clear of o's reach (to
+// `tolerance`, negative: by that much at least).
+bool ExecutedPartClearOfReach(const AfterOnePlan& t, const nmpc::PredictedObstacle& o, double tolerance) {
+  for (int k = 1; k <= t.ne; ++k)
+    if (!nmpc::KeepsClearOf(t.team.model, t.State(k), o.Reach(k * t.dt, t.margin), tolerance)) return false;
+  return true;
+}
+
+// Whether the team standing where the backup starts keeps clear of o's
+// prediction over the horizon (to 1e-3 m).
+bool StandingClearOfPrediction(const AfterOnePlan& t, const nmpc::PredictedObstacle& o) {
+  for (int k = 1; k <= t.n; ++k)
+    if (!nmpc::KeepsClearOf(t.team.model, t.State(0), o.Predicted(k * t.dt, t.margin), 1e-3)) return false;
+  return true;
+}
+
+// The first obstacle (radius 0.15 m, moving at `speed`) that `accept` takes
+// on a grid round the team where the backup starts: 0.4 m to `max_rho`
+// away, every 15 degrees of bearing and of heading. Empty if none.
+std::vector<nmpc::PredictedObstacle> FirstRoundTheTeam(const AfterOnePlan& t, double max_rho, double speed,
+                                                       const std::function<bool(const nmpc::PredictedObstacle&)>& accept) {
+  const Eigen::Vector2d centre = t.State(0).object.xy();
+  for (double rho = 0.4; rho <= max_rho; rho += 0.05)
+    for (int a = 0; a < 24; ++a)
+      for (int b = 0; b < 24; ++b) {
+        const double th = a * std::numbers::pi / 12, ph = b * std::numbers::pi / 12;
+        const nmpc::PredictedObstacle o{centre + rho * Eigen::Vector2d(std::cos(th), std::sin(th)),
+                                        speed * Eigen::Vector2d(std::cos(ph), std::sin(ph)), 0.15};
+        if (accept(o)) return {o};
+      }
+  return {};
+}
+
 // An obstacle that no executed step of the backup can reach within T_e,
 // predicted onto one of its later planned steps. Searched for on a grid, each
 // condition checked with the controller's own clearance test.
@@ -353,12 +386,10 @@ std::vector<nmpc::PredictedObstacle> OnTheBackupsLaterSteps(const AfterOnePlan& 
       // On its way to `target` at the last checked step's time.
       const Eigen::Vector2d v = 0.15 * Eigen::Vector2d(std::cos(b * std::numbers::pi / 12), std::sin(b * std::numbers::pi / 12));
       const nmpc::PredictedObstacle o{target - rho * v.normalized() - v * (t.n - t.ne) * t.dt, v, 0.15};
-      bool executed_clear = true, later_clear = true;
-      for (int k = 1; k <= t.ne; ++k)
-        executed_clear = executed_clear && nmpc::KeepsClearOf(t.team.model, t.State(k), o.Reach(k * t.dt, t.margin), -1e-3);
+      bool later_clear = true;
       for (int k = t.ne + 1; k <= t.n - t.ne; ++k)
         later_clear = later_clear && nmpc::KeepsClearOf(t.team.model, t.State(k), o.Predicted(k * t.dt, t.margin), 1e-3);
-      if (executed_clear && !later_clear) found.push_back(o);
+      if (ExecutedPartClearOfReach(t, o, -1e-3) && !later_clear) found.push_back(o);
     }
   return found;
 }
@@ -446,20 +477,9 @@ TEST(FailurePaths, WhereNoBackupCouldRunTheFallbacksShareThePeriodsCap) {
   const AfterOnePlan t;
   ASSERT_TRUE(t.first.executable);
   const nmpc::FormationState& here = t.State(0);
-  std::vector<nmpc::PredictedObstacle> found;
-  for (double rho = 0.4; rho <= 1.5 && found.empty(); rho += 0.05)
-    for (int a = 0; a < 24 && found.empty(); ++a)
-      for (int b = 0; b < 24 && found.empty(); ++b) {
-        const double speed = 0.3, th = a * std::numbers::pi / 12, ph = b * std::numbers::pi / 12;
-        const nmpc::PredictedObstacle o{here.object.xy() + rho * Eigen::Vector2d(std::cos(th), std::sin(th)),
-                                        speed * Eigen::Vector2d(std::cos(ph), std::sin(ph)), 0.15};
-        bool reach_clear = true, standing_clear = true;
-        for (int k = 1; k <= t.ne; ++k)
-          reach_clear = reach_clear && nmpc::KeepsClearOf(t.team.model, t.State(k), o.Reach(k * t.dt, t.margin), -1e-3);
-        for (int k = 1; k <= t.n; ++k)
-          standing_clear = standing_clear && nmpc::KeepsClearOf(t.team.model, here, o.Predicted(k * t.dt, t.margin), 1e-3);
-        if (!reach_clear && standing_clear) found.push_back(o);
-      }
+  const std::vector<nmpc::PredictedObstacle> found = FirstRoundTheTeam(t, 1.5, 0.3, [&](const nmpc::PredictedObstacle& o) {
+    return !ExecutedPartClearOfReach(t, o, -1e-3) && StandingClearOfPrediction(t, o);
+  });
   ASSERT_EQ(found.size(), 1u) << "no obstacle on the grid meets the test's premise";
   std::vector<double> caps;
   nmpc::ControllerOptions options = Uncapped(t.s);
@@ -481,24 +501,12 @@ TEST(FailurePaths, WhereNoBackupCouldRunTheFallbacksShareThePeriodsCap) {
 // The obstacle is searched for on a grid, each condition checked with the
 // controller's own clearance test.
 std::vector<nmpc::PredictedObstacle> StrikingTheTeamStandingButNotTheBackup(const AfterOnePlan& t) {
-  const nmpc::FormationState& here = t.State(0);
-  std::vector<nmpc::PredictedObstacle> found;
-  for (double rho = 0.4; rho <= 1.2 && found.empty(); rho += 0.05)
-    for (int a = 0; a < 24 && found.empty(); ++a)
-      for (int b = 0; b < 24 && found.empty(); ++b) {
-        const double speed = 0.2, th = a * std::numbers::pi / 12, ph = b * std::numbers::pi / 12;
-        const nmpc::PredictedObstacle o{here.object.xy() + rho * Eigen::Vector2d(std::cos(th), std::sin(th)),
-                                        speed * Eigen::Vector2d(std::cos(ph), std::sin(ph)), 0.15};
-        bool predicted_clear = true, reach_clear = true, standing_clear = true;
-        for (int k = 1; k <= t.ne; ++k) {
-          predicted_clear = predicted_clear && nmpc::KeepsClearOf(t.team.model, t.State(k), o.Predicted(k * t.dt, t.margin), -1e-3);
-          reach_clear = reach_clear && nmpc::KeepsClearOf(t.team.model, t.State(k), o.Reach(k * t.dt, t.margin), 0.0);
-        }
-        for (int k = 1; k <= t.n; ++k)
-          standing_clear = standing_clear && nmpc::KeepsClearOf(t.team.model, here, o.Predicted(k * t.dt, t.margin), 1e-3);
-        if (predicted_clear && !reach_clear && !standing_clear) found.push_back(o);
-      }
-  return found;
+  return FirstRoundTheTeam(t, 1.2, 0.2, [&](const nmpc::PredictedObstacle& o) {
+    bool predicted_clear = true;
+    for (int k = 1; k <= t.ne; ++k)
+      predicted_clear = predicted_clear && nmpc::KeepsClearOf(t.team.model, t.State(k), o.Predicted(k * t.dt, t.margin), -1e-3);
+    return predicted_clear && !ExecutedPartClearOfReach(t, o, 0.0) && !StandingClearOfPrediction(t, o);
+  });
 }
 
 TEST(FailurePaths, WhereStandingIsStruckAndEverySolveFailsTheLastPlanRunsOnIfItKeepsClearOfThePrediction) {

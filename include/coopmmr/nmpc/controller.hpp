@@ -373,7 +373,6 @@ class NmpcController {
   /// it is known before the first one (which leaves time for the programs
   /// that would follow it).
   struct Fallbacks {
-    bool backup_ends_clear = false;       ///< the team stands clear where the backup's T_e ends
     bool backup_may_run = false;          ///< BackupMayRun, its planned steps checked
     bool evasive_backup_may_run = false;  ///< refused only after its executed part: the evasive program's start
     std::vector<PredictedObstacle> from_strikers;  ///< the obstacles, reach guard given up against the strikers
@@ -465,6 +464,9 @@ class NmpcController {
   FormationState executed_end_;  ///< where the last executed step ended
   /// Appends plan's first T_e to executed_.
   void RecordExecuted(const HorizonPlan& plan, const std::vector<int>& region_of_step);
+  /// Whether x0 is where the last executed step ended (to 1e-3): the
+  /// executed steps lead back from here.
+  bool AtExecutedEnd(const FormationState& x0) const;
   /// The retreat program's start from x0: executed_ backwards (inputs
   /// negated), then standing; false when nothing was executed or x0 is not
   /// where the last executed step ended (to 1e-3).
