@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <stdexcept>
 
 namespace coopmmr::nmpc {
 
@@ -46,6 +47,25 @@ FormationState MovedRigidly(const FormationState& s, const Vec2& p, double yaw) 
     r[2] += turn;
   }
   return moved;
+}
+
+std::vector<BasePair> BasePairsTheWedgesDoNotSeparate(const std::vector<RobotModel>& robots,
+                                                      const std::vector<Vec2>& nominal_bases) {
+  if (nominal_bases.size() != robots.size())
+    throw std::invalid_argument("BasePairsTheWedgesDoNotSeparate: one nominal base per robot");
+  auto lowered = [&](std::size_t i) {
+    const RobotModel& r = robots[i];
+    return !r.wedge.empty() && !r.wedge_margins.empty() && r.wedge_margins.front() < r.collision.base_radius;
+  };
+  std::vector<BasePair> pairs;
+  for (std::size_t i = 0; i < robots.size(); ++i)
+    for (std::size_t j = i + 1; j < robots.size(); ++j) {
+      if (!lowered(i) && !lowered(j)) continue;
+      const double reach = robots[i].collision.base_radius + robots[j].collision.base_radius;
+      const double nominal = (nominal_bases[i] - nominal_bases[j]).norm();
+      pairs.push_back({static_cast<int>(i), static_cast<int>(j), std::min(reach, nominal - 0.01)});
+    }
+  return pairs;
 }
 
 }  // namespace coopmmr::nmpc

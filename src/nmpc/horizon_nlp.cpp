@@ -39,7 +39,7 @@ std::vector<int> Concat(std::vector<int> a, const std::vector<int>& b) {
 
 std::size_t At(int i) { return static_cast<std::size_t>(i); }
 
-enum RowKind { kBaseDynamicsRows = 1, kJointDynamicsRows, kGraspRows, kRobotClearanceRows, kObjectClearanceRows, kPullRows };
+enum RowKind { kBaseDynamicsRows = 1, kJointDynamicsRows, kGraspRows, kRobotClearanceRows, kObjectClearanceRows, kPullRows, kBaseSeparationRows };
 
 }  // namespace
 
@@ -211,6 +211,12 @@ void HorizonNlp::BuildBlocks() {
           {kRobotClearanceRows, k, i});
     }
     add({o, o + 1, o + 3}, ObjectClearanceRows{&model_, faces, obstacles}, {kObjectClearanceRows, k, 0});
+    for (std::size_t p = 0; p < model_.base_pairs.size(); ++p) {
+      const BasePair& pair = model_.base_pairs[p];
+      const int a = StateIndex(pair.first, k), b = StateIndex(pair.second, k);
+      AddInequalities({a, a + 1, b, b + 1}, BaseSeparationRows{pair.separation},
+                      {kBaseSeparationRows, k, static_cast<int>(p)});
+    }
   }
   if (pull_index_ >= 0) AddPullRows();
 }

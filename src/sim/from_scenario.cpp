@@ -51,6 +51,9 @@ nmpc::FormationModel MakeFormationModel(const scenario::Scenario& s,
       r.wedge_margins.push_back(margin(nmpc::GroundPoint(arm, c.x, c.y, j), r.collision.arm_radius));
     m.robots.push_back(std::move(r));
   }
+  std::vector<nmpc::Vec2> bases;
+  for (const auto& c : nominal) bases.emplace_back(c.x, c.y);
+  m.base_pairs = nmpc::BasePairsTheWedgesDoNotSeparate(m.robots, bases);
   return m;
 }
 

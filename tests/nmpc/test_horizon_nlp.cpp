@@ -80,8 +80,10 @@ std::unique_ptr<HorizonNlp> MakeNlp(const Fixture& f, int steps, std::vector<dou
 
 double Scale(double a, double b) { return std::max({1.0, std::abs(a), std::abs(b)}); }
 
-void CheckDerivatives(const std::string& scenario_name, bool pruned_threaded = false, bool evasive = false) {
-  const Fixture f = Make(scenario_name);
+void CheckDerivatives(const std::string& scenario_name, bool pruned_threaded = false, bool evasive = false,
+                      std::vector<BasePair> base_pairs = {}) {
+  Fixture f = Make(scenario_name);
+  f.model.base_pairs = std::move(base_pairs);
   ASSERT_TRUE(f.plan.ok());
   std::vector<double> x;
   const auto nlp = MakeNlp(f, 4, x, 7, pruned_threaded, evasive);
@@ -155,6 +157,11 @@ TEST(HorizonNlp, DerivativesMatchFiniteDifferencesHolonomic) { CheckDerivatives(
 TEST(HorizonNlp, DerivativesMatchFiniteDifferencesPrunedAndThreaded) { CheckDerivatives("paper_sim", true); }
 // The slack enters the softened rows through SoftenedDynamicRows, and the cost.
 TEST(HorizonNlp, DerivativesMatchFiniteDifferencesEvasive) { CheckDerivatives("paper_sim", false, true); }
+// Base separation rows couple two robots' states at a step.
+TEST(HorizonNlp, DerivativesMatchFiniteDifferencesWithBasePairs) {
+  CheckDerivatives("paper_sim", false, false, {{0, 1, 0.4}, {1, 3, 0.5}});
+  CheckDerivatives("paper_sim", true, false, {{0, 1, 0.4}, {1, 3, 0.5}});
+}
 
 // Raising the evasive program's slack by 1 lowers exactly the dynamic rows
 // of steps after hard_dynamic_steps by 1, and raises the cost by its weight.
@@ -240,7 +247,7 @@ TEST(HorizonNlp, RowKeysDecodeToTheirKindStepAndRobot) {
     const HorizonNlp::RowKeyParts parts = HorizonNlp::DecodeKey(key);
     kinds.insert(parts.kind);
     EXPECT_GE(parts.kind, 1);
-    EXPECT_LE(parts.kind, 6);
+    EXPECT_LE(parts.kind, 7);
     EXPECT_GE(parts.step, 0);
     EXPECT_LE(parts.step, steps);
     EXPECT_LT(parts.robot, static_cast<int>(f.model.robots.size()));

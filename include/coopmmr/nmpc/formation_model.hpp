@@ -37,8 +37,20 @@ struct RobotModel {
   int num_inputs() const { return type.num_inputs(); }
 };
 
+/// Two robots whose bases the wedges alone do not keep apart: one of them
+/// keeps a base margin below its radius (a crowded nominal formation), so
+/// the discs may cross their shared side. Every step then also keeps
+/// |p_first - p_second| >= separation between the base centres.
+struct BasePair {
+  int first = 0, second = 0;  ///< robot indices, first < second
+  /// The sum of the base radii, or less where the nominal formation itself
+  /// has the bases closer (its distance less 0.01 m), m.
+  double separation = 0.0;
+};
+
 struct FormationModel {
   std::vector<RobotModel> robots;
+  std::vector<BasePair> base_pairs;        ///< kept apart by their own rows
   std::vector<Vec2> object_footprint;      ///< object frame
   std::vector<ObjectDisc> object_discs;    ///< cover the footprint, object frame
   Vec2 tracking_weights = Vec2::Zero();    ///< W_e diagonal
@@ -64,5 +76,14 @@ FormationState MovedRigidly(const FormationState& s, const Vec2& p, double yaw);
 /// object's centre (the paper divides the periphery equally; this also works
 /// for unequal spacing). Two robots share one plane; one robot has none.
 std::vector<std::vector<WedgeSide>> SelfCollisionWedges(const std::vector<Vec2>& grasp_points);
+
+/// The pairs of robots whose base discs the wedges do not keep apart: those
+/// where either base keeps a margin below its radius from its wedge sides
+/// (robots[i].wedge_margins[0]; a disc inside its own wedge cannot meet one
+/// inside another). Separation min(r_i + r_j, |b_i - b_j| - 0.01) for the
+/// nominal base positions b, so that the nominal formation keeps it.
+/// @throws std::invalid_argument unless one nominal base per robot.
+std::vector<BasePair> BasePairsTheWedgesDoNotSeparate(const std::vector<RobotModel>& robots,
+                                                      const std::vector<Vec2>& nominal_bases);
 
 }  // namespace coopmmr::nmpc

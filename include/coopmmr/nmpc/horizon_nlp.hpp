@@ -8,6 +8,7 @@
 //   dynamics  s_i^{k+1} - RK4(s_i^k, u_i^k) = 0                 k = 0..N-1
 //   grasp     g_i(o^k, s_i^k) = 0 (5 rows)                      k = 1..N
 //   clearance static discs in region P_k, wedges, dynamic discs k = 1..N
+//             base separation of the model's base pairs          k = 1..N
 //   bounds    joint and input limits; o^0, s^0 fixed to the measured state
 // cost:
 //   sum_{k<N} u^T W_u u + e^T W_e e + W_N |e^N|^2,  e^k = o^k_xy - p_r^k.
@@ -185,7 +186,8 @@ class HorizonNlp final : public solver::Nlp {
   const std::vector<std::uint64_t>& RowKeys() const { return row_keys_; }
   static std::uint64_t ShiftKey(std::uint64_t key, int steps);
   /// A row key's parts (kind: 1 base dynamics, 2 joint dynamics, 3 grasp,
-  /// 4 robot clearance, 5 object clearance, 6 pull), for traces.
+  /// 4 robot clearance, 5 object clearance, 6 pull, 7 base separation,
+  /// whose "robot" is the index of the FormationModel::BasePair), for traces.
   struct RowKeyParts {
     int kind = 0, robot = 0, step = 0, region = 0, row = 0;
   };

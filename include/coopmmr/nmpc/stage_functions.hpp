@@ -118,6 +118,25 @@ struct GraspRows {
   void ClosedFormHessian(const double* z, const double* w, double* hess) const;
 };
 
+/// Two base centres kept apart (a FormationModel::BasePair):
+/// z = [x_i, y_i, x_j, y_j]; one inequality separation^2 - |p_i - p_j|^2.
+struct BaseSeparationRows {
+  double separation = 0.0;
+  int num_rows() const { return 1; }
+  int num_vars() const { return 4; }
+  template <typename T>
+  void operator()(const T* z, T* out) const {
+    const T dx = z[0] - z[2], dy = z[1] - z[3];
+    out[0] = separation * separation - (dx * dx + dy * dy);
+  }
+  template <typename T>
+  T Weighted(const T* z, const double* w) const {
+    T out;
+    (*this)(z, &out);
+    return w[0] * out;
+  }
+};
+
 /// Every inequality (<= 0) that keeps one robot clear at one step:
 /// z = [x, y, phi, q_1..q_m, ox, oy, oyaw]. In order:
 ///  static: for each disc (base, then arm points) and face,  a.c + r + d_safe - b;
