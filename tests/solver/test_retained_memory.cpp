@@ -41,15 +41,18 @@ long FaultsOfAReallocatedBlock() {
   return faults;
 }
 
+// Before the test below: the setting is process-wide and cannot be undone,
+// so run in one process (the whole binary at once, as ctest does not) the
+// defaults must be measured first.
+TEST(RetainedMemory, WithGlibcsDefaultsTheSameBlockFaultsInAgain) {
+  if (kOwnAllocator) GTEST_SKIP() << "the sanitizer's allocator is not glibc's";
+  EXPECT_GT(FaultsOfAReallocatedBlock(), 1000);
+}
+
 TEST(RetainedMemory, AFreedLargeBlockIsReusedWithoutFaultingItInAgain) {
   if (kOwnAllocator) GTEST_SKIP() << "the sanitizer's allocator is not glibc's";
   ASSERT_TRUE(RetainFreedMemory());
   EXPECT_LT(FaultsOfAReallocatedBlock(), 64);
-}
-
-TEST(RetainedMemory, WithGlibcsDefaultsTheSameBlockFaultsInAgain) {
-  if (kOwnAllocator) GTEST_SKIP() << "the sanitizer's allocator is not glibc's";
-  EXPECT_GT(FaultsOfAReallocatedBlock(), 1000);
 }
 
 }  // namespace
