@@ -4,8 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
-#include <set>
 
 #include "coopmmr/nmpc/horizon_nlp.hpp"
 #include "coopmmr/robot/formation.hpp"
