@@ -14,6 +14,14 @@
 namespace coopmmr::nmpc {
 namespace {
 
+// Pruned and relaxed clearance rows keep their cheap weighted-sum Hessian;
+// a function without one (the base separation rows) is summed by the jets
+// in either wrapper.
+static_assert(detail::HasWeightedSum<SelectedRows<RobotClearanceRows>>);
+static_assert(detail::HasWeightedSum<SlackRelaxedRows<ObjectClearanceRows>>);
+static_assert(!detail::HasWeightedSum<SelectedRows<BaseSeparationRows>>);
+static_assert(!detail::HasWeightedSum<SlackRelaxedRows<BaseSeparationRows>>);
+
 RobotModel RandomRobot(int joints, std::mt19937& rng) {
   std::uniform_real_distribution<double> length(0.05, 0.3), angle(-std::numbers::pi, std::numbers::pi);
   RobotModel r;

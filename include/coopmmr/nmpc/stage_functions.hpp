@@ -129,12 +129,6 @@ struct BaseSeparationRows {
     const T dx = z[0] - z[2], dy = z[1] - z[3];
     out[0] = separation * separation - (dx * dx + dy * dy);
   }
-  template <typename T>
-  T Weighted(const T* z, const double* w) const {
-    T out;
-    (*this)(z, &out);
-    return w[0] * out;
-  }
 };
 
 /// Every inequality (<= 0) that keeps one robot clear at one step:
@@ -393,8 +387,12 @@ struct SlackRelaxedRows {
     inner(z, out);
     for (int r = first_soft_row; r < num_rows(); ++r) out[r] = out[r] - z[slack_index];
   }
+  /// Only for an inner function with a weighted sum of its own (the jets
+  /// sum the rows otherwise).
   template <typename T>
-  T Weighted(const T* z, const double* w) const {
+  T Weighted(const T* z, const double* w) const
+    requires detail::HasWeightedSum<F>
+  {
     double total = 0.0;
     for (int r = first_soft_row; r < num_rows(); ++r) total += w[r];
     return inner.Weighted(z, w) - total * z[slack_index];
@@ -443,8 +441,12 @@ struct SelectedRows {
     inner(z, all.data());
     for (std::size_t r = 0; r < kept.size(); ++r) out[r] = all[static_cast<std::size_t>(kept[r])];
   }
+  /// Only for an inner function with a weighted sum of its own (the jets
+  /// sum the kept rows otherwise).
   template <typename T>
-  T Weighted(const T* z, const double* w) const {
+  T Weighted(const T* z, const double* w) const
+    requires detail::HasWeightedSum<F>
+  {
     thread_local std::vector<double> all;
     all.assign(static_cast<std::size_t>(inner.num_rows()), 0.0);
     for (std::size_t r = 0; r < kept.size(); ++r) all[static_cast<std::size_t>(kept[r])] = w[r];
