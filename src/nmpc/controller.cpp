@@ -353,6 +353,7 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
 
   solver::SolverOptions solver_options = options_.solver;
   solver_options.max_cpu_time = max_cpu_time;
+  if (kind.soft_from_start) solver_options.barrier = options_.elastic_barrier;
   const UnfinishedSolve* resumed = kind.resumes_unfinished ? Resumed() : nullptr;
   solver::Multipliers warm;
   if (last_) {

@@ -12,6 +12,7 @@
 #include <functional>
 #include <memory>
 #include <numbers>
+#include <optional>
 
 #include "coopmmr/global/from_scenario.hpp"
 #include "coopmmr/io/run_outputs.hpp"
@@ -968,11 +969,13 @@ struct AfterAMoverAppears {
   int ne = 0;
 };
 AfterAMoverAppears PlanAfterAMoverAppears(const scenario::Scenario& s, const Team& team, bool elastic, const Eigen::Vector2d& velocity,
-                                          std::unique_ptr<solver::NlpSolver> solver = nullptr) {
+                                          std::unique_ptr<solver::NlpSolver> solver = nullptr,
+                                          std::optional<solver::BarrierStrategy> elastic_barrier = std::nullopt) {
   AfterAMoverAppears out;
   out.ne = static_cast<int>(std::lround(s.planner.execute / s.planner.dt));
   nmpc::ControllerOptions options = Uncapped(s);
   options.elastic_when_start_breaks_rows = elastic;
+  if (elastic_barrier) options.elastic_barrier = *elastic_barrier;
   nmpc::NmpcController controller(team.model, sim::MakeRoute(team.plan), options,
                                   solver ? std::move(solver) : solver::MakeSolver(s.planner.solver));
   const nmpc::HorizonPlan first = controller.Plan(sim::StartState(s, team.formation.robots), {});
@@ -1010,6 +1013,48 @@ TEST(FailurePaths, AWarmStartThatBreaksADynamicRowIsSolvedAsTheElasticProgram) {
     const nmpc::ObstacleDisc disc =
         step <= e.ne ? e.obstacles[0].Reach(t, s.planner.d_safe_dyn) : e.obstacles[0].Predicted(t, s.planner.d_safe_dyn);
     EXPECT_TRUE(nmpc::KeepsClearOf(team.model, e.plan.states[static_cast<std::size_t>(step)], disc, 1e-5)) << "step " << step;
+  }
+}
+
+// The default backend; records each solve's barrier rule and whether its
+// program is the elastic one (in *calls, which must outlive the controller).
+class BarrierRecordingSolver : public solver::NlpSolver {
+ public:
+  struct Call {
+    solver::BarrierStrategy barrier;
+    bool elastic;
+  };
+  explicit BarrierRecordingSolver(std::vector<Call>* calls) : calls_(calls) {}
+  solver::SolveResult Solve(const solver::Nlp& nlp, const solver::SolverOptions& options, const solver::Multipliers* warm) override {
+    const auto* horizon = dynamic_cast<const nmpc::HorizonNlp*>(&nlp);
+    calls_->push_back({options.barrier, horizon && horizon->slack_index() >= 0 && horizon->data().hard_dynamic_steps == 0});
+    return inner_->Solve(nlp, options, warm);
+  }
+  std::string name() const override { return "barrier recording"; }
+
+ private:
+  std::vector<Call>* calls_;
+  std::unique_ptr<solver::NlpSolver> inner_ = solver::MakeSolver("");
+};
+
+// The head-on mover again: the elastic program is solved with its own
+// barrier rule (monotone by default, or adaptive), every other program with
+// the solver's (monotone), and the elastic plan runs with either rule.
+TEST(FailurePaths, TheElasticProgramIsSolvedWithItsOwnBarrierRule) {
+  const CompareAtStart c;
+  for (const solver::BarrierStrategy rule : {solver::BarrierStrategy::kMonotone, solver::BarrierStrategy::kAdaptive}) {
+    std::vector<BarrierRecordingSolver::Call> calls;
+    const std::optional<solver::BarrierStrategy> given =
+        rule == solver::BarrierStrategy::kMonotone ? std::nullopt : std::optional(rule);
+    const AfterAMoverAppears e = PlanAfterAMoverAppears(c.s, c.team, true, Eigen::Vector2d(-0.1, 0.0),
+                                                        std::make_unique<BarrierRecordingSolver>(&calls), given);
+    ASSERT_TRUE(e.plan.elastic) << "the test's premise is wrong: no elastic plan ran";
+    int elastic_calls = 0;
+    for (const auto& call : calls) {
+      elastic_calls += call.elastic ? 1 : 0;
+      EXPECT_EQ(call.barrier, call.elastic ? rule : solver::BarrierStrategy::kMonotone);
+    }
+    EXPECT_EQ(elastic_calls, 1);
   }
 }
 

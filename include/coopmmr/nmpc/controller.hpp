@@ -189,6 +189,19 @@ struct ControllerOptions {
   /// 75 as the elastic one, which ended with slack <= 2.4e-9 in four. Off
   /// when evasive_slack_weight is 0. Default true.
   bool elastic_when_start_breaks_rows = true;
+  /// The barrier update of the elastic program's solves (every other
+  /// program keeps options.solver.barrier). Its start meets every row but is
+  /// far from its solution (slack 1 m^2 at a weight of 1e6), and the slack
+  /// follows the barrier down. Measured on 206 elastic programs each solved
+  /// both ways to convergence (bench/README.md "Stop 34"), median iterations
+  /// of those feasible both ways, adaptive against monotone: paper_sim at
+  /// T_e = T_c 30 against 51 (12 of 17 against 0 within the ~40 that fit a
+  /// 0.225 s cap; 7 of 7 real-time runs reached with it), uturn_oncoming 36
+  /// against 41, but zigzag_crossers 48 against 42 and hairpin_patrol 101
+  /// against 68; 4 of the 161 feasible monotone were not adaptive, and the
+  /// 200-seed campaign had 27 runs struck while standing against 21-22.
+  /// Default kMonotone.
+  solver::BarrierStrategy elastic_barrier = solver::BarrierStrategy::kMonotone;
   /// When standing would be struck and no plan may run, try before the
   /// escapes the retreat program: the evasive program (every guard kept)
   /// started from the team's last executed steps run backwards, in the
