@@ -196,10 +196,11 @@ struct ControllerOptions {
   /// both ways to convergence (bench/README.md "Stop 34"), median iterations
   /// of those feasible both ways, adaptive against monotone: paper_sim at
   /// T_e = T_c 30 against 51 (12 of 17 against 0 within the ~40 that fit a
-  /// 0.225 s cap; 7 of 7 real-time runs reached with it), uturn_oncoming 36
-  /// against 41, but zigzag_crossers 48 against 42 and hairpin_patrol 101
-  /// against 68; 4 of the 161 feasible monotone were not adaptive, and the
-  /// 200-seed campaign had 27 runs struck while standing against 21-22.
+  /// 0.225 s cap; 10 of 11 real-time runs reached with it, 8 of 13 without),
+  /// uturn_oncoming 36 against 41, but zigzag_crossers 48 against 42 and
+  /// hairpin_patrol 101 against 68; 4 of the 161 feasible monotone were not
+  /// adaptive, and the 200-seed campaign had 27 runs struck while standing
+  /// against 21-22.
   /// Default kMonotone.
   solver::BarrierStrategy elastic_barrier = solver::BarrierStrategy::kMonotone;
   /// When standing would be struck and no plan may run, try before the
