@@ -26,6 +26,9 @@ constexpr double kFallbackShareOfCap = 0.1;
 constexpr double kBrokenStart = 1e-3;
 // Zero inputs integrate to the same state (to rounding): the team stood still.
 constexpr double kStoodStill = 1e-9;
+// m the object may move over a period and still count as standing (in the
+// deadlock it moved 1e-4 m a period).
+constexpr double kMovedLittle = 1e-3;
 // Where the last executed plan ended, to this (largest coordinate
 // difference): the closed loop hands back the plan's step T_e integrated by
 // its own RK4.
@@ -135,8 +138,17 @@ void NmpcController::UpdateReferenceIndex(const Vec2& p) {
     const int elapsed = last_ ? options_.execute_steps : 1;  // steps since the last plan: its T_e, or one stood
     const int max_lead = static_cast<int>(std::lround(options_.reference_lead * options_.horizon_steps));
     const bool lagging = 2 * (nearest_ - before) < elapsed;
+    // A plan ran, the team stayed where it was, and the lead is at its cap:
+    // the reference would stand still too, and every next plan could wait one
+    // step more for the same end (paper_sim at T_e = T_c from t = 70 s, 3 of
+    // 13 real-time runs stood for good). "No new sample reached" instead of
+    // "stood" also caught the t = 60-70 s backups there: 3 of 12 were struck.
+    const bool stood_after_plan = last_ && (p - planned_from_).norm() < kMovedLittle;
+    if (lagging && stood_after_plan && max_lead > 0 && lead_ >= max_lead) standing_lead_ += elapsed;
+    else if (!lagging) standing_lead_ = std::max(0, standing_lead_ - elapsed);
     lead_ = lagging ? std::min(max_lead, lead_ + elapsed) : std::max(0, lead_ - elapsed);
   }
+  planned_from_ = p;
   planned_ = true;
 }
 

@@ -54,18 +54,29 @@ std::vector<int> ReferenceIndices(const Team& team, double lead, int plans) {
   return lambda;
 }
 
-TEST(ReferenceLead, AStandingTeamsReferenceRunsAheadUpToTheLeadAndNoFurther) {
+// Up to the lead while the team lags; past it only because each plan ran
+// and the team still stood, by each period's steps (with lambda fixed there,
+// every next plan could wait a step more for the same end).
+TEST(ReferenceLead, AStandingTeamsReferenceRunsAheadToTheLeadThenOnWhilePlansRun) {
   const Team team;
   ASSERT_TRUE(team.plan.ok());
   const nmpc::ControllerOptions options = sim::MakeControllerOptions(team.s);
   const int max_lead = static_cast<int>(std::lround(0.25 * options.horizon_steps));
   const int step = options.execute_steps;
+  const int last = static_cast<int>(sim::MakeRoute(team.plan).samples.size()) - 1;
   ASSERT_GT(max_lead, 1);
-  const std::vector<int> lambda = ReferenceIndices(team, 0.25, 4);
+  const std::vector<int> lambda = ReferenceIndices(team, 0.25, 6);
   EXPECT_EQ(lambda[0], 0);  // the first plan starts at the nearest sample
   EXPECT_EQ(lambda[1], std::min(max_lead, step));
-  EXPECT_EQ(lambda[2], std::min(max_lead, 2 * step));
-  EXPECT_EQ(lambda[3], max_lead);
+  std::size_t capped = 1;
+  while (capped < lambda.size() && lambda[capped] < max_lead) {
+    EXPECT_EQ(lambda[capped], std::min(max_lead, static_cast<int>(capped) * step));
+    ++capped;
+  }
+  ASSERT_LT(capped + 2, lambda.size()) << "the lead should reach its cap within the plans";
+  EXPECT_EQ(lambda[capped], max_lead);
+  for (std::size_t i = capped + 1; i < lambda.size(); ++i) EXPECT_EQ(lambda[i], std::min(last, lambda[i - 1] + step)) << i;
+  EXPECT_GT(lambda.back(), max_lead);
 }
 
 TEST(ReferenceLead, WithoutALeadTheReferenceIsThePapersNearestSample) {

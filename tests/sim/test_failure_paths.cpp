@@ -12,7 +12,6 @@
 #include <functional>
 #include <memory>
 #include <numbers>
-#include <optional>
 
 #include "coopmmr/global/from_scenario.hpp"
 #include "coopmmr/io/run_outputs.hpp"
@@ -970,12 +969,12 @@ struct AfterAMoverAppears {
 };
 AfterAMoverAppears PlanAfterAMoverAppears(const scenario::Scenario& s, const Team& team, bool elastic, const Eigen::Vector2d& velocity,
                                           std::unique_ptr<solver::NlpSolver> solver = nullptr,
-                                          std::optional<solver::BarrierStrategy> elastic_barrier = std::nullopt) {
+                                          solver::BarrierStrategy elastic_barrier = nmpc::ControllerOptions{}.elastic_barrier) {
   AfterAMoverAppears out;
   out.ne = static_cast<int>(std::lround(s.planner.execute / s.planner.dt));
   nmpc::ControllerOptions options = Uncapped(s);
   options.elastic_when_start_breaks_rows = elastic;
-  if (elastic_barrier) options.elastic_barrier = *elastic_barrier;
+  options.elastic_barrier = elastic_barrier;
   nmpc::NmpcController controller(team.model, sim::MakeRoute(team.plan), options,
                                   solver ? std::move(solver) : solver::MakeSolver(s.planner.solver));
   const nmpc::HorizonPlan first = controller.Plan(sim::StartState(s, team.formation.robots), {});
@@ -1042,12 +1041,11 @@ class BarrierRecordingSolver : public solver::NlpSolver {
 // the solver's (monotone), and the elastic plan runs with either rule.
 TEST(FailurePaths, TheElasticProgramIsSolvedWithItsOwnBarrierRule) {
   const CompareAtStart c;
+  EXPECT_EQ(nmpc::ControllerOptions{}.elastic_barrier, solver::BarrierStrategy::kMonotone);
   for (const solver::BarrierStrategy rule : {solver::BarrierStrategy::kMonotone, solver::BarrierStrategy::kAdaptive}) {
     std::vector<BarrierRecordingSolver::Call> calls;
-    const std::optional<solver::BarrierStrategy> given =
-        rule == solver::BarrierStrategy::kMonotone ? std::nullopt : std::optional(rule);
     const AfterAMoverAppears e = PlanAfterAMoverAppears(c.s, c.team, true, Eigen::Vector2d(-0.1, 0.0),
-                                                        std::make_unique<BarrierRecordingSolver>(&calls), given);
+                                                        std::make_unique<BarrierRecordingSolver>(&calls), rule);
     ASSERT_TRUE(e.plan.elastic) << "the test's premise is wrong: no elastic plan ran";
     int elastic_calls = 0;
     for (const auto& call : calls) {

@@ -90,7 +90,12 @@ struct ControllerOptions {
   /// plan before it ended; at T_e = T_c only its standing first step runs,
   /// and the team stands for good while every solve says "solved"
   /// (paper_sim at T_e = T_c from t = 76 s; docs/algorithms.md section 11).
-  /// Default 0.25 (9 steps on a 36-step horizon).
+  /// Past the cap, while plans run and the team stands (moves less than
+  /// 1 mm a period), the reference goes on by the steps elapsed: at a fixed
+  /// lambda every plan can wait one step more for the same end (3 of 13
+  /// real-time paper_sim runs at T_e = T_c stood for good from t = 70 s; 0 of
+  /// 12 with it, bench/README.md "Stop 34"). Default 0.25 (9 steps on a
+  /// 36-step horizon); 0 is the paper's lambda, with neither.
   double reference_lead = 0.25;
   /// When a plan may not run and dynamic obstacles are about, the evasive
   /// program is tried before the robots stop: the dynamic rows beyond the
@@ -335,7 +340,7 @@ class NmpcController {
   /// Sets nearest_ and lead_ for a horizon starting with the object at p.
   void UpdateReferenceIndex(const Vec2& p);
   /// lambda: the horizon's first reference sample, the nearest one plus the lead.
-  int Lambda() const { return std::min(static_cast<int>(route_.samples.size()) - 1, nearest_ + lead_); }
+  int Lambda() const { return std::min(static_cast<int>(route_.samples.size()) - 1, nearest_ + lead_ + standing_lead_); }
   /// The sample nearest p among the reference_search_window samples from
   /// `from` on (a forward search keeps indices monotone on routes that pass
   /// near themselves).
@@ -438,6 +443,8 @@ class NmpcController {
   std::unique_ptr<solver::NlpSolver> solver_;
   int nearest_ = 0;  ///< the sample nearest the object, searched forward (monotone)
   int lead_ = 0;     ///< ControllerOptions::reference_lead, in samples
+  int standing_lead_ = 0;  ///< the lead beyond its cap while plans run and the team stands
+  Vec2 planned_from_ = Vec2::Zero();  ///< the object where the last horizon started
   bool planned_ = false;
   int region_now_ = 0;  ///< the region the state being planned from was planned in
   /// A solve's last iterate as motion, its multipliers, their rows and its
