@@ -1015,6 +1015,12 @@ TEST(FailurePaths, AWarmStartThatBreaksADynamicRowIsSolvedAsTheElasticProgram) {
   }
 }
 
+// The elastic program: the evasive slack, with every dynamic row soft.
+bool IsElasticProgram(const solver::Nlp& nlp) {
+  const auto* horizon = dynamic_cast<const nmpc::HorizonNlp*>(&nlp);
+  return horizon && horizon->slack_index() >= 0 && horizon->data().hard_dynamic_steps == 0;
+}
+
 // The default backend; records each solve's barrier rule and whether its
 // program is the elastic one (in *calls, which must outlive the controller).
 class BarrierRecordingSolver : public solver::NlpSolver {
@@ -1025,8 +1031,7 @@ class BarrierRecordingSolver : public solver::NlpSolver {
   };
   explicit BarrierRecordingSolver(std::vector<Call>* calls) : calls_(calls) {}
   solver::SolveResult Solve(const solver::Nlp& nlp, const solver::SolverOptions& options, const solver::Multipliers* warm) override {
-    const auto* horizon = dynamic_cast<const nmpc::HorizonNlp*>(&nlp);
-    calls_->push_back({options.barrier, horizon && horizon->slack_index() >= 0 && horizon->data().hard_dynamic_steps == 0});
+    calls_->push_back({options.barrier, IsElasticProgram(nlp)});
     return inner_->Solve(nlp, options, warm);
   }
   std::string name() const override { return "barrier recording"; }
@@ -1080,8 +1085,7 @@ class ElasticOutOfTimeSolver : public solver::NlpSolver {
   explicit ElasticOutOfTimeSolver(int* elastic_solves) : elastic_solves_(elastic_solves) {}
   solver::SolveResult Solve(const solver::Nlp& nlp, const solver::SolverOptions& options, const solver::Multipliers* warm) override {
     solver::SolveResult r = inner_->Solve(nlp, options, warm);
-    const auto* horizon = dynamic_cast<const nmpc::HorizonNlp*>(&nlp);
-    if (horizon && horizon->slack_index() >= 0 && horizon->data().hard_dynamic_steps == 0) {
+    if (IsElasticProgram(nlp)) {
       r.status = solver::SolveStatus::kTimeLimit;
       ++*elastic_solves_;
     }
