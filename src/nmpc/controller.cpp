@@ -305,6 +305,7 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
   const int n = options_.horizon_steps, robots = static_cast<int>(model_.robots.size());
   const int last = static_cast<int>(route_.samples.size()) - 1;
   HorizonPlan plan;
+  if (!(max_cpu_time > 0)) return plan;  // no time left for it: not tried
   const int lambda = Lambda();
   plan.reference_index = lambda;
   plan.nearest_index = nearest_;
@@ -364,7 +365,10 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
   }
 
   solver::SolverOptions solver_options = options_.solver;
-  solver_options.max_cpu_time = max_cpu_time;
+  // The budget is the set-up's and the solve's together, so that the
+  // horizon's programs end within its cap however many there are.
+  solver_options.max_cpu_time = max_cpu_time - plan.setup_seconds;
+  if (!(solver_options.max_cpu_time > 0)) return plan;
   if (kind.soft_from_start) solver_options.barrier = options_.elastic_barrier;
   const UnfinishedSolve* resumed = kind.resumes_unfinished ? Resumed() : nullptr;
   solver::Multipliers warm;
@@ -412,11 +416,13 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
 }
 
 bool NmpcController::TryInstead(HorizonPlan& plan, HorizonPlan other) {
-  other.solve.timing.total += Spent(plan);
+  // Spent of the one kept is then both programs' set-ups and solves.
+  const double both = Spent(plan) + Spent(other);
   if (!other.executable) {
-    plan.solve.timing.total = other.solve.timing.total;  // the time of both, the first plan's status
+    plan.solve.timing.total = both - plan.setup_seconds;  // the first plan's status
     return false;
   }
+  other.solve.timing.total = both - other.setup_seconds;
   plan = std::move(other);
   return true;
 }
@@ -537,7 +543,7 @@ HorizonPlan NmpcController::SolveHardOrElastic(const FormationState& x0, const s
   HorizonPlan hard =
       Solve(x0, obstacles, states, inputs, region_of_step, prune_distance, cap, {.skip_above_start_violation = kBrokenStart});
   if (!hard.skipped_infeasible_start) return hard;
-  HorizonPlan elastic = Solve(x0, obstacles, states, inputs, region_of_step, solver::kInfinity, cap,
+  HorizonPlan elastic = Solve(x0, obstacles, states, inputs, region_of_step, solver::kInfinity, cap - hard.setup_seconds,
                               {.slack_weight = options_.evasive_slack_weight, .soft_from_start = true});
   elastic.solve.timing.total += hard.setup_seconds;
   if (elastic.executable) return elastic;
@@ -633,9 +639,15 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
   const double share = kFallbackShareOfCap * cap;
   HorizonPlan plan = SolveHardOrElastic(x0, obstacles, states, inputs, region_of_step, prune, cap - fallbacks_left * share);
   auto remaining = [&] { return cap - Spent(plan); };
+  // A later program's budget: what is left less the shares of those after
+  // it. Below the floor it is not tried (Solve returns at once): the floor
+  // granted regardless took plans from rest at paper_sim's upper_room strike
+  // to 0.26 s at T_e = T_c, four programs past the cap.
   auto time_left = [&] {
     fallbacks_left = std::max(0, fallbacks_left - 1);
-    return std::max(kLeastShareOfCap * cap, remaining() - fallbacks_left * share);
+    const double floor = kLeastShareOfCap * cap;
+    const double mine = std::max(std::min(floor, remaining()), remaining() - fallbacks_left * share);
+    return mine >= floor ? mine : 0.0;
   };
   // Every use below is for a plan that may not run, so the fallbacks' own
   // flags serve as they are.
@@ -676,9 +688,11 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
   if (!plan.executable && hard_again && plan.full_region_violation > options_.feasibility_tolerance &&
       prune < solver::kInfinity) {
     const double first_time = Spent(plan);
-    plan = Solve(x0, obstacles, states, inputs, region_of_step, solver::kInfinity, time_left());
-    plan.resolved_with_all_faces = true;
-    plan.solve.timing.total += first_time;
+    if (const double again = time_left(); again > 0) {
+      plan = Solve(x0, obstacles, states, inputs, region_of_step, solver::kInfinity, again);
+      plan.resolved_with_all_faces = true;
+      plan.solve.timing.total += first_time;
+    }
   }
   if (!plan.executable && hard_again && !obstacles.empty()) {
     // Another structure before giving up on a hard plan near a dynamic

@@ -471,8 +471,8 @@ class UsesItsWholeCapSolver : public solver::NlpSolver {
 // An obstacle whose reach covers the backup's executed part and whose
 // prediction keeps clear of the team standing (searched for on a grid):
 // no backup may run, and the programs tried after a solve that used its
-// whole cap share that cap with it instead of adding their 5 % floors to it
-// (which broke the period at T_e = T_c).
+// whole cap share that cap with it, set-ups included, instead of adding
+// their 5 % floors and set-ups to it (which broke the period at T_e = T_c).
 TEST(FailurePaths, WhereNoBackupCouldRunTheFallbacksShareThePeriodsCap) {
   const AfterOnePlan t;
   ASSERT_TRUE(t.first.executable);
@@ -491,7 +491,10 @@ TEST(FailurePaths, WhereNoBackupCouldRunTheFallbacksShareThePeriodsCap) {
   ASSERT_GE(caps.size(), 2u) << "no fallback was tried";
   double given = 0;
   for (double c : caps) given += c;
-  EXPECT_LE(given, options.solver.max_cpu_time);
+  EXPECT_LT(given, options.solver.max_cpu_time);
+  // The stand-in reports each solve as using all it was given: what the
+  // horizon's programs took, the last one's set-up included, is the cap's.
+  EXPECT_LE(second.solve.timing.total + second.setup_seconds, options.solver.max_cpu_time * (1 + 1e-12));
 }
 
 // An obstacle the team standing would meet, near enough that its reach
@@ -542,7 +545,9 @@ TEST(FailurePaths, WhereTheBackupMayRunAsTheEscapeTheFirstSolveKeepsTheWholeCap)
   ASSERT_TRUE(controller.Plan(t.x0, {}).executable);
   const nmpc::HorizonPlan second = controller.Plan(t.State(0), found);
   ASSERT_FALSE(caps.empty());
-  EXPECT_EQ(caps.front(), options.solver.max_cpu_time);
+  // The whole cap less the program's set-up (milliseconds; a fallback's
+  // share of this cap would be 100 s).
+  EXPECT_NEAR(caps.front(), options.solver.max_cpu_time, 1.0);
   EXPECT_TRUE(second.backup && second.escape);
 }
 

@@ -23,6 +23,9 @@ namespace coopmmr::nmpc {
 struct ControllerOptions {
   int horizon_steps = 36;  ///< N_h = T_h / dt. Default 36.
   int execute_steps = 12;  ///< T_e / dt, executed of each plan. Default 12.
+  /// Its max_cpu_time caps a warm-started horizon: every program tried for
+  /// it, set-ups included, ends within it (a solver may overrun its last
+  /// iteration's pace).
   solver::SolverOptions solver;
   /// Time cap for a plan made from rest (the first one, and the one after a
   /// failure): the robots stand still meanwhile, so it may exceed T_e.
