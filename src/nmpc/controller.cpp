@@ -311,6 +311,10 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
   plan.nearest_index = nearest_;
   HorizonData data;
   data.steps = n;
+  // Each dynamics row of a plan that runs may be off by the tolerance, and
+  // the robots integrate the inputs: campaign seed 200113 ran a joint 1.7e-9
+  // rad past its limit, which the verifier counts (to 1e-9).
+  data.joint_limit_margin = n * options_.feasibility_tolerance;
   data.initial = x0;
   for (int k = 0; k <= n; ++k) {
     data.reference.push_back(route_.samples[At(std::min(lambda + k, last))]);
@@ -543,7 +547,8 @@ HorizonPlan NmpcController::SolveHardOrElastic(const FormationState& x0, const s
   HorizonPlan hard =
       Solve(x0, obstacles, states, inputs, region_of_step, prune_distance, cap, {.skip_above_start_violation = kBrokenStart});
   if (!hard.skipped_infeasible_start) return hard;
-  HorizonPlan elastic = Solve(x0, obstacles, states, inputs, region_of_step, solver::kInfinity, cap - hard.setup_seconds,
+  const double elastic_prune = options_.prune_elastic_program ? prune_distance : solver::kInfinity;
+  HorizonPlan elastic = Solve(x0, obstacles, states, inputs, region_of_step, elastic_prune, cap - hard.setup_seconds,
                               {.slack_weight = options_.evasive_slack_weight, .soft_from_start = true});
   elastic.solve.timing.total += hard.setup_seconds;
   if (elastic.executable) return elastic;

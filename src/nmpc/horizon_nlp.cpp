@@ -78,7 +78,6 @@ HorizonNlp::HorizonNlp(const FormationModel& model, HorizonData data)
   if (!data_.prune_at.empty() && data_.prune_at.size() != At(num_variables_))
     throw std::invalid_argument("HorizonNlp: prune_at is not a point of the program");
   if (data_.dynamic_slack_weight > 0) {
-    if (!data_.prune_at.empty()) throw std::invalid_argument("HorizonNlp: the evasive program is not pruned");
     slack_index_ = num_variables_++;
   }
   if (data_.pull_weight < 0 || !std::isfinite(data_.pull_weight))
@@ -87,6 +86,8 @@ HorizonNlp::HorizonNlp(const FormationModel& model, HorizonData data)
     throw std::invalid_argument("HorizonNlp: prediction_spread must be >= 0 and finite");
   if (!(data_.standing_safe_seconds >= 0) || !std::isfinite(data_.standing_safe_seconds))
     throw std::invalid_argument("HorizonNlp: standing_safe_seconds must be >= 0 and finite");
+  if (!(data_.joint_limit_margin >= 0) || !std::isfinite(data_.joint_limit_margin))
+    throw std::invalid_argument("HorizonNlp: joint_limit_margin must be >= 0 and finite");
   if (data_.pull_weight > 0 && !data_.pull_faces.empty()) pull_index_ = num_variables_++;
   BuildBlocks();
   BuildPatterns();
@@ -134,8 +135,10 @@ void HorizonNlp::AddInequalities(std::vector<int> vars, F f, RowTag tag) {
     AddBlock(MakeBlock(std::move(vars), num_rows_, std::move(f)), false, tag);
     return;
   }
+  // The evasive program's slack is not part of the guess: its rows are
+  // judged as the hard program's, slack 0, which keeps the most.
   std::vector<double> z, g(At(f.num_rows()));
-  for (int v : vars) z.push_back(data_.prune_at[At(v)]);
+  for (int v : vars) z.push_back(v == slack_index_ ? 0.0 : data_.prune_at[At(v)]);
   f(z.data(), g.data());
   SelectedRows<F> selected{f, {}};
   for (int r = 0; r < f.num_rows(); ++r)
@@ -319,8 +322,10 @@ void HorizonNlp::Bounds(double* x_lo, double* x_hi, double* g_lo, double* g_hi) 
     for (int i = 0; i < n; ++i) {
       const RobotType& t = model_.robots[At(i)].type;
       for (int j = 0; j < t.num_joints(); ++j) {
-        x_lo[StateIndex(i, k) + 3 + j] = t.joint_limits[At(j)].lo;
-        x_hi[StateIndex(i, k) + 3 + j] = t.joint_limits[At(j)].hi;
+        const scenario::Interval& lim = t.joint_limits[At(j)];
+        const double margin = std::min(data_.joint_limit_margin, 0.25 * (lim.hi - lim.lo));
+        x_lo[StateIndex(i, k) + 3 + j] = lim.lo + margin;
+        x_hi[StateIndex(i, k) + 3 + j] = lim.hi - margin;
       }
       if (k == data_.steps) continue;
       const int u = InputIndex(i, k), nb = t.num_base_inputs();

@@ -40,8 +40,9 @@ Fixture Make(const std::string& name) {
 // slack, the last variable).
 std::unique_ptr<HorizonNlp> MakeNlp(const Fixture& f, int steps, std::vector<double>& x, unsigned seed,
                                     bool pruned_threaded = false, bool evasive = false, double prediction_spread = 0.0,
-                                    double standing_safe_seconds = 0.0) {
+                                    double standing_safe_seconds = 0.0, double joint_limit_margin = 0.0) {
   HorizonData d;
+  d.joint_limit_margin = joint_limit_margin;
   d.prediction_spread = prediction_spread;
   d.standing_safe_seconds = standing_safe_seconds;
   d.standing_safe_step = 2;
@@ -157,6 +158,8 @@ TEST(HorizonNlp, DerivativesMatchFiniteDifferencesHolonomic) { CheckDerivatives(
 TEST(HorizonNlp, DerivativesMatchFiniteDifferencesPrunedAndThreaded) { CheckDerivatives("paper_sim", true); }
 // The slack enters the softened rows through SoftenedDynamicRows, and the cost.
 TEST(HorizonNlp, DerivativesMatchFiniteDifferencesEvasive) { CheckDerivatives("paper_sim", false, true); }
+// Pruned, the softened rows go through SelectedRows of SlackRelaxedRows.
+TEST(HorizonNlp, DerivativesMatchFiniteDifferencesPrunedEvasive) { CheckDerivatives("paper_sim", true, true); }
 // Base separation rows couple two robots' states at a step.
 TEST(HorizonNlp, DerivativesMatchFiniteDifferencesWithBasePairs) {
   CheckDerivatives("paper_sim", false, false, {{0, 1, 0.4}, {1, 3, 0.5}});
@@ -202,6 +205,55 @@ TEST(HorizonNlp, EvasiveSlackRelaxesOnlyTheLaterDynamicRows) {
   nlp->Bounds(lo.data(), hi.data(), gl.data(), gu.data());
   EXPECT_EQ(lo.back(), 0.0);
   EXPECT_EQ(hi.back(), solver::kInfinity);
+}
+
+// The evasive program pruned at a guess without its slack (the elastic
+// program's, since stop 35) leaves rows out, and still checks every one of
+// them, softened ones with the slack given: at points far from the guess,
+// with the slack at 0 and above, its full violation is the unpruned
+// program's.
+TEST(HorizonNlp, APrunedEvasiveProgramStillChecksEveryRowWithItsSlack) {
+  const Fixture f = Make("paper_sim");
+  std::vector<double> x_pruned, x_full;
+  const auto pruned = MakeNlp(f, 4, x_pruned, 7, true, true);
+  const auto full = MakeNlp(f, 4, x_full, 7, false, true);
+  ASSERT_EQ(x_pruned, x_full);
+  ASSERT_EQ(pruned->num_variables(), full->num_variables());
+  EXPECT_GT(pruned->num_pruned_rows(), 0);
+  EXPECT_LT(pruned->num_constraints(), full->num_constraints());
+  std::mt19937 rng(11);
+  std::normal_distribution<double> noise(0.0, 0.5);
+  for (int trial = 0; trial < 20; ++trial) {
+    std::vector<double> y = x_full;
+    for (double& v : y) v += noise(rng);
+    y.back() = trial % 2 == 0 ? 0.0 : std::abs(y.back());
+    EXPECT_NEAR(pruned->FullViolation(y), full->FullViolation(y), 1e-12) << trial;
+  }
+}
+
+// The joint positions of steps 1..N are bounded the margin inside their
+// limits; step 0 stays the measured state and every input keeps its limits.
+TEST(HorizonNlp, JointLimitMarginTightensOnlyTheLaterJointPositions) {
+  const Fixture f = Make("paper_sim");
+  std::vector<double> x;
+  const auto exact = MakeNlp(f, 4, x, 7);
+  const auto tight = MakeNlp(f, 4, x, 7, false, false, 0.0, 0.0, 1e-4);
+  const auto n = static_cast<std::size_t>(exact->num_variables()), m = static_cast<std::size_t>(exact->num_constraints());
+  std::vector<double> lo0(n), hi0(n), lo1(n), hi1(n), gl(m), gu(m);
+  exact->Bounds(lo0.data(), hi0.data(), gl.data(), gu.data());
+  tight->Bounds(lo1.data(), hi1.data(), gl.data(), gu.data());
+  std::set<std::size_t> joints;
+  const HorizonLayout layout(f.model, 4);
+  for (int k = 1; k <= 4; ++k)
+    for (int i = 0; i < static_cast<int>(f.model.robots.size()); ++i)
+      for (int j = 0; j < f.model.robots[static_cast<std::size_t>(i)].type.num_joints(); ++j)
+        joints.insert(static_cast<std::size_t>(layout.StateIndex(i, k) + 3 + j));
+  ASSERT_FALSE(joints.empty());
+  for (std::size_t v = 0; v < n; ++v) {
+    const double inward = joints.count(v) ? 1e-4 : 0.0;
+    EXPECT_NEAR(lo1[v] - lo0[v], inward, 1e-12) << v;
+    EXPECT_NEAR(hi0[v] - hi1[v], inward, 1e-12) << v;
+  }
 }
 
 // A prediction spread only widens the dynamic rows' discs: every other row

@@ -211,6 +211,14 @@ struct ControllerOptions {
   /// against 21-22.
   /// Default kMonotone.
   solver::BarrierStrategy elastic_barrier = solver::BarrierStrategy::kMonotone;
+  /// Prune the elastic program's rows as the hard program's (face_prune_distance
+  /// at the warm start, the slack taken as 0; every row checked after). Its
+  /// solves got ~40 % cheaper (compare's four: 52-73 ms -> 27-48 ms; paper_sim
+  /// at T_e = 3 s, solve mean 0.381 -> 0.317 s), but paper_sim at T_e = T_c
+  /// reached in 11 of 14 real-time runs against 13 of 14, and the 200-seed
+  /// campaign came out 167 / 11 / 21 struck against 172 / 9 / 19, both
+  /// within their noise (bench/README.md "Stop 35"). Default false.
+  bool prune_elastic_program = false;
   /// When standing would be struck and no plan may run, try before the
   /// escapes the retreat program: the evasive program (every guard kept)
   /// started from the team's last executed steps run backwards, in the

@@ -65,6 +65,12 @@ std::vector<ObstacleDisc> AlongTheirLines(const std::vector<PredictedObstacle>& 
 struct HorizonData {
   int steps = 0;                                 ///< N >= 1
   FormationState initial;                        ///< the state at k = 0
+  /// rad, >= 0: the joint positions of steps 1..N are bounded this far
+  /// inside their limits. The robots execute the inputs integrated by RK4,
+  /// which differ from the program's states by the dynamics rows' residuals;
+  /// a margin of N times the largest residual a plan may run with keeps the
+  /// executed joints within their limits. Default 0.
+  double joint_limit_margin = 0.0;
   std::vector<Vec2> reference;                   ///< p_r for k = 0..N
   /// Object yaw reference for k = 0..N, or empty (the paper: position only).
   /// With it the cost gains yaw_weight (yaw^k - reference_yaw^k)^2 for
@@ -98,9 +104,10 @@ struct HorizonData {
   /// obstacle that keeps to its line. Default 0 (off).
   double standing_safe_seconds = 0.0;
   int standing_safe_step = 0;
-  /// When not empty (a full point of the program, e.g. the warm start):
-  /// inequality rows with g <= -prune_distance there are left out of the
-  /// program; FullViolation still checks them.
+  /// When not empty (a point of the program without the evasive slack,
+  /// e.g. the warm start): inequality rows with g <= -prune_distance there,
+  /// the slack taken as 0, are left out of the program; FullViolation still
+  /// checks them.
   std::vector<double> prune_at;
   double prune_distance = 0.5;
   /// The route region of each step (k = 0..N), when known: it tells rows
@@ -112,7 +119,6 @@ struct HorizonData {
   /// cost. Its solution keeps the worst predicted intrusion after step
   /// hard_dynamic_steps smallest while every other row stays hard. 0
   /// (default): every row hard, the paper's program.
-  /// @pre prune_at empty when > 0 (std::invalid_argument otherwise).
   double dynamic_slack_weight = 0.0;
   int hard_dynamic_steps = 0;
   /// The pull into the next region: when pull_weight > 0 and pull_faces is
