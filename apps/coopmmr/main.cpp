@@ -72,9 +72,9 @@ int main(int argc, char** argv) {
                 "Byte-identical plan.json and trajectory.csv on every run and machine: solves end on\n"
                 "iteration limits only (no CPU-time caps; not real time), timing_s written as zeros");
   run->add_option("--solve-time-cap", run_flags.solve_time_cap,
-                  "CPU seconds each horizon's solve may take (default: 0.9 T_e; planning from rest 30 s, or\n"
-                  "0.9 T_e when T_e = dt). It caps plans from rest too: one out of time goes on next period\n"
-                  "while the team stands.\n"
+                  "Seconds (wall clock) each horizon's solves may take together, every fallback program and\n"
+                  "NLP set-up included (default: 0.9 T_e; planning from rest 30 s, or 0.9 T_e when T_e = dt).\n"
+                  "It caps plans from rest too: one out of time goes on next period while the team stands.\n"
                   "A larger cap is not real time; it is for slow machines and instrumented builds.")
       ->check(CLI::PositiveNumber);
   run->add_option("--standing-safe", run_flags.standing_safe_seconds,
