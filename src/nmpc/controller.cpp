@@ -420,13 +420,12 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
 }
 
 bool NmpcController::TryInstead(HorizonPlan& plan, HorizonPlan other) {
-  // Spent of the one kept is then both programs' set-ups and solves.
-  const double both = Spent(plan) + Spent(other);
+  // The plan kept carries the other's set-up and solve in its total.
   if (!other.executable) {
-    plan.solve.timing.total = both - plan.setup_seconds;  // the first plan's status
+    plan.solve.timing.total += Spent(other);  // the first plan's status
     return false;
   }
-  other.solve.timing.total = both - other.setup_seconds;
+  other.solve.timing.total += Spent(plan);
   plan = std::move(other);
   return true;
 }
@@ -650,9 +649,8 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
   // to 0.26 s at T_e = T_c, four programs past the cap.
   auto time_left = [&] {
     fallbacks_left = std::max(0, fallbacks_left - 1);
-    const double floor = kLeastShareOfCap * cap;
-    const double mine = std::max(std::min(floor, remaining()), remaining() - fallbacks_left * share);
-    return mine >= floor ? mine : 0.0;
+    const double floor = kLeastShareOfCap * cap, left = remaining();
+    return left < floor ? 0.0 : std::max(floor, left - fallbacks_left * share);
   };
   // Every use below is for a plan that may not run, so the fallbacks' own
   // flags serve as they are.

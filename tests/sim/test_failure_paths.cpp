@@ -974,12 +974,12 @@ struct AfterAMoverAppears {
 };
 AfterAMoverAppears PlanAfterAMoverAppears(const scenario::Scenario& s, const Team& team, bool elastic, const Eigen::Vector2d& velocity,
                                           std::unique_ptr<solver::NlpSolver> solver = nullptr,
-                                          solver::BarrierStrategy elastic_barrier = nmpc::ControllerOptions{}.elastic_barrier) {
+                                          const std::function<void(nmpc::ControllerOptions&)>& adjust = {}) {
   AfterAMoverAppears out;
   out.ne = static_cast<int>(std::lround(s.planner.execute / s.planner.dt));
   nmpc::ControllerOptions options = Uncapped(s);
   options.elastic_when_start_breaks_rows = elastic;
-  options.elastic_barrier = elastic_barrier;
+  if (adjust) adjust(options);
   nmpc::NmpcController controller(team.model, sim::MakeRoute(team.plan), options,
                                   solver ? std::move(solver) : solver::MakeSolver(s.planner.solver));
   const nmpc::HorizonPlan first = controller.Plan(sim::StartState(s, team.formation.robots), {});
@@ -1033,10 +1033,12 @@ class BarrierRecordingSolver : public solver::NlpSolver {
   struct Call {
     solver::BarrierStrategy barrier;
     bool elastic;
+    int pruned_rows;
   };
   explicit BarrierRecordingSolver(std::vector<Call>* calls) : calls_(calls) {}
   solver::SolveResult Solve(const solver::Nlp& nlp, const solver::SolverOptions& options, const solver::Multipliers* warm) override {
-    calls_->push_back({options.barrier, IsElasticProgram(nlp)});
+    const auto* horizon = dynamic_cast<const nmpc::HorizonNlp*>(&nlp);
+    calls_->push_back({options.barrier, IsElasticProgram(nlp), horizon ? horizon->num_pruned_rows() : 0});
     return inner_->Solve(nlp, options, warm);
   }
   std::string name() const override { return "barrier recording"; }
@@ -1054,8 +1056,9 @@ TEST(FailurePaths, TheElasticProgramIsSolvedWithItsOwnBarrierRule) {
   EXPECT_EQ(nmpc::ControllerOptions{}.elastic_barrier, solver::BarrierStrategy::kMonotone);
   for (const solver::BarrierStrategy rule : {solver::BarrierStrategy::kMonotone, solver::BarrierStrategy::kAdaptive}) {
     std::vector<BarrierRecordingSolver::Call> calls;
-    const AfterAMoverAppears e = PlanAfterAMoverAppears(c.s, c.team, true, Eigen::Vector2d(-0.1, 0.0),
-                                                        std::make_unique<BarrierRecordingSolver>(&calls), rule);
+    const AfterAMoverAppears e =
+        PlanAfterAMoverAppears(c.s, c.team, true, Eigen::Vector2d(-0.1, 0.0), std::make_unique<BarrierRecordingSolver>(&calls),
+                               [rule](nmpc::ControllerOptions& o) { o.elastic_barrier = rule; });
     ASSERT_TRUE(e.plan.elastic) << "the test's premise is wrong: no elastic plan ran";
     int elastic_calls = 0;
     for (const auto& call : calls) {
@@ -1063,6 +1066,24 @@ TEST(FailurePaths, TheElasticProgramIsSolvedWithItsOwnBarrierRule) {
       EXPECT_EQ(call.barrier, call.elastic ? rule : solver::BarrierStrategy::kMonotone);
     }
     EXPECT_EQ(elastic_calls, 1);
+  }
+}
+
+// The head-on mover again: the elastic program keeps every row by default
+// and is pruned as the hard one is with prune_elastic_program; its plan
+// runs either way.
+TEST(FailurePaths, TheElasticProgramIsPrunedOnlyWhenAsked) {
+  const CompareAtStart c;
+  for (const bool prune : {false, true}) {
+    std::vector<BarrierRecordingSolver::Call> calls;
+    const AfterAMoverAppears e =
+        PlanAfterAMoverAppears(c.s, c.team, true, Eigen::Vector2d(-0.1, 0.0), std::make_unique<BarrierRecordingSolver>(&calls),
+                               [prune](nmpc::ControllerOptions& o) { o.prune_elastic_program = prune; });
+    ASSERT_TRUE(e.plan.elastic) << "the test's premise is wrong: no elastic plan ran";
+    const auto elastic = std::find_if(calls.begin(), calls.end(), [](const auto& call) { return call.elastic; });
+    ASSERT_NE(elastic, calls.end());
+    if (prune) EXPECT_GT(elastic->pruned_rows, 0);
+    else EXPECT_EQ(elastic->pruned_rows, 0);
   }
 }
 
