@@ -1,5 +1,6 @@
 #include "coopmmr/geometry/dilation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <optional>
@@ -202,12 +203,61 @@ MultiPolygon DilateObstacles(const std::vector<Polygon>& obstacles, double radiu
   return UniteObstacles(dilated);
 }
 
+namespace {
+
+// The obstacles that are islands in the box: no holes of their own, strictly
+// inside it, and meeting no other obstacle. Each lies in the interior of one
+// piece of (box \ the others) and is simply a hole of that piece.
+std::vector<bool> Islands(const Box& box, const MultiPolygon& obstacles) {
+  std::vector<bool> island(obstacles.size(), false);
+  const BoxTree tree = PolygonBoxTree(obstacles);
+  for (std::size_t i = 0; i < obstacles.size(); ++i) {
+    const Polygon& o = obstacles[i];
+    const Box envelope = bg::return_envelope<Box>(o);
+    if (!o.inners().empty() || !(envelope.min_corner().array() > box.min_corner().array()).all() ||
+        !(envelope.max_corner().array() < box.max_corner().array()).all())
+      continue;
+    island[i] = true;
+    for (auto it = tree.qbegin(bg::index::intersects(envelope)); it != tree.qend() && island[i]; ++it)
+      if (it->second != i && bg::intersects(o, obstacles[it->second])) island[i] = false;
+  }
+  return island;
+}
+
+}  // namespace
+
 MultiPolygon FreeSpace(const Box& workspace, const MultiPolygon& dilated, double radius) {
   const Vec2 lo = workspace.min_corner() + Vec2(radius, radius);
   const Vec2 hi = workspace.max_corner() - Vec2(radius, radius);
   MultiPolygon free;
   if (lo.x() >= hi.x() || lo.y() >= hi.y()) return free;
-  bg::difference(ToPolygon(Box(lo, hi)), dilated, free);
+  // Boost's difference only copies islands in as holes, but its cost grows
+  // with them (grid_128_10's 790 holes: 42 ms); it gets the others alone.
+  const Box box(lo, hi);
+  const std::vector<bool> island = Islands(box, dilated);
+  MultiPolygon others;
+  for (std::size_t i = 0; i < dilated.size(); ++i)
+    if (!island[i]) others.push_back(dilated[i]);
+  if (others.empty()) free.push_back(ToPolygon(box));
+  else bg::difference(ToPolygon(box), others, free);
+  // Each island's piece is found among the pieces as the overlay gave them:
+  // testing against pieces already holding islands cost grid_128_10 40 ms.
+  // With one piece and no hole in it there is nothing to find.
+  std::vector<std::size_t> piece_of(dilated.size(), 0);
+  const bool one_piece = free.size() == 1 && free.front().inners().empty();
+  for (std::size_t i = 0; i < dilated.size() && !one_piece; ++i) {
+    if (!island[i]) continue;
+    const Vec2& inside = dilated[i].outer().front();
+    const auto piece = std::find_if(free.begin(), free.end(), [&](const Polygon& f) { return bg::within(inside, f); });
+    if (piece == free.end()) {  // rounding in the overlay above: the general way
+      free.clear();
+      bg::difference(ToPolygon(box), dilated, free);
+      return free;
+    }
+    piece_of[i] = static_cast<std::size_t>(piece - free.begin());
+  }
+  for (std::size_t i = 0; i < dilated.size(); ++i)
+    if (island[i]) free[piece_of[i]].inners().emplace_back(dilated[i].outer().rbegin(), dilated[i].outer().rend());
   return free;
 }
 

@@ -360,9 +360,7 @@ std::vector<ConvexRegion> BuildRegions(const GlobalProblem& p, const MultiPolygo
 
 // Free space among the obstacles as given: the views' visibility.
 MultiPolygon RawFreeSpace(const geometry::Box& workspace, const std::vector<Polygon>& obstacles) {
-  MultiPolygon free0;
-  bg::difference(geometry::ToPolygon(workspace), geometry::UniteObstacles(obstacles), free0);
-  return free0;
+  return geometry::FreeSpace(workspace, geometry::UniteObstacles(obstacles), 0.0);
 }
 
 }  // namespace

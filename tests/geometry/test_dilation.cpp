@@ -128,5 +128,77 @@ TEST(FreeSpace, ShrinksTheWorkspaceByTheRadius) {
   EXPECT_TRUE(FreeSpace(Box(Vec2(0, 0), Vec2(4, 3)), {}, 1.6).empty());
 }
 
+// FreeSpace as the one general overlay gives it: the reference the
+// islands' short cut must match.
+MultiPolygon BoostFreeSpace(const Box& workspace, const MultiPolygon& dilated, double radius) {
+  MultiPolygon free;
+  bg::difference(ToPolygon(Box(workspace.min_corner() + Vec2(radius, radius),
+                               workspace.max_corner() - Vec2(radius, radius))),
+                 dilated, free);
+  return free;
+}
+
+void ExpectSameRegion(const MultiPolygon& got, const MultiPolygon& want, const Box& box) {
+  EXPECT_TRUE(bg::is_valid(got));
+  EXPECT_EQ(got.size(), want.size());
+  std::size_t got_holes = 0, want_holes = 0;
+  for (const Polygon& p : got) got_holes += p.inners().size();
+  for (const Polygon& p : want) want_holes += p.inners().size();
+  EXPECT_EQ(got_holes, want_holes);
+  EXPECT_NEAR(bg::area(got), bg::area(want), 1e-9 * (1 + bg::area(want)));
+  const Vec2 lo = box.min_corner(), span = box.max_corner() - lo;
+  for (int i = 0; i <= 60; ++i)
+    for (int j = 0; j <= 60; ++j) {
+      const Vec2 x = lo + Vec2(span.x() * i / 60.0, span.y() * j / 60.0);
+      EXPECT_EQ(bg::covered_by(x, got), bg::covered_by(x, want)) << x.x() << ", " << x.y();
+    }
+}
+
+TEST(FreeSpace, IslandsBecomeHolesOfThePieceAroundThem) {
+  // A wall across the room (two pieces), a ring-shaped obstacle whose
+  // courtyard is a piece of its own with an island inside, a free-standing
+  // island in each half, one touching the border and one crossing it.
+  const Box room(Vec2(0, 0), Vec2(20, 10));
+  Polygon ring = ToPolygon(VertexList{{12, 2}, {18, 2}, {18, 8}, {12, 8}});
+  ring.inners().push_back(ToPolygon(VertexList{{13, 3}, {13, 7}, {17, 7}, {17, 3}}).outer());
+  bg::correct(ring);
+  const MultiPolygon obstacles{
+      ToPolygon(VertexList{{9, 0}, {10, 0}, {10, 10}, {9, 10}}),        // wall: two pieces
+      ring,                                                            // courtyard
+      ToPolygon(VertexList{{14.5, 4.5}, {15.5, 4.5}, {15, 5.5}}),       // island in the courtyard
+      ToPolygon(VertexList{{2, 2}, {4, 2}, {4, 4}, {3, 5}, {2, 4}}),    // island, left half
+      ToPolygon(VertexList{{5, 6}, {7, 6}, {7, 8}}),                    // island, left half
+      ToPolygon(VertexList{{10.5, 8.5}, {11.5, 8.5}, {11.5, 9.5}}),     // island, right half
+      ToPolygon(VertexList{{0, 8}, {1, 8}, {1, 9}}),                    // on the border
+      ToPolygon(VertexList{{19.5, 0.5}, {21, 0.5}, {21, 1.5}})};         // across the border
+  for (double radius : {0.0, 0.25}) {
+    const MultiPolygon got = FreeSpace(room, obstacles, radius);
+    ExpectSameRegion(got, BoostFreeSpace(room, obstacles, radius), room);
+    EXPECT_EQ(got.size(), 3u);  // left, right, courtyard
+  }
+}
+
+TEST(FreeSpace, TouchingObstaclesAreNotIslands) {
+  // Two squares sharing a corner: taken as holes each, they would make an
+  // invalid polygon; they go through the overlay instead.
+  const Box room(Vec2(0, 0), Vec2(10, 10));
+  const MultiPolygon obstacles{ToPolygon(VertexList{{2, 2}, {4, 2}, {4, 4}, {2, 4}}),
+                               ToPolygon(VertexList{{4, 4}, {6, 4}, {6, 6}, {4, 6}})};
+  ExpectSameRegion(FreeSpace(room, obstacles, 0.0), BoostFreeSpace(room, obstacles, 0.0), room);
+}
+
+TEST(FreeSpace, MatchesTheGeneralOverlayOnRandomDilatedMaps) {
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    const auto m = scenario::GenerateRandomMap(seed, {.num_obstacles = 25});
+    std::vector<Polygon> obstacles;
+    for (const auto& o : m.obstacles) obstacles.push_back(ToPolygon(o));
+    for (double r : {0.0, 0.2}) {
+      const MultiPolygon dilated = DilateObstacles(obstacles, r);
+      SCOPED_TRACE(::testing::Message() << "seed " << seed << ", r " << r);
+      ExpectSameRegion(FreeSpace(m.workspace, dilated, r), BoostFreeSpace(m.workspace, dilated, r), m.workspace);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace coopmmr::geometry

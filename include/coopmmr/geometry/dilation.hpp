@@ -34,7 +34,10 @@ MultiPolygon UniteObstacles(const std::vector<Polygon>& obstacles);
 /// Where a disc of `radius` centred at a point stays clear of the obstacles
 /// and inside the workspace (the border is a wall):
 ///   F = shrink(workspace, radius) \ O_dil.
-/// Possibly several components, with holes.
+/// Possibly several components, with holes. Obstacles strictly inside the
+/// shrunk workspace that meet no other and have no holes are copied in as
+/// holes of the piece around them; only the rest go through Boost's
+/// difference, whose cost grows with the holes (the same region either way).
 MultiPolygon FreeSpace(const Box& workspace, const MultiPolygon& dilated_obstacles, double radius);
 
 }  // namespace coopmmr::geometry
