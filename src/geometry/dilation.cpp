@@ -234,6 +234,14 @@ MultiPolygon FreeSpace(const Box& workspace, const MultiPolygon& dilated, double
   // Boost's difference only copies islands in as holes, but its cost grows
   // with them (grid_128_10's 790 holes: 42 ms); it gets the others alone.
   const Box box(lo, hi);
+  // Below this many obstacles the overlay is cheap and the islands' tests
+  // (an R-tree, Boost's intersects) cost a fresh process more than they save:
+  // paper_sim's cold plan went 1.45 -> 1.56 ms with them.
+  constexpr std::size_t kObstaclesForIslands = 64;
+  if (dilated.size() < kObstaclesForIslands) {
+    bg::difference(ToPolygon(box), dilated, free);
+    return free;
+  }
   const std::vector<bool> island = Islands(box, dilated);
   MultiPolygon others;
   for (std::size_t i = 0; i < dilated.size(); ++i)

@@ -38,6 +38,9 @@ MultiPolygon UniteObstacles(const std::vector<Polygon>& obstacles);
 /// shrunk workspace that meet no other and have no holes are copied in as
 /// holes of the piece around them; only the rest go through Boost's
 /// difference, whose cost grows with the holes (the same region either way).
+/// @pre the obstacles are a valid multi-polygon (none overlaps another;
+///      they may touch at points), as DilateObstacles and UniteObstacles
+///      return them.
 MultiPolygon FreeSpace(const Box& workspace, const MultiPolygon& dilated_obstacles, double radius);
 
 }  // namespace coopmmr::geometry
