@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <boost/function_output_iterator.hpp>
 #include <queue>
+#include <span>
 #include <cmath>
 
 #include "coopmmr/geometry/box_tree.hpp"
@@ -141,6 +142,35 @@ struct Node {
 //   (from its predecessor to v), the corner's ring neighbours lie left of
 //   (or on) both lines, so the bend hugs the obstacle; otherwise cutting the
 //   corner is shorter and free. Going straight on passes.
+// A cell of nodes: its members' bounding box as centre and half extents.
+struct NodeBox {
+  Vec2 center, half;
+};
+
+// Relative slack for rounding in the box tests (far above double's, far
+// below anything that decides a cell).
+constexpr double kRounding = 1e-12;
+
+// [lo, hi] of a . (v - o) over the box.
+std::pair<double, double> Range(const Vec2& a, const Vec2& o, const NodeBox& box) {
+  const double mid = a.dot(box.center - o), spread = std::abs(a.x()) * box.half.x() + std::abs(a.y()) * box.half.y();
+  return {mid - spread, mid + spread};
+}
+
+// The sign the whole range has beyond +-tolerance, else 0.
+int Sure(const std::pair<double, double>& range, double tolerance) {
+  if (range.first > tolerance) return 1;
+  if (range.second < -tolerance) return -1;
+  return 0;
+}
+
+// The side SideOf(Orient(u, v, u + e), |v - u|) gives every v in the box, or
+// 0 where it may differ: Orient(u, v, u + e) = (e.y, -e.x) . (v - u), and
+// `reach` bounds |v - u| there.
+int SureSide(const Vec2& u, const Vec2& e, const NodeBox& box, double reach) {
+  return Sure(Range(Vec2(e.y(), -e.x()), u, box), kTouch * reach + kRounding * reach * e.norm());
+}
+
 class EdgeFilter {
  public:
   EdgeFilter(const Node& u, const Node* from) : u_(u), from_(u.on_ring ? from : nullptr) {
@@ -168,6 +198,23 @@ class EdgeFilter {
     if (!v.on_ring) return true;
     return SideOf(Orient(v.p, u_.p, v.prev), len) * SideOf(Orient(v.p, u_.p, v.next), len) >= 0;
   }
+  // False only where PassesAtU fails for every v in the box: each of its
+  // sides is the sign of a function linear in v, so a box wholly beyond a
+  // line (by more than SideOf's tolerance and any rounding) has one sign.
+  bool MayPassIn(const NodeBox& box) const {
+    const double reach = (box.center - u_.p).norm() + box.half.norm();  // >= |v - u| in the box
+    int prev = 0, next = 0;
+    if (u_.on_ring) {
+      prev = SureSide(u_.p, u_.prev - u_.p, box, reach);
+      next = SureSide(u_.p, u_.next - u_.p, box, reach);
+      if (prev * next < 0) return false;
+    }
+    if (from_ == nullptr) return true;
+    const Vec2 in = u_.p - from_->p;
+    const double from_reach = (box.center - from_->p).norm() + box.half.norm();
+    const int turn = Sure(Range(Perp(in), from_->p, box), kTouch * in_len_ + kRounding * in_len_ * from_reach);
+    return turn == 0 || (in_prev_ * turn >= 0 && prev * turn >= 0 && in_next_ * turn >= 0 && next * turn >= 0);
+  }
 
  private:
   const Node& u_;
@@ -175,6 +222,62 @@ class EdgeFilter {
   double in_len_ = 0.0;
   int in_prev_ = 0, in_next_ = 0;
 };
+
+// The nodes bucketed in a uniform grid of about kNodesPerCell each (empty
+// cells dropped), each cell's members in index order with their bounding
+// box, so a pop can pass over whole cells (EdgeFilter::MayPassIn).
+class NodeGrid {
+ public:
+  explicit NodeGrid(const std::vector<Vec2>& position) {
+    constexpr std::size_t kNodesPerCell = 32;
+    const std::size_t n = position.size();
+    Vec2 lo = position.front(), hi = lo;
+    for (const Vec2& p : position) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    const Vec2 span = hi - lo;
+    const double cells = std::max<double>(1.0, static_cast<double>(n / kNodesPerCell));
+    const double side = std::sqrt(std::max(span.x(), 1e-12) * std::max(span.y(), 1e-12) / cells);
+    const auto count = [&](double extent) { return static_cast<std::size_t>(std::clamp(std::ceil(extent / side), 1.0, 1e6)); };
+    const std::size_t nx = count(span.x()), ny = count(span.y());
+    const auto index = [&](double offset, std::size_t size) {
+      return std::min(size - 1, static_cast<std::size_t>(std::max(0.0, offset / side)));
+    };
+    std::vector<std::size_t> cell(n), begin(nx * ny + 1, 0);
+    for (std::size_t v = 0; v < n; ++v) {
+      cell[v] = index(position[v].x() - lo.x(), nx) + nx * index(position[v].y() - lo.y(), ny);
+      ++begin[cell[v] + 1];
+    }
+    for (std::size_t k = 0; k < nx * ny; ++k) begin[k + 1] += begin[k];
+    order_.resize(n);
+    std::vector<std::size_t> fill(begin.begin(), begin.end() - 1);
+    for (std::size_t v = 0; v < n; ++v) order_[fill[cell[v]]++] = v;  // v ascending: members in index order
+    for (std::size_t k = 0; k < nx * ny; ++k) {
+      if (begin[k] == begin[k + 1]) continue;
+      Vec2 a = position[order_[begin[k]]], b = a;
+      for (std::size_t i = begin[k]; i < begin[k + 1]; ++i) {
+        a = a.cwiseMin(position[order_[i]]);
+        b = b.cwiseMax(position[order_[i]]);
+      }
+      boxes_.push_back({0.5 * (a + b), 0.5 * (b - a)});
+      begin_.push_back(begin[k]);
+      end_.push_back(begin[k + 1]);
+    }
+  }
+  std::size_t cells() const { return boxes_.size(); }
+  const NodeBox& box(std::size_t k) const { return boxes_[k]; }
+  std::span<const std::size_t> members(std::size_t k) const { return {order_.data() + begin_[k], end_[k] - begin_[k]}; }
+
+ private:
+  std::vector<std::size_t> order_, begin_, end_;
+  std::vector<NodeBox> boxes_;
+};
+
+// Distance from p to the box (0 inside).
+double DistanceToBox(const Vec2& p, const NodeBox& box) {
+  return ((p - box.center).cwiseAbs() - box.half).cwiseMax(0.0).norm();
+}
 
 std::vector<Node> CollectNodes(const MultiPolygon& region) {
   std::vector<Node> nodes;
@@ -220,6 +323,7 @@ ShortestPathResult ShortestPath(const MultiPolygon& free_space, const Vec2& star
   for (std::size_t v = 0; v < n; ++v) position[v] = nodes[v].p;
   std::vector<double> to_goal(n);
   for (std::size_t v = 0; v < n; ++v) to_goal[v] = (goal - nodes[v].p).norm();
+  const NodeGrid grid(position);
   std::vector<double> dist(n, std::numeric_limits<double>::infinity());
   std::vector<std::size_t> pred(n, n);
   std::vector<char> closed(n, 0);
@@ -237,22 +341,30 @@ ShortestPathResult ShortestPath(const MultiPolygon& free_space, const Vec2& star
     const EdgeFilter filter(nodes[u], pred[u] != n ? &nodes[pred[u]] : nullptr);
     const Vec2 at_u = nodes[u].p;
     const double dist_u = dist[u], dist_goal = dist[goal_node];
-    for (std::size_t v = 0; v < n; ++v) {
-      // The first filters read only the node's position and the search's
-      // arrays (a 33704-node grid streamed the whole Node, 64 bytes, per
-      // node and pop); the ring neighbours only for the few that pass.
-      if (closed[v]) continue;
-      const double len = (position[v] - at_u).norm();
-      const double through_u = dist_u + len;
-      if (through_u >= dist[v]) continue;
-      // No path through v can beat the goal's current one.
-      if (through_u + to_goal[v] >= dist_goal) continue;
-      if (!filter.PassesAtU(position[v], len) || !filter.PassesAtV(nodes[v], len)) continue;
-      if (!SegmentInIndexedRegion(index, nodes[u].p, nodes[v].p, scratch)) continue;
-      ++edges;
-      dist[v] = through_u;
-      pred[v] = u;
-      open.push({through_u + to_goal[v], v});
+    // Cells no edge out of u can use are passed over whole: those beyond
+    // the tangent and bend lines at u, and those no path through which can
+    // beat the goal's current one (grid_128_10: 33653 nodes per pop before).
+    // The order of the nodes within a pop does not change the search.
+    for (std::size_t k = 0; k < grid.cells(); ++k) {
+      const NodeBox& box = grid.box(k);
+      if (!filter.MayPassIn(box)) continue;
+      if (dist_u + DistanceToBox(at_u, box) + DistanceToBox(goal, box) >= dist_goal * (1 + kRounding)) continue;
+      for (const std::size_t v : grid.members(k)) {
+        // The first filters read only the node's position and the search's
+        // arrays; the ring neighbours only for the few that pass.
+        if (closed[v]) continue;
+        const double len = (position[v] - at_u).norm();
+        const double through_u = dist_u + len;
+        if (through_u >= dist[v]) continue;
+        // No path through v can beat the goal's current one.
+        if (through_u + to_goal[v] >= dist_goal) continue;
+        if (!filter.PassesAtU(position[v], len) || !filter.PassesAtV(nodes[v], len)) continue;
+        if (!SegmentInIndexedRegion(index, nodes[u].p, nodes[v].p, scratch)) continue;
+        ++edges;
+        dist[v] = through_u;
+        pred[v] = u;
+        open.push({through_u + to_goal[v], v});
+      }
     }
   }
   result.graph_nodes = static_cast<int>(n);
