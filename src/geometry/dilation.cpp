@@ -205,23 +205,35 @@ MultiPolygon DilateObstacles(const std::vector<Polygon>& obstacles, double radiu
 
 namespace {
 
-// The obstacles that are islands in the box: no holes of their own, strictly
-// inside it, and meeting no other obstacle. Each lies in the interior of one
-// piece of (box \ the others) and is simply a hole of that piece.
+// The obstacles that are islands in the box: no holes of their own and
+// strictly inside it. The obstacles are a valid multi-polygon, so an island
+// meets another at most at points, lies in the interior of one piece of
+// (box \ the others) and is simply a hole of that piece. (Testing each
+// against its neighbours with Boost's intersects cost the drawn warehouse's
+// views' free space 98 ms, five times the overlay it spared.)
 std::vector<bool> Islands(const Box& box, const MultiPolygon& obstacles) {
   std::vector<bool> island(obstacles.size(), false);
-  const BoxTree tree = PolygonBoxTree(obstacles);
   for (std::size_t i = 0; i < obstacles.size(); ++i) {
-    const Polygon& o = obstacles[i];
-    const Box envelope = bg::return_envelope<Box>(o);
-    if (!o.inners().empty() || !(envelope.min_corner().array() > box.min_corner().array()).all() ||
-        !(envelope.max_corner().array() < box.max_corner().array()).all())
-      continue;
-    island[i] = true;
-    for (auto it = tree.qbegin(bg::index::intersects(envelope)); it != tree.qend() && island[i]; ++it)
-      if (it->second != i && bg::intersects(o, obstacles[it->second])) island[i] = false;
+    const Box envelope = bg::return_envelope<Box>(obstacles[i]);
+    island[i] = obstacles[i].inners().empty() && (envelope.min_corner().array() > box.min_corner().array()).all() &&
+                (envelope.max_corner().array() < box.max_corner().array()).all();
   }
   return island;
+}
+
+// The piece of `pieces` whose interior holds x, given that exactly one does:
+// among the pieces whose boxes hold x, every one but the largest is tested
+// and the largest is what is left (the drawn warehouse's outer ring has
+// thousands of vertices). pieces.size() when the boxes hold x in none.
+std::size_t PieceHolding(const Vec2& x, const MultiPolygon& pieces, const std::vector<Box>& boxes) {
+  const std::size_t none = pieces.size();
+  std::size_t largest = none;
+  for (std::size_t k = 0; k < pieces.size(); ++k)
+    if (bg::covered_by(x, boxes[k]) && (largest == none || bg::num_points(pieces[k]) > bg::num_points(pieces[largest])))
+      largest = k;
+  for (std::size_t k = 0; k < pieces.size(); ++k)
+    if (k != largest && bg::covered_by(x, boxes[k]) && bg::within(x, pieces[k])) return k;
+  return largest;
 }
 
 }  // namespace
@@ -234,9 +246,9 @@ MultiPolygon FreeSpace(const Box& workspace, const MultiPolygon& dilated, double
   // Boost's difference only copies islands in as holes, but its cost grows
   // with them (grid_128_10's 790 holes: 42 ms); it gets the others alone.
   const Box box(lo, hi);
-  // Below this many obstacles the overlay is cheap and the islands' tests
-  // (an R-tree, Boost's intersects) cost a fresh process more than they save:
-  // paper_sim's cold plan went 1.45 -> 1.56 ms with them.
+  // Below this many obstacles the overlay is cheap, and the islands' way
+  // (with an R-tree and Boost's intersects, as first written) made
+  // paper_sim's cold plan 1.45 -> 1.56 ms.
   constexpr std::size_t kObstaclesForIslands = 64;
   if (dilated.size() < kObstaclesForIslands) {
     bg::difference(ToPolygon(box), dilated, free);
@@ -250,19 +262,17 @@ MultiPolygon FreeSpace(const Box& workspace, const MultiPolygon& dilated, double
   else bg::difference(ToPolygon(box), others, free);
   // Each island's piece is found among the pieces as the overlay gave them:
   // testing against pieces already holding islands cost grid_128_10 40 ms.
-  // With one piece and no hole in it there is nothing to find.
   std::vector<std::size_t> piece_of(dilated.size(), 0);
-  const bool one_piece = free.size() == 1 && free.front().inners().empty();
-  for (std::size_t i = 0; i < dilated.size() && !one_piece; ++i) {
+  std::vector<Box> boxes;
+  for (const Polygon& f : free) boxes.push_back(bg::return_envelope<Box>(f));
+  for (std::size_t i = 0; i < dilated.size() && free.size() != 1; ++i) {
     if (!island[i]) continue;
-    const Vec2& inside = dilated[i].outer().front();
-    const auto piece = std::find_if(free.begin(), free.end(), [&](const Polygon& f) { return bg::within(inside, f); });
-    if (piece == free.end()) {  // rounding in the overlay above: the general way
+    piece_of[i] = PieceHolding(dilated[i].outer().front(), free, boxes);
+    if (piece_of[i] == free.size()) {  // rounding in the overlay above: the general way
       free.clear();
       bg::difference(ToPolygon(box), dilated, free);
       return free;
     }
-    piece_of[i] = static_cast<std::size_t>(piece - free.begin());
   }
   for (std::size_t i = 0; i < dilated.size(); ++i)
     if (island[i]) free[piece_of[i]].inners().emplace_back(dilated[i].outer().rbegin(), dilated[i].outer().rend());

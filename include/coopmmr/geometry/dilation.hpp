@@ -34,10 +34,11 @@ MultiPolygon UniteObstacles(const std::vector<Polygon>& obstacles);
 /// Where a disc of `radius` centred at a point stays clear of the obstacles
 /// and inside the workspace (the border is a wall):
 ///   F = shrink(workspace, radius) \ O_dil.
-/// Possibly several components, with holes. Obstacles strictly inside the
-/// shrunk workspace that meet no other and have no holes are copied in as
-/// holes of the piece around them; only the rest go through Boost's
-/// difference, whose cost grows with the holes (the same region either way).
+/// Possibly several components, with holes. On maps of 64 obstacles or
+/// more, those strictly inside the shrunk workspace and without holes are
+/// copied in as holes of the piece around them; only the rest go through
+/// Boost's difference, whose cost grows with the holes (the same region
+/// either way).
 /// @pre the obstacles are a valid multi-polygon (none overlaps another;
 ///      they may touch at points), as DilateObstacles and UniteObstacles
 ///      return them.
