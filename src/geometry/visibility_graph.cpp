@@ -133,15 +133,6 @@ struct Node {
   bool on_ring = false;
 };
 
-// The two geometric filters on an edge u -> v out of a popped node u, with
-// what depends only on u (its incoming line) computed once per pop and the
-// sides of u's and v's ring neighbours against the line uv once per edge:
-// - a line through a ring vertex can be part of a shortest path only if
-//   both of the vertex's neighbours lie on one side of it (or on it);
-// - a shortest path bends at a vertex only around it: turning left at u
-//   (from its predecessor to v), the corner's ring neighbours lie left of
-//   (or on) both lines, so the bend hugs the obstacle; otherwise cutting the
-//   corner is shorter and free. Going straight on passes.
 // A cell of nodes: its members' bounding box as centre and half extents.
 struct NodeBox {
   Vec2 center, half;
@@ -171,6 +162,15 @@ int SureSide(const Vec2& u, const Vec2& e, const NodeBox& box, double reach) {
   return Sure(Range(Vec2(e.y(), -e.x()), u, box), kTouch * reach + kRounding * reach * e.norm());
 }
 
+// The two geometric filters on an edge u -> v out of a popped node u, with
+// what depends only on u (its incoming line) computed once per pop and the
+// sides of u's and v's ring neighbours against the line uv once per edge:
+// - a line through a ring vertex can be part of a shortest path only if
+//   both of the vertex's neighbours lie on one side of it (or on it);
+// - a shortest path bends at a vertex only around it: turning left at u
+//   (from its predecessor to v), the corner's ring neighbours lie left of
+//   (or on) both lines, so the bend hugs the obstacle; otherwise cutting the
+//   corner is shorter and free. Going straight on passes.
 class EdgeFilter {
  public:
   EdgeFilter(const Node& u, const Node* from) : u_(u), from_(u.on_ring ? from : nullptr) {
@@ -229,47 +229,53 @@ class EdgeFilter {
 class NodeGrid {
  public:
   explicit NodeGrid(const std::vector<Vec2>& position) {
-    constexpr std::size_t kNodesPerCell = 32;
-    const std::size_t n = position.size();
-    Vec2 lo = position.front(), hi = lo;
-    for (const Vec2& p : position) {
-      lo = lo.cwiseMin(p);
-      hi = hi.cwiseMax(p);
-    }
-    const Vec2 span = hi - lo;
-    const double cells = std::max<double>(1.0, static_cast<double>(n / kNodesPerCell));
-    const double side = std::sqrt(std::max(span.x(), 1e-12) * std::max(span.y(), 1e-12) / cells);
-    const auto count = [&](double extent) { return static_cast<std::size_t>(std::clamp(std::ceil(extent / side), 1.0, 1e6)); };
-    const std::size_t nx = count(span.x()), ny = count(span.y());
-    const auto index = [&](double offset, std::size_t size) {
-      return std::min(size - 1, static_cast<std::size_t>(std::max(0.0, offset / side)));
-    };
-    std::vector<std::size_t> cell(n), begin(nx * ny + 1, 0);
-    for (std::size_t v = 0; v < n; ++v) {
-      cell[v] = index(position[v].x() - lo.x(), nx) + nx * index(position[v].y() - lo.y(), ny);
-      ++begin[cell[v] + 1];
-    }
-    for (std::size_t k = 0; k < nx * ny; ++k) begin[k + 1] += begin[k];
-    order_.resize(n);
+    const std::vector<std::size_t> cell = CellOfEach(position);
+    const std::size_t cells = *std::max_element(cell.begin(), cell.end()) + 1;
+    // Counting sort by cell; v ascending keeps each cell's members in index order.
+    std::vector<std::size_t> begin(cells + 1, 0);
+    for (std::size_t c : cell) ++begin[c + 1];
+    for (std::size_t k = 0; k < cells; ++k) begin[k + 1] += begin[k];
     std::vector<std::size_t> fill(begin.begin(), begin.end() - 1);
-    for (std::size_t v = 0; v < n; ++v) order_[fill[cell[v]]++] = v;  // v ascending: members in index order
-    for (std::size_t k = 0; k < nx * ny; ++k) {
-      if (begin[k] == begin[k + 1]) continue;
-      Vec2 a = position[order_[begin[k]]], b = a;
-      for (std::size_t i = begin[k]; i < begin[k + 1]; ++i) {
-        a = a.cwiseMin(position[order_[i]]);
-        b = b.cwiseMax(position[order_[i]]);
-      }
-      boxes_.push_back({0.5 * (a + b), 0.5 * (b - a)});
-      begin_.push_back(begin[k]);
-      end_.push_back(begin[k + 1]);
-    }
+    order_.resize(position.size());
+    for (std::size_t v = 0; v < position.size(); ++v) order_[fill[cell[v]]++] = v;
+    for (std::size_t k = 0; k < cells; ++k)
+      if (begin[k] < begin[k + 1]) AddCell(position, begin[k], begin[k + 1]);
   }
   std::size_t cells() const { return boxes_.size(); }
   const NodeBox& box(std::size_t k) const { return boxes_[k]; }
   std::span<const std::size_t> members(std::size_t k) const { return {order_.data() + begin_[k], end_[k] - begin_[k]}; }
 
  private:
+  // Each node's cell in a grid of square cells over the nodes' box.
+  static std::vector<std::size_t> CellOfEach(const std::vector<Vec2>& position) {
+    constexpr std::size_t kNodesPerCell = 32;  // grid_128_10's A*: 8 356 ms, 16 328, 32 306, 64 304
+    Vec2 lo = position.front(), hi = lo;
+    for (const Vec2& p : position) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    const Vec2 span = hi - lo;
+    const double wanted = std::max<double>(1.0, static_cast<double>(position.size() / kNodesPerCell));
+    const double side = std::sqrt(std::max(span.x(), 1e-12) * std::max(span.y(), 1e-12) / wanted);
+    auto count = [&](double extent) { return static_cast<std::size_t>(std::clamp(std::ceil(extent / side), 1.0, 1e6)); };
+    const std::size_t nx = count(span.x()), ny = count(span.y());
+    auto index = [&](double offset, std::size_t size) {
+      return std::min(size - 1, static_cast<std::size_t>(std::max(0.0, offset / side)));
+    };
+    std::vector<std::size_t> cell;
+    for (const Vec2& p : position) cell.push_back(index(p.x() - lo.x(), nx) + nx * index(p.y() - lo.y(), ny));
+    return cell;
+  }
+  void AddCell(const std::vector<Vec2>& position, std::size_t first, std::size_t last) {
+    Vec2 a = position[order_[first]], b = a;
+    for (std::size_t i = first; i < last; ++i) {
+      a = a.cwiseMin(position[order_[i]]);
+      b = b.cwiseMax(position[order_[i]]);
+    }
+    boxes_.push_back({0.5 * (a + b), 0.5 * (b - a)});
+    begin_.push_back(first);
+    end_.push_back(last);
+  }
   std::vector<std::size_t> order_, begin_, end_;
   std::vector<NodeBox> boxes_;
 };
