@@ -173,7 +173,9 @@ const BoundaryEdge* FirstHit(const Scene& scene, const Vec2& o, const Vec2& d, c
 // FirstHit finds among all edges. Edges that come within a micrometre of o,
 // or whose span is nearly half a turn, are tried for every wedge: their
 // span from o is ill-conditioned. On small maps, where each ray meets a
-// few dozen spans, this is several times cheaper than the R-tree probes.
+// few dozen spans, this is several times cheaper than the R-tree probes,
+// and on the large ones measured still cheaper (the probes query the tree
+// once or more per wedge).
 class SpanSweep {
  public:
   SpanSweep(const Scene& scene, const Vec2& o) : scene_(scene), o_(o) {
@@ -284,9 +286,10 @@ Polygon VisibilityPolygon(const VisibilityScene& shared, const Vec2& o, RayCasti
                angles.end());
   if (angles.empty()) return {};
 
-  constexpr std::size_t kEdgesForRTree = 1000;
-  if (casting == RayCasting::kAuto)
-    casting = scene.edges().size() < kEdgesForRTree ? RayCasting::kSpanSweep : RayCasting::kRTreeProbes;
+  // The sweep on every map: above 1000 edges, where kAuto used to take the
+  // probes, it was faster too (the drawn warehouse's views 2.34 -> 1.40 s,
+  // depot's 0.42 -> 0.27 s over ~500 views each), with the same polygons.
+  if (casting == RayCasting::kAuto) casting = RayCasting::kSpanSweep;
   std::optional<SpanSweep> sweep;
   if (casting == RayCasting::kSpanSweep) sweep.emplace(scene, o);
 

@@ -13,7 +13,7 @@ namespace coopmmr::geometry {
 /// same either way (the nearest edge the wedge's middle ray meets, ties to
 /// the lower edge index); only the cost differs.
 enum class RayCasting {
-  kAuto,         ///< the sweep below 1000 region edges, where a ray meets a few dozen spans; else the probes
+  kAuto,         ///< the sweep: faster than the probes on every map measured (1.6-1.7x on depot and the drawn warehouse)
   kRTreeProbes,  ///< R-tree probes along the ray, the first as far as the edge the previous wedge hit
   kSpanSweep,    ///< the wedges in angle order, trying only the edges whose angular span from o holds the ray
 };
