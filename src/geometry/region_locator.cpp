@@ -6,6 +6,13 @@
 
 namespace coopmmr::geometry {
 
+namespace {
+
+// Rings from this many vertices on are located by their edges' R-tree.
+constexpr std::size_t kVerticesForEdgeIndex = 1000;
+
+}  // namespace
+
 RegionLocator::RegionLocator(const MultiPolygon& region) {
   for (std::size_t k = 0; k < region.size(); ++k) {
     rings_.emplace_back().outer() = region[k].outer();
@@ -20,6 +27,40 @@ RegionLocator::RegionLocator(const MultiPolygon& region) {
     }
   }
   boxes_ = PolygonBoxTree(rings_);
+  edges_.resize(rings_.size());
+  edge_index_.resize(rings_.size());
+  for (std::size_t i = 0; i < rings_.size(); ++i) {
+    const Ring& r = rings_[i].outer();
+    if (r.size() < kVerticesForEdgeIndex) continue;
+    for (std::size_t j = 0; j + 1 < r.size(); ++j) edges_[i].push_back({r[j], r[j + 1]});
+    edge_index_[i] = EdgeBoxTree(edges_[i], 0.0);
+  }
+}
+
+bool RegionLocator::CoveredBy(std::size_t ring, const Vec2& x) const {
+  return edges_[ring].empty() ? bg::covered_by(x, rings_[ring]) : Locate(ring, x) != Where::kOutside;
+}
+
+bool RegionLocator::StrictlyInside(std::size_t ring, const Vec2& x) const {
+  return edges_[ring].empty() ? bg::within(x, rings_[ring]) : Locate(ring, x) == Where::kInside;
+}
+
+RegionLocator::Where RegionLocator::Locate(std::size_t ring, const Vec2& x) const {
+  const Box box = bg::return_envelope<Box>(rings_[ring]);
+  const Segment ray(x, Vec2(std::max(box.max_corner().x(), x.x()) + 1.0, x.y()));
+  bool inside = false, on_edge = false;
+  const auto& edges = edges_[ring];
+  edge_index_[ring].query(bg::index::intersects(ray), boost::make_function_output_iterator([&](const auto& value) {
+                            const auto& [a, b] = edges[value.second];
+                            const double side = Orient(a, b, x);
+                            if (side == 0.0 && x.cwiseMin(a.cwiseMax(b)) == x && x.cwiseMax(a.cwiseMin(b)) == x)
+                              on_edge = true;
+                            // Half-open in y: a vertex on the ray counts for one of its edges.
+                            if ((a.y() <= x.y()) != (b.y() <= x.y()) && (b.y() > a.y() ? side > 0.0 : side < 0.0))
+                              inside = !inside;
+                          }));
+  if (on_edge) return Where::kOnBoundary;
+  return inside ? Where::kInside : Where::kOutside;
 }
 
 bool RegionLocator::Covers(const Vec2& x) const {
@@ -27,9 +68,9 @@ bool RegionLocator::Covers(const Vec2& x) const {
   boxes_.query(bg::index::intersects(x),
                boost::make_function_output_iterator([&](const auto& value) { near.push_back(value.second); }));
   for (std::size_t i : near) {
-    if (is_hole_[i] || !bg::covered_by(x, rings_[i])) continue;
+    if (is_hole_[i] || !CoveredBy(i, x)) continue;
     const bool in_a_hole = std::any_of(near.begin(), near.end(), [&](std::size_t j) {
-      return is_hole_[j] && owner_[j] == owner_[i] && bg::within(x, rings_[j]);
+      return is_hole_[j] && owner_[j] == owner_[i] && StrictlyInside(j, x);
     });
     if (!in_a_hole) return true;
   }

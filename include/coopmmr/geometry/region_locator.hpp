@@ -16,7 +16,11 @@ namespace coopmmr::geometry {
 /// polygon holds it strictly inside, which is Boost's answer for the whole
 /// multi-polygon. Boost's own test visits every vertex of the region: on the
 /// drawn warehouse's free space (9152 vertices) a tenth of the offline
-/// stage went there.
+/// stage went there. A ring of many vertices is tested by its own R-tree of
+/// edges instead: the edges that cross the horizontal ray from x (crossing
+/// number, half-open in y, sides by Orient) and any edge x lies on exactly.
+/// Away from the boundary that is the answer Boost's winding test gives; at
+/// rounding distance from it (1e-17 m) either answer may come.
 class RegionLocator {
  public:
   /// @pre region is valid (bg::is_valid); it is copied.
@@ -24,9 +28,15 @@ class RegionLocator {
   bool Covers(const Vec2& x) const;
 
  private:
+  enum class Where { kOutside, kOnBoundary, kInside };
+  bool CoveredBy(std::size_t ring, const Vec2& x) const;
+  bool StrictlyInside(std::size_t ring, const Vec2& x) const;
+  Where Locate(std::size_t ring, const Vec2& x) const;  // a ring with an edge index
   std::vector<Polygon> rings_;
   std::vector<std::size_t> owner_;  // the polygon each ring belongs to
   std::vector<bool> is_hole_;
+  std::vector<std::vector<std::pair<Vec2, Vec2>>> edges_;  // of the rings of many vertices, else empty
+  std::vector<BoxTree> edge_index_;                        // likewise
   BoxTree boxes_;
 };
 
