@@ -7,6 +7,7 @@
 
 #include "coopmmr/geometry/box_tree.hpp"
 #include "coopmmr/geometry/polygon.hpp"
+#include "coopmmr/geometry/region_locator.hpp"
 
 namespace coopmmr::geometry {
 
@@ -42,20 +43,68 @@ double Depth(const Polygon& poly, const Vec2& p) {
   return depth;
 }
 
+// One part of a buffer prepared for many points: its point location and an
+// R-tree of its boundary's segments. Depth(part, p) >= need exactly when no
+// segment of it comes nearer than need, and such a segment's box meets the
+// box p +- need.
+class IndexedPart {
+ public:
+  explicit IndexedPart(const Polygon& part) : locator_(MultiPolygon{part}, 0) {
+    auto add = [&](const Ring& r) {
+      for (std::size_t i = 0; i + 1 < r.size(); ++i) segments_.push_back({r[i], r[i + 1]});
+    };
+    add(part.outer());
+    for (const Ring& h : part.inners()) add(h);
+    tree_ = EdgeBoxTree(segments_, 0.0);
+  }
+  bool Covers(const Vec2& p) const { return locator_.Covers(p); }
+  bool DeeperThan(const Vec2& p, double need) const {
+    if (need <= 0) return true;
+    const Box near(p - Vec2(need, need), p + Vec2(need, need));
+    for (auto it = tree_.qbegin(bg::index::intersects(near)); it != tree_.qend(); ++it) {
+      const auto& [a, b] = segments_[it->second];
+      if (bg::distance(p, Segment(a, b)) < need) return false;
+    }
+    return true;
+  }
+
+ private:
+  RegionLocator locator_;
+  std::vector<std::pair<Vec2, Vec2>> segments_;
+  BoxTree tree_;
+};
+
 // Whether `dilated` holds the disc of `radius` about every vertex and edge
 // midpoint of obstacle `o` (the chords of the round joins lie outside the
-// radius, so the true dilation is at least this deep).
+// radius, so the true dilation is at least this deep). Each point is judged
+// in the first part that covers it.
 bool HoldsEdges(const MultiPolygon& dilated, const Polygon& o, double radius) {
   const auto& ring = o.outer();
+  const double need = radius * (1 - 1e-9) - 1e-9;
+  // Every point against every vertex of the buffer is cheap for a few
+  // dozen of each; the drawn warehouse's large concave obstacles spent 9 %
+  // of its plan there, so from this size on each part gets its indexes.
+  constexpr std::size_t kPointsTimesVertices = 20000;
+  if (2 * ring.size() * bg::num_points(dilated) < kPointsTimesVertices) {
+    for (std::size_t i = 0; i + 1 < ring.size(); ++i) {
+      for (const Vec2& p : {Vec2(ring[i]), Vec2(0.5 * (ring[i] + ring[i + 1]))}) {
+        bool held = false;
+        for (const Polygon& part : dilated)
+          if (bg::covered_by(p, part)) {
+            held = Depth(part, p) >= need;
+            break;
+          }
+        if (!held) return false;
+      }
+    }
+    return true;
+  }
+  std::vector<IndexedPart> parts;
+  for (const Polygon& part : dilated) parts.emplace_back(part);
   for (std::size_t i = 0; i + 1 < ring.size(); ++i) {
     for (const Vec2& p : {Vec2(ring[i]), Vec2(0.5 * (ring[i] + ring[i + 1]))}) {
-      bool held = false;
-      for (const Polygon& part : dilated)
-        if (bg::covered_by(p, part)) {
-          held = Depth(part, p) >= radius * (1 - 1e-9) - 1e-9;
-          break;
-        }
-      if (!held) return false;
+      const auto part = std::find_if(parts.begin(), parts.end(), [&](const IndexedPart& q) { return q.Covers(p); });
+      if (part == parts.end() || !part->DeeperThan(p, need)) return false;
     }
   }
   return true;

@@ -6,14 +6,7 @@
 
 namespace coopmmr::geometry {
 
-namespace {
-
-// Rings from this many vertices on are located by their edges' R-tree.
-constexpr std::size_t kVerticesForEdgeIndex = 1000;
-
-}  // namespace
-
-RegionLocator::RegionLocator(const MultiPolygon& region) {
+RegionLocator::RegionLocator(const MultiPolygon& region, std::size_t edge_index_from) {
   for (std::size_t k = 0; k < region.size(); ++k) {
     rings_.emplace_back().outer() = region[k].outer();
     owner_.push_back(k);
@@ -31,7 +24,7 @@ RegionLocator::RegionLocator(const MultiPolygon& region) {
   edge_index_.resize(rings_.size());
   for (std::size_t i = 0; i < rings_.size(); ++i) {
     const Ring& r = rings_[i].outer();
-    if (r.size() < kVerticesForEdgeIndex) continue;
+    if (r.size() < edge_index_from) continue;
     for (std::size_t j = 0; j + 1 < r.size(); ++j) edges_[i].push_back({r[j], r[j + 1]});
     edge_index_[i] = EdgeBoxTree(edges_[i], 0.0);
   }

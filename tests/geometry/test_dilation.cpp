@@ -46,6 +46,35 @@ TEST(Dilation, ContainsTheTrueMinkowskiSumOfConcaveObstacles) {
   }
 }
 
+// A large concave obstacle whose buffer is right keeps that buffer: the
+// check of its depth at every vertex and edge midpoint (through indexes
+// from this size on) must not send it to the capsules' patch.
+TEST(Dilation, ALargeConcaveObstacleKeepsItsBuffer) {
+  VertexList comb{{0, 0}, {40, 0}};
+  for (int k = 39; k >= 0; --k) {
+    comb.push_back({k + 1.0, 3.0});
+    comb.push_back({k + 0.5, 3.0});
+    comb.push_back({k + 0.5, 1.0});
+    comb.push_back({k + 0.0, 1.0});
+  }
+  comb.pop_back();  // (0, 1) then closes to (0, 0)
+  comb.push_back({0, 3});
+  const Polygon poly = ToPolygon(comb);
+  ASSERT_TRUE(bg::is_valid(poly));
+  const double r = 0.2;  // the slots (0.5 m) stay open
+  namespace sb = bg::strategy::buffer;
+  MultiPolygon boost_buffer;
+  bg::buffer(poly, boost_buffer, sb::distance_symmetric<double>(CircumscribedBufferDistance(r, 32)),
+             sb::side_straight(), sb::join_round(32), sb::end_round(32), sb::point_circle(32));
+  const MultiPolygon dil = DilateObstacles({poly}, r);
+  ASSERT_EQ(dil.size(), boost_buffer.size());
+  EXPECT_EQ(dil.front().outer(), boost_buffer.front().outer());
+  for (const Vec2& x : TrueMinkowskiBoundarySamples(comb, r)) {
+    if (bg::distance(x, poly) < r - 1e-9) continue;
+    ASSERT_TRUE(bg::covered_by(x, dil)) << x.x() << ", " << x.y();
+  }
+}
+
 // Convex obstacles are dilated without Boost's buffer: one convex polygon
 // each, which must still hold the true Minkowski sum, stay within the
 // circumscribed distance, and have the sum's area up to that slack:

@@ -23,8 +23,9 @@ namespace coopmmr::geometry {
 /// rounding distance from it (1e-17 m) either answer may come.
 class RegionLocator {
  public:
+  /// Rings of `edge_index_from` vertices or more get the edge index.
   /// @pre region is valid (bg::is_valid); it is copied.
-  explicit RegionLocator(const MultiPolygon& region);
+  explicit RegionLocator(const MultiPolygon& region, std::size_t edge_index_from = 1000);
   bool Covers(const Vec2& x) const;
 
  private:
