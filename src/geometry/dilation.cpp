@@ -81,33 +81,27 @@ class IndexedPart {
 bool HoldsEdges(const MultiPolygon& dilated, const Polygon& o, double radius) {
   const auto& ring = o.outer();
   const double need = radius * (1 - 1e-9) - 1e-9;
+  auto all_held = [&](auto&& held) {
+    for (std::size_t i = 0; i + 1 < ring.size(); ++i)
+      for (const Vec2& p : {Vec2(ring[i]), Vec2(0.5 * (ring[i] + ring[i + 1]))})
+        if (!held(p)) return false;
+    return true;
+  };
   // Every point against every vertex of the buffer is cheap for a few
   // dozen of each; the drawn warehouse's large concave obstacles spent 9 %
   // of its plan there, so from this size on each part gets its indexes.
   constexpr std::size_t kPointsTimesVertices = 20000;
-  if (2 * ring.size() * bg::num_points(dilated) < kPointsTimesVertices) {
-    for (std::size_t i = 0; i + 1 < ring.size(); ++i) {
-      for (const Vec2& p : {Vec2(ring[i]), Vec2(0.5 * (ring[i] + ring[i + 1]))}) {
-        bool held = false;
-        for (const Polygon& part : dilated)
-          if (bg::covered_by(p, part)) {
-            held = Depth(part, p) >= need;
-            break;
-          }
-        if (!held) return false;
-      }
-    }
-    return true;
-  }
+  if (2 * ring.size() * bg::num_points(dilated) < kPointsTimesVertices)
+    return all_held([&](const Vec2& p) {
+      const auto part = std::find_if(dilated.begin(), dilated.end(), [&](const Polygon& q) { return bg::covered_by(p, q); });
+      return part != dilated.end() && Depth(*part, p) >= need;
+    });
   std::vector<IndexedPart> parts;
   for (const Polygon& part : dilated) parts.emplace_back(part);
-  for (std::size_t i = 0; i + 1 < ring.size(); ++i) {
-    for (const Vec2& p : {Vec2(ring[i]), Vec2(0.5 * (ring[i] + ring[i + 1]))}) {
-      const auto part = std::find_if(parts.begin(), parts.end(), [&](const IndexedPart& q) { return q.Covers(p); });
-      if (part == parts.end() || !part->DeeperThan(p, need)) return false;
-    }
-  }
-  return true;
+  return all_held([&](const Vec2& p) {
+    const auto part = std::find_if(parts.begin(), parts.end(), [&](const IndexedPart& q) { return q.Covers(p); });
+    return part != parts.end() && part->DeeperThan(p, need);
+  });
 }
 
 }  // namespace
@@ -271,15 +265,16 @@ std::vector<bool> Islands(const Box& box, const MultiPolygon& obstacles) {
 }
 
 // The piece of `pieces` whose interior holds x, given that exactly one does:
-// among the pieces whose boxes hold x, every one but the largest is tested
-// and the largest is what is left (the drawn warehouse's outer ring has
-// thousands of vertices). pieces.size() when the boxes hold x in none.
-std::size_t PieceHolding(const Vec2& x, const MultiPolygon& pieces, const std::vector<Box>& boxes) {
+// among the pieces whose boxes hold x, every one but the largest (most
+// points) is tested and the largest is what is left (the drawn warehouse's
+// outer ring has thousands of vertices). pieces.size() when the boxes hold
+// x in none.
+std::size_t PieceHolding(const Vec2& x, const MultiPolygon& pieces, const std::vector<Box>& boxes,
+                         const std::vector<std::size_t>& points) {
   const std::size_t none = pieces.size();
   std::size_t largest = none;
   for (std::size_t k = 0; k < pieces.size(); ++k)
-    if (bg::covered_by(x, boxes[k]) && (largest == none || bg::num_points(pieces[k]) > bg::num_points(pieces[largest])))
-      largest = k;
+    if (bg::covered_by(x, boxes[k]) && (largest == none || points[k] > points[largest])) largest = k;
   for (std::size_t k = 0; k < pieces.size(); ++k)
     if (k != largest && bg::covered_by(x, boxes[k]) && bg::within(x, pieces[k])) return k;
   return largest;
@@ -313,10 +308,14 @@ MultiPolygon FreeSpace(const Box& workspace, const MultiPolygon& dilated, double
   // testing against pieces already holding islands cost grid_128_10 40 ms.
   std::vector<std::size_t> piece_of(dilated.size(), 0);
   std::vector<Box> boxes;
-  for (const Polygon& f : free) boxes.push_back(bg::return_envelope<Box>(f));
+  std::vector<std::size_t> points;
+  for (const Polygon& f : free) {
+    boxes.push_back(bg::return_envelope<Box>(f));
+    points.push_back(bg::num_points(f));
+  }
   for (std::size_t i = 0; i < dilated.size() && free.size() != 1; ++i) {
     if (!island[i]) continue;
-    piece_of[i] = PieceHolding(dilated[i].outer().front(), free, boxes);
+    piece_of[i] = PieceHolding(dilated[i].outer().front(), free, boxes, points);
     if (piece_of[i] == free.size()) {  // rounding in the overlay above: the general way
       free.clear();
       bg::difference(ToPolygon(box), dilated, free);

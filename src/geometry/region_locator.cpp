@@ -20,6 +20,7 @@ RegionLocator::RegionLocator(const MultiPolygon& region, std::size_t edge_index_
     }
   }
   boxes_ = PolygonBoxTree(rings_);
+  for (const Polygon& r : rings_) ring_box_.push_back(bg::return_envelope<Box>(r));
   edges_.resize(rings_.size());
   edge_index_.resize(rings_.size());
   for (std::size_t i = 0; i < rings_.size(); ++i) {
@@ -39,15 +40,13 @@ bool RegionLocator::StrictlyInside(std::size_t ring, const Vec2& x) const {
 }
 
 RegionLocator::Where RegionLocator::Locate(std::size_t ring, const Vec2& x) const {
-  const Box box = bg::return_envelope<Box>(rings_[ring]);
-  const Segment ray(x, Vec2(std::max(box.max_corner().x(), x.x()) + 1.0, x.y()));
+  const Segment ray(x, Vec2(std::max(ring_box_[ring].max_corner().x(), x.x()) + 1.0, x.y()));
   bool inside = false, on_edge = false;
   const auto& edges = edges_[ring];
   edge_index_[ring].query(bg::index::intersects(ray), boost::make_function_output_iterator([&](const auto& value) {
                             const auto& [a, b] = edges[value.second];
                             const double side = Orient(a, b, x);
-                            if (side == 0.0 && x.cwiseMin(a.cwiseMax(b)) == x && x.cwiseMax(a.cwiseMin(b)) == x)
-                              on_edge = true;
+                            if (side == 0.0 && bg::covered_by(x, Box(a.cwiseMin(b), a.cwiseMax(b)))) on_edge = true;
                             // Half-open in y: a vertex on the ray counts for one of its edges.
                             if ((a.y() <= x.y()) != (b.y() <= x.y()) && (b.y() > a.y() ? side > 0.0 : side < 0.0))
                               inside = !inside;

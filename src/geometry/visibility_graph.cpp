@@ -240,10 +240,13 @@ class NodeGrid {
     for (std::size_t v = 0; v < position.size(); ++v) order_[fill[cell[v]]++] = v;
     for (std::size_t k = 0; k < cells; ++k)
       if (begin[k] < begin[k + 1]) AddCell(position, begin[k], begin[k + 1]);
+    begin_.push_back(position.size());  // the kept cells' ranges are consecutive: each ends where the next begins
   }
   std::size_t cells() const { return boxes_.size(); }
   const NodeBox& box(std::size_t k) const { return boxes_[k]; }
-  std::span<const std::size_t> members(std::size_t k) const { return {order_.data() + begin_[k], end_[k] - begin_[k]}; }
+  std::span<const std::size_t> members(std::size_t k) const {
+    return {order_.data() + begin_[k], begin_[k + 1] - begin_[k]};
+  }
 
  private:
   // Each node's cell in a grid of square cells over the nodes' box.
@@ -274,9 +277,8 @@ class NodeGrid {
     }
     boxes_.push_back({0.5 * (a + b), 0.5 * (b - a)});
     begin_.push_back(first);
-    end_.push_back(last);
   }
-  std::vector<std::size_t> order_, begin_, end_;
+  std::vector<std::size_t> order_, begin_;
   std::vector<NodeBox> boxes_;
 };
 
@@ -330,6 +332,8 @@ ShortestPathResult ShortestPath(const MultiPolygon& free_space, const Vec2& star
   std::vector<double> to_goal(n);
   for (std::size_t v = 0; v < n; ++v) to_goal[v] = (goal - nodes[v].p).norm();
   const NodeGrid grid(position);
+  std::vector<double> cell_to_goal;  // the same for every pop
+  for (std::size_t k = 0; k < grid.cells(); ++k) cell_to_goal.push_back(DistanceToBox(goal, grid.box(k)));
   std::vector<double> dist(n, std::numeric_limits<double>::infinity());
   std::vector<std::size_t> pred(n, n);
   std::vector<char> closed(n, 0);
@@ -354,7 +358,7 @@ ShortestPathResult ShortestPath(const MultiPolygon& free_space, const Vec2& star
     for (std::size_t k = 0; k < grid.cells(); ++k) {
       const NodeBox& box = grid.box(k);
       if (!filter.MayPassIn(box)) continue;
-      if (dist_u + DistanceToBox(at_u, box) + DistanceToBox(goal, box) >= dist_goal * (1 + kRounding)) continue;
+      if (dist_u + DistanceToBox(at_u, box) + cell_to_goal[k] >= dist_goal * (1 + kRounding)) continue;
       for (const std::size_t v : grid.members(k)) {
         // The first filters read only the node's position and the search's
         // arrays; the ring neighbours only for the few that pass.

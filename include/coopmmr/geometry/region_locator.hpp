@@ -36,6 +36,7 @@ class RegionLocator {
   std::vector<Polygon> rings_;
   std::vector<std::size_t> owner_;  // the polygon each ring belongs to
   std::vector<bool> is_hole_;
+  std::vector<Box> ring_box_;                              // each ring's envelope
   std::vector<std::vector<std::pair<Vec2, Vec2>>> edges_;  // of the rings of many vertices, else empty
   std::vector<BoxTree> edge_index_;                        // likewise
   BoxTree boxes_;
