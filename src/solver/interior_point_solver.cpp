@@ -591,6 +591,13 @@ SolveResult InteriorPointRun::Run() {
   VectorXd x0(n_);
   nlp_.InitialPoint(x0.data());
   double mu = Start(x0, options_.initial_barrier);
+  if (options_.print_level > 1) {
+    int worst = -1;
+    double v = 0.0;
+    for (int r = 0; r < m_; ++r)
+      if (const double e = std::max(g_lo_[r] - g_[r], g_[r] - g_hi_[r]); e > v) v = e, worst = r;
+    std::fprintf(stderr, "start: worst row %d violated by %.3e\n", worst, v);
+  }
 
   Filter filter;
   double theta_max = 0.0, theta_min = 0.0;
