@@ -98,6 +98,23 @@ bool KktSystem::Factorize(const double* hessian, double hessian_scale, const dou
   return ok;
 }
 
+// L as a sparse matrix holds its unit diagonal too: one entry per column
+// less than it stores.
+long KktSystem::FactorNonZeros() const {
+  const Eigen::SparseMatrix<double> l = ldlt_.matrixL();
+  return static_cast<long>(l.nonZeros() - l.cols());
+}
+
+double KktSystem::FactorMultiplyAdds() const {
+  const Eigen::SparseMatrix<double> l = ldlt_.matrixL();
+  double sum = 0.0;
+  for (Eigen::Index j = 0; j < l.outerSize(); ++j) {
+    const double below = l.outerIndexPtr()[j + 1] - l.outerIndexPtr()[j] - 1;
+    sum += below * below;
+  }
+  return sum;
+}
+
 Eigen::VectorXd KktSystem::Multiply(const Eigen::VectorXd& v, const Eigen::VectorXd& d, double primal_shift) const {
   const Eigen::VectorXd vp = permutation_ * v;
   Eigen::VectorXd out = permutation_.transpose() * Eigen::VectorXd(kp_.selfadjointView<Eigen::Upper>() * vp);

@@ -90,6 +90,27 @@ TEST(KktSystem, RefinementRemovesTheStaticRegularisation) {
   EXPECT_GT((k.dense * once - rhs).lpNorm<Eigen::Infinity>(), 1e-9);
 }
 
+TEST(KktSystem, CountsTheFactorsEntriesAndMultiplyAdds) {
+  // Two variables and one row on both: a minimum-degree order eliminates a
+  // variable first, so L holds one entry in each variable's column and no
+  // fill, and a factorisation takes 1^2 + 1^2 multiply-adds.
+  SparsityPattern hessian, jacobian;
+  hessian.rows = {0, 1};
+  hessian.cols = {0, 1};
+  jacobian.rows = {0, 0};
+  jacobian.cols = {0, 1};
+  KktSystem system(2, 1, hessian, jacobian);
+  const double h[] = {2.0, 3.0}, j[] = {1.0, -1.0};
+  ASSERT_TRUE(system.Factorize(h, 1.0, j, Eigen::VectorXd::Zero(2), Eigen::VectorXd::Constant(1, 1e-8), nullptr));
+  EXPECT_EQ(system.FactorNonZeros(), 2);
+  EXPECT_DOUBLE_EQ(system.FactorMultiplyAdds(), 2.0);
+  // Without the row, K is diagonal: nothing below L's diagonal.
+  KktSystem diagonal(2, 0, hessian, SparsityPattern{});
+  ASSERT_TRUE(diagonal.Factorize(h, 1.0, nullptr, Eigen::VectorXd::Zero(2), Eigen::VectorXd(), nullptr));
+  EXPECT_EQ(diagonal.FactorNonZeros(), 0);
+  EXPECT_DOUBLE_EQ(diagonal.FactorMultiplyAdds(), 0.0);
+}
+
 // ---- Small programs ---------------------------------------------------------
 
 // A dense NLP from callbacks, enough for tests.

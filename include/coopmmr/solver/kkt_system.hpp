@@ -52,6 +52,13 @@ class KktSystem {
   Eigen::VectorXd Solve(const Eigen::VectorXd& rhs, const Eigen::VectorXd& exact_d, double primal_shift,
                         int refinement_steps) const;
 
+  /// The last factor L: its entries below the unit diagonal, and the
+  /// multiply-adds a numeric factorisation takes (the sum over L's columns
+  /// of their entry counts squared). What the ordering costs each iteration.
+  /// @pre Factorize succeeded once.
+  long FactorNonZeros() const;
+  double FactorMultiplyAdds() const;
+
   /// K v with the last factorised values, row diagonal `d` and primal
   /// diagonal less `primal_shift`.
   Eigen::VectorXd Multiply(const Eigen::VectorXd& v, const Eigen::VectorXd& d, double primal_shift) const;
