@@ -43,37 +43,6 @@ double Depth(const Polygon& poly, const Vec2& p) {
   return depth;
 }
 
-// One part of a buffer prepared for many points: its point location and an
-// R-tree of its boundary's segments. Depth(part, p) >= need exactly when no
-// segment of it comes nearer than need, and such a segment's box meets the
-// box p +- need.
-class IndexedPart {
- public:
-  explicit IndexedPart(const Polygon& part) : locator_(MultiPolygon{part}, 0) {
-    auto add = [&](const Ring& r) {
-      for (std::size_t i = 0; i + 1 < r.size(); ++i) segments_.push_back({r[i], r[i + 1]});
-    };
-    add(part.outer());
-    for (const Ring& h : part.inners()) add(h);
-    tree_ = EdgeBoxTree(segments_, 0.0);
-  }
-  bool Covers(const Vec2& p) const { return locator_.Covers(p); }
-  bool DeeperThan(const Vec2& p, double need) const {
-    if (need <= 0) return true;
-    const Box near(p - Vec2(need, need), p + Vec2(need, need));
-    for (auto it = tree_.qbegin(bg::index::intersects(near)); it != tree_.qend(); ++it) {
-      const auto& [a, b] = segments_[it->second];
-      if (bg::distance(p, Segment(a, b)) < need) return false;
-    }
-    return true;
-  }
-
- private:
-  RegionLocator locator_;
-  std::vector<std::pair<Vec2, Vec2>> segments_;
-  BoxTree tree_;
-};
-
 // Whether `dilated` holds the disc of `radius` about every vertex and edge
 // midpoint of obstacle `o` (the chords of the round joins lie outside the
 // radius, so the true dilation is at least this deep). Each point is judged
@@ -96,11 +65,13 @@ bool HoldsEdges(const MultiPolygon& dilated, const Polygon& o, double radius) {
       const auto part = std::find_if(dilated.begin(), dilated.end(), [&](const Polygon& q) { return bg::covered_by(p, q); });
       return part != dilated.end() && Depth(*part, p) >= need;
     });
-  std::vector<IndexedPart> parts;
-  for (const Polygon& part : dilated) parts.emplace_back(part);
+  // Each part's point location, with every ring's edges indexed: the same
+  // index answers how near the boundary comes.
+  std::vector<RegionLocator> parts;
+  for (const Polygon& part : dilated) parts.emplace_back(MultiPolygon{part}, 0);
   return all_held([&](const Vec2& p) {
-    const auto part = std::find_if(parts.begin(), parts.end(), [&](const IndexedPart& q) { return q.Covers(p); });
-    return part != parts.end() && part->DeeperThan(p, need);
+    const auto part = std::find_if(parts.begin(), parts.end(), [&](const RegionLocator& q) { return q.Covers(p); });
+    return part != parts.end() && !part->BoundaryNearerThan(p, need);
   });
 }
 
@@ -309,10 +280,11 @@ MultiPolygon FreeSpace(const Box& workspace, const MultiPolygon& dilated, double
   std::vector<std::size_t> piece_of(dilated.size(), 0);
   std::vector<Box> boxes;
   std::vector<std::size_t> points;
-  for (const Polygon& f : free) {
-    boxes.push_back(bg::return_envelope<Box>(f));
-    points.push_back(bg::num_points(f));
-  }
+  if (free.size() != 1)  // with one piece there is nothing to find
+    for (const Polygon& f : free) {
+      boxes.push_back(bg::return_envelope<Box>(f));
+      points.push_back(bg::num_points(f));
+    }
   for (std::size_t i = 0; i < dilated.size() && free.size() != 1; ++i) {
     if (!island[i]) continue;
     piece_of[i] = PieceHolding(dilated[i].outer().front(), free, boxes, points);

@@ -69,4 +69,17 @@ bool RegionLocator::Covers(const Vec2& x) const {
   return false;
 }
 
+bool RegionLocator::BoundaryNearerThan(const Vec2& x, double d) const {
+  if (!(d > 0)) return false;
+  const Box near(x - Vec2(d, d), x + Vec2(d, d));
+  for (std::size_t i = 0; i < rings_.size(); ++i) {
+    if (!bg::intersects(near, ring_box_[i])) continue;
+    for (auto it = edge_index_[i].qbegin(bg::index::intersects(near)); it != edge_index_[i].qend(); ++it) {
+      const auto& [a, b] = edges_[i][it->second];
+      if (bg::distance(x, Segment(a, b)) < d) return true;
+    }
+  }
+  return false;
+}
+
 }  // namespace coopmmr::geometry

@@ -77,5 +77,29 @@ TEST(RegionLocator, CoversTheBoundaryItself) {
   EXPECT_FALSE(locator.Covers({5.5, 0}));
 }
 
+TEST(RegionLocator, FindsTheBoundaryNearerThanADistanceWhereBoostsDistanceDoes) {
+  const MultiPolygon region = Region();
+  const RegionLocator locator(region, 0);
+  // The boundary as linestrings, every ring of every polygon.
+  bg::model::multi_linestring<bg::model::linestring<Vec2>> boundary;
+  for (const Polygon& poly : region) {
+    boundary.emplace_back(poly.outer().begin(), poly.outer().end());
+    for (const Ring& h : poly.inners()) boundary.emplace_back(h.begin(), h.end());
+  }
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> x(-11, 15), y(-11, 11), d(0.0, 1.0);
+  int near = 0;
+  for (int i = 0; i < 5000; ++i) {
+    const Vec2 p(x(rng), y(rng));
+    const double within = d(rng), distance = bg::distance(p, boundary);
+    if (std::abs(distance - within) < 1e-9) continue;  // too close to call either way
+    near += distance < within;
+    ASSERT_EQ(locator.BoundaryNearerThan(p, within), distance < within) << p.x() << ", " << p.y() << " within " << within;
+  }
+  EXPECT_GT(near, 500);  // both answers were asked for
+  EXPECT_LT(near, 4500);
+  EXPECT_FALSE(locator.BoundaryNearerThan(region.front().outer().front(), 0.0));
+}
+
 }  // namespace
 }  // namespace coopmmr::geometry

@@ -27,6 +27,10 @@ class RegionLocator {
   /// @pre region is valid (bg::is_valid); it is copied.
   explicit RegionLocator(const MultiPolygon& region, std::size_t edge_index_from = 1000);
   bool Covers(const Vec2& x) const;
+  /// Whether a point of the region's boundary lies nearer to x than d
+  /// (false for d <= 0), through the rings' edge indexes.
+  /// @pre every ring has its edge index: built with edge_index_from = 0.
+  bool BoundaryNearerThan(const Vec2& x, double d) const;
 
  private:
   enum class Where { kOutside, kOnBoundary, kInside };
