@@ -88,7 +88,9 @@ class InteriorPointRun {
   VectorXd RowResidual(const VectorXd& g, const VectorXd& s) const;
   VectorXd DualResidualX() const;
   double OptimalityError(double mu, double* dual, double* primal, double* compl_err) const;
-  double UnscaledViolation(const VectorXd& g) const;
+  /// The rows' largest bound violation at g; `worst`, when given, is set
+  /// to its row (left alone when no row is violated).
+  double UnscaledViolation(const VectorXd& g, int* worst = nullptr) const;
   double Phi(double f, const VectorXd& x, const VectorXd& s, double mu) const {
     return scale_f_ * f + mu * (detail::LogBarrier(box_x_, x) + detail::LogBarrier(box_s_, s));
   }
@@ -242,9 +244,13 @@ double InteriorPointRun::OptimalityError(double mu, double* dual, double* primal
   return std::max({d / sd, p, c / sc});
 }
 
-double InteriorPointRun::UnscaledViolation(const VectorXd& g) const {
+double InteriorPointRun::UnscaledViolation(const VectorXd& g, int* worst) const {
   double v = 0.0;
-  for (int r = 0; r < m_; ++r) v = std::max({v, g_lo_[r] - g[r], g[r] - g_hi_[r]});
+  for (int r = 0; r < m_; ++r)
+    if (const double e = std::max(g_lo_[r] - g[r], g[r] - g_hi_[r]); e > v) {
+      v = e;
+      if (worst) *worst = r;
+    }
   return v;
 }
 
@@ -593,9 +599,7 @@ SolveResult InteriorPointRun::Run() {
   double mu = Start(x0, options_.initial_barrier);
   if (options_.print_level > 1) {
     int worst = -1;
-    double v = 0.0;
-    for (int r = 0; r < m_; ++r)
-      if (const double e = std::max(g_lo_[r] - g_[r], g_[r] - g_hi_[r]); e > v) v = e, worst = r;
+    const double v = UnscaledViolation(g_, &worst);
     std::fprintf(stderr, "start: worst row %d violated by %.3e\n", worst, v);
   }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <stdexcept>
 
 namespace coopmmr::solver {
@@ -98,21 +99,26 @@ bool KktSystem::Factorize(const double* hessian, double hessian_scale, const dou
   return ok;
 }
 
-// L as a sparse matrix holds its unit diagonal too: one entry per column
-// less than it stores.
+namespace {
+
+// Entries of each column of L below its unit diagonal (L as a sparse
+// matrix holds the diagonal too: one entry per column less than stored).
+std::vector<double> BelowDiagonalPerColumn(const Eigen::SparseMatrix<double>& l) {
+  std::vector<double> count;
+  for (Eigen::Index j = 0; j < l.outerSize(); ++j) count.push_back(l.outerIndexPtr()[j + 1] - l.outerIndexPtr()[j] - 1);
+  return count;
+}
+
+}  // namespace
+
 long KktSystem::FactorNonZeros() const {
-  const Eigen::SparseMatrix<double> l = ldlt_.matrixL();
-  return static_cast<long>(l.nonZeros() - l.cols());
+  const std::vector<double> count = BelowDiagonalPerColumn(ldlt_.matrixL());
+  return std::lround(std::accumulate(count.begin(), count.end(), 0.0));
 }
 
 double KktSystem::FactorMultiplyAdds() const {
-  const Eigen::SparseMatrix<double> l = ldlt_.matrixL();
-  double sum = 0.0;
-  for (Eigen::Index j = 0; j < l.outerSize(); ++j) {
-    const double below = l.outerIndexPtr()[j + 1] - l.outerIndexPtr()[j] - 1;
-    sum += below * below;
-  }
-  return sum;
+  const std::vector<double> count = BelowDiagonalPerColumn(ldlt_.matrixL());
+  return std::inner_product(count.begin(), count.end(), count.begin(), 0.0);
 }
 
 Eigen::VectorXd KktSystem::Multiply(const Eigen::VectorXd& v, const Eigen::VectorXd& d, double primal_shift) const {
