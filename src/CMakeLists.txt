@@ -19,6 +19,7 @@ set(COOPMMR_CORE_SOURCES
   geometry/visibility_polygon.cpp
   geometry/convexify.cpp
   geometry/half_plane_cut.cpp
+  geometry/polygon_union.cpp
   geometry/box_tree.cpp
   geometry/region_locator.cpp
   scenario/dynamic_obstacle.cpp

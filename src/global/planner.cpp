@@ -13,6 +13,7 @@
 
 #include "coopmmr/geometry/box_tree.hpp"
 #include "coopmmr/geometry/polygon.hpp"
+#include "coopmmr/geometry/polygon_union.hpp"
 #include "coopmmr/geometry/visibility_graph.hpp"
 #include "coopmmr/geometry/visibility_polygon.hpp"
 
@@ -154,24 +155,35 @@ std::string BlockedReason(const char* which, const Vec2& x, const GlobalProblem&
                      p.formation_radius, which, x.x(), x.y(), c);
 }
 
-// V(w_i) ∪ V(w_i+1), the piece holding the segment. Boost's overlay can
-// fail on near-collinear edges of the two views; a result that is not a
-// single valid polygon with the area a union must have is refused, and the
+// Up to this many vertex pairs the views' own union (O(n m) edge tests)
+// is used; above it Boost's overlay, whose sweep scales.
+constexpr std::size_t kVertexPairsForOwnUnion = 40000;
+
+// V(w_i) ∪ V(w_i+1), the piece holding the segment. The views share the
+// room's collinear edges, on which Boost's overlay is slow (20-50 µs for
+// paper_sim's 8-36 vertex views, half the offline stage's regions) and can
+// fail; small views go through geometry::UniteSimplePolygons, whose rings
+// are simple and apart by construction. Either result must have the area a
+// union must have, and Boost's must also be a valid polygon; else the
 // larger view alone, which is free and holds the whole segment too, is used.
 Polygon UnionAroundSegment(const Polygon& a, const Polygon& b, const Vec2& p0, const Vec2& p1) {
   const double area_a = bg::area(a), area_b = bg::area(b);
   const Polygon& larger = area_a >= area_b ? a : b;
+  const double slack = 1e-9 * (1.0 + area_a + area_b);
+  auto has_union_area = [&](const Polygon& u) {
+    const double area = bg::area(u);
+    return area >= std::max(area_a, area_b) - slack && area <= area_a + area_b + slack;
+  };
+  const Vec2 mid = 0.5 * (p0 + p1);
+  if (bg::num_points(a) * bg::num_points(b) <= kVertexPairsForOwnUnion)
+    if (std::optional<Polygon> own = geometry::UniteSimplePolygons(a, b))
+      return bg::covered_by(mid, *own) && has_union_area(*own) ? *own : larger;
   MultiPolygon both;
   bg::union_(a, b, both);
-  const Vec2 mid = 0.5 * (p0 + p1);
   const Polygon* around = nullptr;
   for (const Polygon& piece : both)
     if (bg::covered_by(mid, piece)) around = &piece;
-  if (around == nullptr) return larger;
-  const double area = bg::area(*around);
-  const double slack = 1e-9 * (1.0 + area_a + area_b);
-  if (!bg::is_valid(*around) || area < std::max(area_a, area_b) - slack || area > area_a + area_b + slack)
-    return larger;
+  if (around == nullptr || !bg::is_valid(*around) || !has_union_area(*around)) return larger;
   return *around;
 }
 

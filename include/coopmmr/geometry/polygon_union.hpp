@@ -1,0 +1,38 @@
+#pragma once
+// The union of two small simple polygons without a general overlay: what the
+// global planner needs for V(w_i) ∪ V(w_i+1), the two views of a path
+// segment's ends, before it convexifies them.
+
+#include <optional>
+
+#include "coopmmr/geometry/types.hpp"
+
+namespace coopmmr::geometry {
+
+/// A ∪ B for two simple polygons without holes, as one polygon (its holes
+/// are what A and B enclose together), built by edge classification:
+/// - both boundaries are split at every point where they meet (crossings,
+///   a vertex of one on an edge of the other, overlapping collinear edges),
+///   and points closer than `tolerance` are taken as one;
+/// - a piece of ∂A is kept when it lies outside B, a piece of ∂B when it
+///   lies outside A, a piece both share with the same direction once
+///   (shared with opposite directions, both sides are in A ∪ B: dropped);
+/// - the kept pieces are linked end to start into rings: the
+///   counter-clockwise one is the boundary, the clockwise ones the holes.
+///
+/// O(n m) for n and m vertices, with no sweep: on the views of paper_sim's
+/// path (8-36 vertices) it replaces Boost's union_, 20-50 µs each, which
+/// spends most of that on the collinear edges two views of the same room
+/// share. Callers bound n m and use Boost's overlay above the bound.
+///
+/// @pre a's and b's outer rings are counter-clockwise (Boost's ccw model)
+///   and simple; tolerance > 0.
+/// @return nullopt when it cannot answer exactly, and callers then use a
+///   general overlay: an input has holes; A ∪ B is more than one polygon
+///   (A and B apart, or meeting only at a point); the linked boundary
+///   touches itself (a vertex with two kept pieces leaving it); or a
+///   piece's midpoint lies within `tolerance` of the other boundary without
+///   being a shared piece (rounding that the splits did not resolve).
+std::optional<Polygon> UniteSimplePolygons(const Polygon& a, const Polygon& b, double tolerance = 1e-9);
+
+}  // namespace coopmmr::geometry

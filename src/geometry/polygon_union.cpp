@@ -1,0 +1,216 @@
+#include "coopmmr/geometry/polygon_union.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "coopmmr/geometry/polygon.hpp"
+
+namespace coopmmr::geometry {
+namespace {
+
+// Each boundary as its vertices plus, per edge, the points where the other
+// boundary meets it, as positions along the edge.
+struct Boundary {
+  VertexList v;
+  std::vector<std::vector<std::pair<double, Vec2>>> splits;  // per edge (v[i], v[i + 1])
+};
+
+Boundary Open(const Polygon& p) {
+  Boundary b;
+  b.v = OpenVertices(p.outer());
+  b.splits.resize(b.v.size());
+  return b;
+}
+
+double Along(const Vec2& x, const Vec2& p, const Vec2& q) { return (x - p).dot(q - p) / (q - p).squaredNorm(); }
+
+// Whether x lies on [p, q] within tol (and strictly between the ends by
+// more than tol: an end is a vertex, split already).
+bool Inside(const Vec2& x, const Vec2& p, const Vec2& q, double tol) {
+  const double len = (q - p).norm();
+  if (len <= 2 * tol) return false;
+  const double s = (x - p).dot(q - p) / len;
+  return s > tol && s < len - tol && std::abs(Cross(q - p, x - p)) / len <= tol;
+}
+
+// Splits edge i of a and edge j of b where they meet.
+void SplitPair(Boundary& a, std::size_t i, Boundary& b, std::size_t j, double tol) {
+  const Vec2 &p0 = a.v[i], &p1 = a.v[(i + 1) % a.v.size()];
+  const Vec2 &q0 = b.v[j], &q1 = b.v[(j + 1) % b.v.size()];
+  if (std::max(p0.x(), p1.x()) + tol < std::min(q0.x(), q1.x()) ||
+      std::max(q0.x(), q1.x()) + tol < std::min(p0.x(), p1.x()) ||
+      std::max(p0.y(), p1.y()) + tol < std::min(q0.y(), q1.y()) ||
+      std::max(q0.y(), q1.y()) + tol < std::min(p0.y(), p1.y()))
+    return;
+  bool touched = false;
+  for (const Vec2* q : {&q0, &q1})
+    if (Inside(*q, p0, p1, tol)) {
+      a.splits[i].emplace_back(Along(*q, p0, p1), *q);
+      touched = true;
+    }
+  for (const Vec2* p : {&p0, &p1})
+    if (Inside(*p, q0, q1, tol)) {
+      b.splits[j].emplace_back(Along(*p, q0, q1), *p);
+      touched = true;
+    }
+  if (touched) return;  // collinear overlap or a T: the vertices are the meeting points
+  const double lp = (p1 - p0).norm(), lq = (q1 - q0).norm();
+  if (lp <= tol || lq <= tol) return;
+  // Signed distances of each segment's ends from the other's line.
+  const double d0 = Cross(p1 - p0, q0 - p0) / lp, d1 = Cross(p1 - p0, q1 - p0) / lp;
+  const double e0 = Cross(q1 - q0, p0 - q0) / lq, e1 = Cross(q1 - q0, p1 - q0) / lq;
+  const bool crosses = ((d0 > tol && d1 < -tol) || (d0 < -tol && d1 > tol)) &&
+                       ((e0 > tol && e1 < -tol) || (e0 < -tol && e1 > tol));
+  if (!crosses) return;
+  const Vec2 x = p0 + (e0 / (e0 - e1)) * (p1 - p0);
+  a.splits[i].emplace_back(e0 / (e0 - e1), x);
+  b.splits[j].emplace_back(Along(x, q0, q1), x);
+}
+
+// Points within tol of each other get one index.
+class PointIndex {
+ public:
+  explicit PointIndex(double tol) : tol_(tol) {}
+  std::size_t Of(const Vec2& x) {
+    for (std::size_t k = 0; k < points_.size(); ++k)
+      if ((points_[k] - x).squaredNorm() <= tol_ * tol_) return k;
+    points_.push_back(x);
+    return points_.size() - 1;
+  }
+  const Vec2& operator[](std::size_t k) const { return points_[k]; }
+
+ private:
+  double tol_;
+  VertexList points_;
+};
+
+// The boundary as a closed sequence of point indices: vertices and splits
+// in order, repeats dropped.
+std::vector<std::size_t> Chain(Boundary& b, PointIndex& index) {
+  std::vector<std::size_t> chain;
+  auto add = [&](const Vec2& x) {
+    const std::size_t k = index.Of(x);
+    if (chain.empty() || chain.back() != k) chain.push_back(k);
+  };
+  for (std::size_t i = 0; i < b.v.size(); ++i) {
+    add(b.v[i]);
+    std::sort(b.splits[i].begin(), b.splits[i].end(), [](const auto& l, const auto& r) { return l.first < r.first; });
+    for (const auto& [t, x] : b.splits[i]) add(x);
+  }
+  while (chain.size() > 1 && chain.back() == chain.front()) chain.pop_back();
+  return chain;
+}
+
+// Crossing number of x against the ring v: inside when odd.
+bool Contains(const VertexList& v, const Vec2& x) {
+  bool in = false;
+  for (std::size_t i = 0, j = v.size() - 1; i < v.size(); j = i++)
+    if ((v[i].y() > x.y()) != (v[j].y() > x.y()) &&
+        x.x() < v[j].x() + (x.y() - v[j].y()) / (v[i].y() - v[j].y()) * (v[i].x() - v[j].x()))
+      in = !in;
+  return in;
+}
+
+bool NearBoundary(const VertexList& v, const Vec2& x, double tol) {
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (DistanceToSegment(x, v[i], v[(i + 1) % v.size()]) <= tol) return true;
+  return false;
+}
+
+struct Edge {
+  std::size_t from, to;
+};
+
+bool HasEdge(const std::vector<std::size_t>& chain, std::size_t from, std::size_t to) {
+  for (std::size_t k = 0; k < chain.size(); ++k)
+    if (chain[k] == from && chain[(k + 1) % chain.size()] == to) return true;
+  return false;
+}
+
+// The pieces of `own` (its chain) that bound the union: outside the other
+// polygon, or shared with it in the same direction when `keep_shared`.
+// false when a piece cannot be classified.
+bool KeepOutside(const std::vector<std::size_t>& own, const std::vector<std::size_t>& other_chain,
+                 const VertexList& other, const PointIndex& index, bool keep_shared, double tol,
+                 std::vector<Edge>& kept) {
+  for (std::size_t k = 0; k < own.size(); ++k) {
+    const std::size_t from = own[k], to = own[(k + 1) % own.size()];
+    if (HasEdge(other_chain, from, to)) {
+      if (keep_shared) kept.push_back({from, to});
+      continue;
+    }
+    if (HasEdge(other_chain, to, from)) continue;
+    const Vec2 mid = 0.5 * (index[from] + index[to]);
+    if (NearBoundary(other, mid, tol)) return false;
+    if (!Contains(other, mid)) kept.push_back({from, to});
+  }
+  return true;
+}
+
+// The kept pieces linked into rings; empty when a point has two leaving it.
+std::vector<std::vector<std::size_t>> Link(const std::vector<Edge>& edges, std::size_t points) {
+  constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+  std::vector<std::size_t> next(points, kNone);
+  for (const Edge& e : edges) {
+    if (next[e.from] != kNone) return {};
+    next[e.from] = e.to;
+  }
+  std::vector<std::vector<std::size_t>> rings;
+  std::vector<bool> used(points, false);
+  for (const Edge& e : edges) {
+    if (used[e.from]) continue;
+    std::vector<std::size_t> ring;
+    for (std::size_t k = e.from; !used[k]; k = next[k]) {
+      if (next[k] == kNone) return {};  // a piece that leads nowhere
+      used[k] = true;
+      ring.push_back(k);
+    }
+    if (next[ring.back()] != ring.front()) return {};  // joined another ring midway
+    rings.push_back(std::move(ring));
+  }
+  return rings;
+}
+
+Ring ToRing(const std::vector<std::size_t>& ids, const PointIndex& index) {
+  Ring r;
+  for (std::size_t k : ids) r.push_back(index[k]);
+  r.push_back(index[ids.front()]);
+  return r;
+}
+
+}  // namespace
+
+std::optional<Polygon> UniteSimplePolygons(const Polygon& a, const Polygon& b, double tolerance) {
+  if (!a.inners().empty() || !b.inners().empty() || a.outer().size() < 4 || b.outer().size() < 4) return std::nullopt;
+  Boundary ba = Open(a), bb = Open(b);
+  for (std::size_t i = 0; i < ba.v.size(); ++i)
+    for (std::size_t j = 0; j < bb.v.size(); ++j) SplitPair(ba, i, bb, j, tolerance);
+  PointIndex index(tolerance);
+  const std::vector<std::size_t> ca = Chain(ba, index), cb = Chain(bb, index);
+  if (ca.size() < 3 || cb.size() < 3) return std::nullopt;
+  std::vector<Edge> kept;
+  if (!KeepOutside(ca, cb, bb.v, index, true, tolerance, kept)) return std::nullopt;
+  if (!KeepOutside(cb, ca, ba.v, index, false, tolerance, kept)) return std::nullopt;
+  std::size_t points = 0;
+  for (const Edge& e : kept) points = std::max({points, e.from + 1, e.to + 1});
+  const std::vector<std::vector<std::size_t>> rings = Link(kept, points);
+  if (rings.empty()) return std::nullopt;
+  Polygon out;
+  bool have_outer = false;
+  for (const auto& ids : rings) {
+    Ring r = ToRing(ids, index);
+    if (r.size() < 4) return std::nullopt;
+    if (SignedArea(OpenVertices(r)) > 0) {
+      if (have_outer) return std::nullopt;  // A and B apart, or meeting at a point
+      out.outer() = std::move(r);
+      have_outer = true;
+    } else {
+      out.inners().push_back(std::move(r));
+    }
+  }
+  if (!have_outer) return std::nullopt;
+  return out;
+}
+
+}  // namespace coopmmr::geometry
