@@ -7,6 +7,7 @@
 
 #include "coopmmr/geometry/box_tree.hpp"
 #include "coopmmr/geometry/polygon.hpp"
+#include "coopmmr/geometry/polygon_union.hpp"
 #include "coopmmr/geometry/region_locator.hpp"
 
 namespace coopmmr::geometry {
@@ -85,6 +86,40 @@ std::size_t Root(std::vector<std::size_t>& parent, std::size_t i) {
   return i;
 }
 
+// A group of at most this many obstacles (where a few walls meet), with at
+// most this many vertex pairs in each step, is united one obstacle at a time
+// through UniteSimplePolygons (O(n m) a step): on paper_sim's two groups of
+// walls that is cheaper than Boost's overlay, which larger groups keep (the
+// drawn warehouse: 180 -> 197 ms with every pair of single polygons united
+// the own way, as many of them turned out apart).
+constexpr std::size_t kSmallGroup = 4;
+constexpr std::size_t kVertexPairsForOwnUnion = 10000;
+
+// `order` lists the group so that each obstacle touches one before it (a
+// spanning tree's breadth-first order), so each step meets the union so far.
+// nullopt when a step is too large or UniteSimplePolygons declines it.
+std::optional<Polygon> UniteInOrder(const std::vector<Polygon>& obstacles, const std::vector<std::size_t>& order) {
+  Polygon united = obstacles[order.front()];
+  for (std::size_t k = 1; k < order.size(); ++k) {
+    const Polygon& next = obstacles[order[k]];
+    if (bg::num_points(united) * bg::num_points(next) > kVertexPairsForOwnUnion) return std::nullopt;
+    std::optional<Polygon> u = UniteSimplePolygons(united, next);
+    if (!u) return std::nullopt;
+    united = std::move(*u);
+  }
+  return united;
+}
+
+// The group's members from `first` along the touching pairs found
+// (`touching[i]`: the obstacles whose touching i joined two groups).
+std::vector<std::size_t> TouchingOrder(std::size_t first, const std::vector<std::vector<std::size_t>>& touching) {
+  std::vector<std::size_t> order{first};
+  for (std::size_t k = 0; k < order.size(); ++k)
+    for (std::size_t j : touching[order[k]])
+      if (std::find(order.begin(), order.end(), j) == order.end()) order.push_back(j);
+  return order;
+}
+
 // The union of a group, merged in pairs (balanced), so that no overlay
 // grows one obstacle at a time against an ever larger blob.
 MultiPolygon UnitePairwise(std::vector<MultiPolygon> parts) {
@@ -111,11 +146,16 @@ MultiPolygon UniteObstacles(const std::vector<Polygon>& obstacles) {
   const BoxTree tree = PolygonBoxTree(obstacles);
   std::vector<std::size_t> parent(n);
   for (std::size_t i = 0; i < n; ++i) parent[i] = i;
+  std::vector<std::vector<std::size_t>> touching(n);  // the pairs that joined two groups
   for (std::size_t i = 0; i < n; ++i)
     for (auto it = tree.qbegin(bg::index::intersects(bg::return_envelope<Box>(obstacles[i]))); it != tree.qend(); ++it) {
       const std::size_t j = it->second;
       if (j <= i || Root(parent, i) == Root(parent, j)) continue;
-      if (bg::intersects(obstacles[i], obstacles[j])) parent[Root(parent, j)] = Root(parent, i);
+      if (bg::intersects(obstacles[i], obstacles[j])) {
+        parent[Root(parent, j)] = Root(parent, i);
+        touching[i].push_back(j);
+        touching[j].push_back(i);
+      }
     }
   std::vector<std::vector<std::size_t>> groups(n);
   for (std::size_t i = 0; i < n; ++i) groups[Root(parent, i)].push_back(i);
@@ -126,6 +166,11 @@ MultiPolygon UniteObstacles(const std::vector<Polygon>& obstacles) {
       united.push_back(obstacles[groups[i].front()]);
       continue;
     }
+    if (groups[i].size() <= kSmallGroup)
+      if (std::optional<Polygon> u = UniteInOrder(obstacles, TouchingOrder(groups[i].front(), touching))) {
+        united.push_back(std::move(*u));
+        continue;
+      }
     std::vector<MultiPolygon> parts;
     for (std::size_t k : groups[i]) parts.push_back({obstacles[k]});
     for (Polygon& p : UnitePairwise(std::move(parts))) united.push_back(std::move(p));

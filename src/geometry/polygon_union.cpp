@@ -68,7 +68,9 @@ void SplitPair(Boundary& a, std::size_t i, Boundary& b, std::size_t j, double to
   b.splits[j].emplace_back(Along(x, q0, q1), x);
 }
 
-// Points within tol of each other get one index.
+// Points within tol of each other get one index. A linear search: the
+// unions here have tens to a few hundred points, and a grid of cells cost
+// paper_sim's cold plan more in allocations than it saved.
 class PointIndex {
  public:
   explicit PointIndex(double tol) : tol_(tol) {}
@@ -79,6 +81,7 @@ class PointIndex {
     return points_.size() - 1;
   }
   const Vec2& operator[](std::size_t k) const { return points_[k]; }
+  std::size_t size() const { return points_.size(); }
 
  private:
   double tol_;
@@ -87,70 +90,82 @@ class PointIndex {
 
 // The boundary as a closed sequence of point indices: vertices and splits
 // in order, repeats dropped.
-std::vector<std::size_t> Chain(Boundary& b, PointIndex& index) {
+// `owners` marks which polygons (bit 1 for a, 2 for b) have the point as a
+// vertex of their own.
+std::vector<std::size_t> Chain(Boundary& b, PointIndex& index, unsigned owner, std::vector<unsigned>& owners) {
   std::vector<std::size_t> chain;
-  auto add = [&](const Vec2& x) {
+  auto add = [&](const Vec2& x, bool is_vertex) {
     const std::size_t k = index.Of(x);
+    if (k >= owners.size()) owners.resize(k + 1, 0);
+    if (is_vertex) owners[k] |= owner;
     if (chain.empty() || chain.back() != k) chain.push_back(k);
   };
   for (std::size_t i = 0; i < b.v.size(); ++i) {
-    add(b.v[i]);
+    add(b.v[i], true);
     std::sort(b.splits[i].begin(), b.splits[i].end(), [](const auto& l, const auto& r) { return l.first < r.first; });
-    for (const auto& [t, x] : b.splits[i]) add(x);
+    for (const auto& [t, x] : b.splits[i]) add(x, false);
   }
   while (chain.size() > 1 && chain.back() == chain.front()) chain.pop_back();
   return chain;
 }
 
-// Crossing number of x against the ring v: inside when odd.
-bool Contains(const VertexList& v, const Vec2& x) {
-  bool in = false;
-  for (std::size_t i = 0, j = v.size() - 1; i < v.size(); j = i++)
-    if ((v[i].y() > x.y()) != (v[j].y() > x.y()) &&
-        x.x() < v[j].x() + (x.y() - v[j].y()) / (v[i].y() - v[j].y()) * (v[i].x() - v[j].x()))
-      in = !in;
-  return in;
-}
+// Where x lies against the ring v: inside (crossing number odd), outside,
+// or within tol of its boundary (kNear).
+enum class Side { kInside, kOutside, kNear };
 
-bool NearBoundary(const VertexList& v, const Vec2& x, double tol) {
-  for (std::size_t i = 0; i < v.size(); ++i)
-    if (DistanceToSegment(x, v[i], v[(i + 1) % v.size()]) <= tol) return true;
-  return false;
+Side Locate(const VertexList& v, const Vec2& x, double tol) {
+  bool in = false;
+  for (std::size_t i = 0, j = v.size() - 1; i < v.size(); j = i++) {
+    const Vec2 &p = v[j], &q = v[i];
+    if (std::min(p.x(), q.x()) - tol <= x.x() && x.x() <= std::max(p.x(), q.x()) + tol &&
+        std::min(p.y(), q.y()) - tol <= x.y() && x.y() <= std::max(p.y(), q.y()) + tol &&
+        DistanceToSegment(x, p, q) <= tol)
+      return Side::kNear;
+    if ((q.y() > x.y()) != (p.y() > x.y()) && x.x() < p.x() + (x.y() - p.y()) / (q.y() - p.y()) * (q.x() - p.x()))
+      in = !in;
+  }
+  return in ? Side::kInside : Side::kOutside;
 }
 
 struct Edge {
   std::size_t from, to;
 };
 
-bool HasEdge(const std::vector<std::size_t>& chain, std::size_t from, std::size_t to) {
-  for (std::size_t k = 0; k < chain.size(); ++k)
-    if (chain[k] == from && chain[(k + 1) % chain.size()] == to) return true;
-  return false;
+constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+
+// Each point's successor along the chain; empty when the chain passes a
+// point twice (a boundary pinched by the merging of near points).
+std::vector<std::size_t> Successors(const std::vector<std::size_t>& chain, std::size_t points) {
+  std::vector<std::size_t> next(points, kNone);
+  for (std::size_t k = 0; k < chain.size(); ++k) {
+    if (next[chain[k]] != kNone) return {};
+    next[chain[k]] = chain[(k + 1) % chain.size()];
+  }
+  return next;
 }
 
 // The pieces of `own` (its chain) that bound the union: outside the other
 // polygon, or shared with it in the same direction when `keep_shared`.
 // false when a piece cannot be classified.
-bool KeepOutside(const std::vector<std::size_t>& own, const std::vector<std::size_t>& other_chain,
+bool KeepOutside(const std::vector<std::size_t>& own, const std::vector<std::size_t>& other_next,
                  const VertexList& other, const PointIndex& index, bool keep_shared, double tol,
                  std::vector<Edge>& kept) {
   for (std::size_t k = 0; k < own.size(); ++k) {
     const std::size_t from = own[k], to = own[(k + 1) % own.size()];
-    if (HasEdge(other_chain, from, to)) {
+    if (other_next[from] == to) {
       if (keep_shared) kept.push_back({from, to});
       continue;
     }
-    if (HasEdge(other_chain, to, from)) continue;
-    const Vec2 mid = 0.5 * (index[from] + index[to]);
-    if (NearBoundary(other, mid, tol)) return false;
-    if (!Contains(other, mid)) kept.push_back({from, to});
+    if (other_next[to] == from) continue;
+    const Side side = Locate(other, 0.5 * (index[from] + index[to]), tol);
+    if (side == Side::kNear) return false;
+    if (side == Side::kOutside) kept.push_back({from, to});
   }
   return true;
 }
 
 // The kept pieces linked into rings; empty when a point has two leaving it.
 std::vector<std::vector<std::size_t>> Link(const std::vector<Edge>& edges, std::size_t points) {
-  constexpr std::size_t kNone = static_cast<std::size_t>(-1);
   std::vector<std::size_t> next(points, kNone);
   for (const Edge& e : edges) {
     if (next[e.from] != kNone) return {};
@@ -172,10 +187,23 @@ std::vector<std::vector<std::size_t>> Link(const std::vector<Edge>& edges, std::
   return rings;
 }
 
-Ring ToRing(const std::vector<std::size_t>& ids, const PointIndex& index) {
+// The ring through the linked points, less those where it goes straight on
+// that are not one polygon's own vertex: splits (a vertex of one polygon on
+// an edge of the other, inside the union) and vertices both share on a
+// straight stretch. They bound nothing, and Boost's overlay leaves them out.
+Ring ToRing(const std::vector<std::size_t>& ids, const PointIndex& index, const std::vector<unsigned>& owners,
+            double tol) {
   Ring r;
-  for (std::size_t k : ids) r.push_back(index[k]);
-  r.push_back(index[ids.front()]);
+  const std::size_t n = ids.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec2 &prev = r.empty() ? index[ids[(k + n - 1) % n]] : r.back(), &x = index[ids[k]];
+    const Vec2& next = index[ids[(k + 1) % n]];
+    const double span = (next - prev).norm();
+    const bool own_vertex = owners[ids[k]] == 1 || owners[ids[k]] == 2;
+    if (!own_vertex && span > tol && std::abs(Cross(next - prev, x - prev)) <= tol * span) continue;
+    r.push_back(x);
+  }
+  if (!r.empty()) r.push_back(r.front());
   return r;
 }
 
@@ -187,19 +215,20 @@ std::optional<Polygon> UniteSimplePolygons(const Polygon& a, const Polygon& b, d
   for (std::size_t i = 0; i < ba.v.size(); ++i)
     for (std::size_t j = 0; j < bb.v.size(); ++j) SplitPair(ba, i, bb, j, tolerance);
   PointIndex index(tolerance);
-  const std::vector<std::size_t> ca = Chain(ba, index), cb = Chain(bb, index);
+  std::vector<unsigned> owners;
+  const std::vector<std::size_t> ca = Chain(ba, index, 1, owners), cb = Chain(bb, index, 2, owners);
   if (ca.size() < 3 || cb.size() < 3) return std::nullopt;
+  const std::vector<std::size_t> next_a = Successors(ca, index.size()), next_b = Successors(cb, index.size());
+  if (next_a.empty() || next_b.empty()) return std::nullopt;
   std::vector<Edge> kept;
-  if (!KeepOutside(ca, cb, bb.v, index, true, tolerance, kept)) return std::nullopt;
-  if (!KeepOutside(cb, ca, ba.v, index, false, tolerance, kept)) return std::nullopt;
-  std::size_t points = 0;
-  for (const Edge& e : kept) points = std::max({points, e.from + 1, e.to + 1});
-  const std::vector<std::vector<std::size_t>> rings = Link(kept, points);
+  if (!KeepOutside(ca, next_b, bb.v, index, true, tolerance, kept)) return std::nullopt;
+  if (!KeepOutside(cb, next_a, ba.v, index, false, tolerance, kept)) return std::nullopt;
+  const std::vector<std::vector<std::size_t>> rings = Link(kept, index.size());
   if (rings.empty()) return std::nullopt;
   Polygon out;
   bool have_outer = false;
   for (const auto& ids : rings) {
-    Ring r = ToRing(ids, index);
+    Ring r = ToRing(ids, index, owners, tolerance);
     if (r.size() < 4) return std::nullopt;
     if (SignedArea(OpenVertices(r)) > 0) {
       if (have_outer) return std::nullopt;  // A and B apart, or meeting at a point

@@ -129,6 +129,34 @@ TEST(Dilation, UnitesOverlappingDilations) {
   EXPECT_EQ(DilateObstacles({a, b}, 0.0).size(), 2u);
 }
 
+// Groups of two to four touching obstacles (walls meeting, as on paper_sim)
+// are united one at a time without Boost's overlay: the same region as
+// the overlay's union of the whole group, however the group's members are
+// listed, including a chain whose first and last members are apart.
+TEST(Dilation, UnitesSmallGroupsAsTheOverlayDoes) {
+  const std::vector<VertexList> walls{{{0, 0}, {4, 0}, {4, 0.5}, {0, 0.5}},
+                                      {{3.5, 0}, {4, 0}, {4, 3}, {3.5, 3}},
+                                      {{3.5, 2.5}, {6, 2.5}, {6, 3}, {3.5, 3}},
+                                      {{0, 0.5}, {1, 0.5}, {1, 2}, {0.5, 2.5}, {0, 2}}};
+  for (int first = 0; first < 4; ++first)
+    for (double r : {0.0, 0.1, 0.4}) {
+      std::vector<Polygon> group;
+      for (int k = 0; k < 4; ++k) group.push_back(ToPolygon(walls[(first + k) % 4]));
+      const MultiPolygon united = DilateObstacles(group, r);
+      ASSERT_EQ(united.size(), 1u) << "r " << r;
+      std::string why;
+      EXPECT_TRUE(bg::is_valid(united, why)) << why;
+      MultiPolygon overlay, dilated;
+      for (const Polygon& o : group) {
+        MultiPolygon next;
+        bg::union_(overlay, DilateObstacles({o}, r), next);
+        overlay = std::move(next);
+      }
+      bg::sym_difference(united, overlay, dilated);
+      EXPECT_LT(bg::area(dilated), 1e-9) << "r " << r << ", first " << first;
+    }
+}
+
 // Found by the geometry fuzzer in CI: buffering these two at once (a 9e-5 m
 // edge beside the other's vertex, 4e-12 m away, at r = 4e-8 m) left 5e-7 m^2
 // of their 72 m^2, and the path went through them.
