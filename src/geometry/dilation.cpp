@@ -296,6 +296,42 @@ std::size_t PieceHolding(const Vec2& x, const MultiPolygon& pieces, const std::v
   return largest;
 }
 
+// The free space of a small map without Boost's overlay: the box less each
+// obstacle that is no island, piece by piece (SubtractSimplePolygon), then
+// the islands as holes of the pieces holding them. nullopt when a step
+// declines; the caller then uses Boost's difference.
+std::optional<MultiPolygon> FreeSpaceByClassification(const Box& box, const MultiPolygon& obstacles,
+                                                       const std::vector<bool>& island) {
+  MultiPolygon free{ToPolygon(box)};
+  for (std::size_t i = 0; i < obstacles.size(); ++i) {
+    if (island[i]) continue;
+    if (!obstacles[i].inners().empty()) return std::nullopt;
+    const Box reach = bg::return_envelope<Box>(obstacles[i]);
+    MultiPolygon next;
+    for (Polygon& piece : free) {
+      if (bg::disjoint(reach, bg::return_envelope<Box>(piece))) {
+        next.push_back(std::move(piece));
+        continue;
+      }
+      std::optional<MultiPolygon> rest = SubtractSimplePolygon(piece, obstacles[i]);
+      if (!rest) return std::nullopt;
+      for (Polygon& p : *rest) {
+        if (!p.inners().empty()) return std::nullopt;  // no island, so it crossed the piece's border: never
+        next.push_back(std::move(p));
+      }
+    }
+    free = std::move(next);
+  }
+  for (std::size_t i = 0; i < obstacles.size(); ++i) {
+    if (!island[i]) continue;
+    const Vec2& x = obstacles[i].outer().front();
+    const auto holder = std::find_if(free.begin(), free.end(), [&](const Polygon& p) { return bg::within(x, p); });
+    if (holder == free.end()) return std::nullopt;
+    holder->inners().emplace_back(obstacles[i].outer().rbegin(), obstacles[i].outer().rend());
+  }
+  return free;
+}
+
 }  // namespace
 
 MultiPolygon FreeSpace(const Box& workspace, const MultiPolygon& dilated, double radius) {
@@ -310,11 +346,12 @@ MultiPolygon FreeSpace(const Box& workspace, const MultiPolygon& dilated, double
   // (with an R-tree and Boost's intersects, as first written) made
   // paper_sim's cold plan 1.45 -> 1.56 ms.
   constexpr std::size_t kObstaclesForIslands = 64;
+  const std::vector<bool> island = Islands(box, dilated);
   if (dilated.size() < kObstaclesForIslands) {
+    if (std::optional<MultiPolygon> own = FreeSpaceByClassification(box, dilated, island)) return std::move(*own);
     bg::difference(ToPolygon(box), dilated, free);
     return free;
   }
-  const std::vector<bool> island = Islands(box, dilated);
   MultiPolygon others;
   for (std::size_t i = 0; i < dilated.size(); ++i)
     if (!island[i]) others.push_back(dilated[i]);

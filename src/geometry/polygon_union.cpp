@@ -144,22 +144,34 @@ std::vector<std::size_t> Successors(const std::vector<std::size_t>& chain, std::
   return next;
 }
 
-// The pieces of `own` (its chain) that bound the union: outside the other
-// polygon, or shared with it in the same direction when `keep_shared`.
-// false when a piece cannot be classified.
-bool KeepOutside(const std::vector<std::size_t>& own, const std::vector<std::size_t>& other_next,
-                 const VertexList& other, const PointIndex& index, bool keep_shared, double tol,
-                 std::vector<Edge>& kept) {
+// Which pieces of one boundary bound the result, by where they lie against
+// the other polygon; `reverse` turns the kept ones round.
+struct Keep {
+  bool outside, inside, shared_same, shared_opposite, reverse;
+};
+constexpr Keep kUnionOfA{true, false, true, false, false};
+constexpr Keep kUnionOfB{true, false, false, false, false};  // shared pieces come from A
+constexpr Keep kDifferenceOfA{true, false, false, true, false};
+constexpr Keep kDifferenceOfB{false, true, false, false, true};
+
+// The pieces of `own` (its chain) that `keep` keeps; false when a piece
+// cannot be classified.
+bool KeepPieces(const std::vector<std::size_t>& own, const std::vector<std::size_t>& other_next,
+                const VertexList& other, const PointIndex& index, const Keep& keep, double tol,
+                std::vector<Edge>& kept) {
   for (std::size_t k = 0; k < own.size(); ++k) {
     const std::size_t from = own[k], to = own[(k + 1) % own.size()];
+    bool take = false;
     if (other_next[from] == to) {
-      if (keep_shared) kept.push_back({from, to});
-      continue;
+      take = keep.shared_same;
+    } else if (other_next[to] == from) {
+      take = keep.shared_opposite;
+    } else {
+      const Side side = Locate(other, 0.5 * (index[from] + index[to]), tol);
+      if (side == Side::kNear) return false;
+      take = side == Side::kOutside ? keep.outside : keep.inside;
     }
-    if (other_next[to] == from) continue;
-    const Side side = Locate(other, 0.5 * (index[from] + index[to]), tol);
-    if (side == Side::kNear) return false;
-    if (side == Side::kOutside) kept.push_back({from, to});
+    if (take) kept.push_back(keep.reverse ? Edge{to, from} : Edge{from, to});
   }
   return true;
 }
@@ -207,9 +219,10 @@ Ring ToRing(const std::vector<std::size_t>& ids, const PointIndex& index, const 
   return r;
 }
 
-}  // namespace
-
-std::optional<Polygon> UniteSimplePolygons(const Polygon& a, const Polygon& b, double tolerance) {
+// The rings of a's and b's kept pieces, or nullopt where UniteSimplePolygons
+// says.
+std::optional<std::vector<Ring>> OverlayRings(const Polygon& a, const Polygon& b, const Keep& keep_a,
+                                              const Keep& keep_b, double tolerance) {
   if (!a.inners().empty() || !b.inners().empty() || a.outer().size() < 4 || b.outer().size() < 4) return std::nullopt;
   Boundary ba = Open(a), bb = Open(b);
   for (std::size_t i = 0; i < ba.v.size(); ++i)
@@ -221,17 +234,31 @@ std::optional<Polygon> UniteSimplePolygons(const Polygon& a, const Polygon& b, d
   const std::vector<std::size_t> next_a = Successors(ca, index.size()), next_b = Successors(cb, index.size());
   if (next_a.empty() || next_b.empty()) return std::nullopt;
   std::vector<Edge> kept;
-  if (!KeepOutside(ca, next_b, bb.v, index, true, tolerance, kept)) return std::nullopt;
-  if (!KeepOutside(cb, next_a, ba.v, index, false, tolerance, kept)) return std::nullopt;
-  const std::vector<std::vector<std::size_t>> rings = Link(kept, index.size());
-  if (rings.empty()) return std::nullopt;
+  if (!KeepPieces(ca, next_b, bb.v, index, keep_a, tolerance, kept)) return std::nullopt;
+  if (!KeepPieces(cb, next_a, ba.v, index, keep_b, tolerance, kept)) return std::nullopt;
+  if (kept.empty()) return std::vector<Ring>{};
+  const std::vector<std::vector<std::size_t>> linked = Link(kept, index.size());
+  if (linked.empty()) return std::nullopt;
+  std::vector<Ring> rings;
+  for (const auto& ids : linked) {
+    rings.push_back(ToRing(ids, index, owners, tolerance));
+    if (rings.back().size() < 4) return std::nullopt;
+  }
+  return rings;
+}
+
+bool IsOuter(const Ring& r) { return SignedArea(OpenVertices(r)) > 0; }
+
+}  // namespace
+
+std::optional<Polygon> UniteSimplePolygons(const Polygon& a, const Polygon& b, double tolerance) {
+  std::optional<std::vector<Ring>> rings = OverlayRings(a, b, kUnionOfA, kUnionOfB, tolerance);
+  if (!rings || rings->empty()) return std::nullopt;
   Polygon out;
   bool have_outer = false;
-  for (const auto& ids : rings) {
-    Ring r = ToRing(ids, index, owners, tolerance);
-    if (r.size() < 4) return std::nullopt;
-    if (SignedArea(OpenVertices(r)) > 0) {
-      if (have_outer) return std::nullopt;  // A and B apart, or meeting at a point
+  for (Ring& r : *rings) {
+    if (IsOuter(r)) {
+      if (have_outer) return std::nullopt;  // A and B apart
       out.outer() = std::move(r);
       have_outer = true;
     } else {
@@ -239,6 +266,21 @@ std::optional<Polygon> UniteSimplePolygons(const Polygon& a, const Polygon& b, d
     }
   }
   if (!have_outer) return std::nullopt;
+  return out;
+}
+
+std::optional<MultiPolygon> SubtractSimplePolygon(const Polygon& a, const Polygon& b, double tolerance) {
+  std::optional<std::vector<Ring>> rings = OverlayRings(a, b, kDifferenceOfA, kDifferenceOfB, tolerance);
+  if (!rings) return std::nullopt;
+  MultiPolygon out;
+  std::vector<Ring> holes;
+  for (Ring& r : *rings) {
+    if (IsOuter(r)) out.emplace_back().outer() = std::move(r);
+    else holes.push_back(std::move(r));
+  }
+  if (holes.empty()) return out;
+  if (out.size() != 1) return std::nullopt;  // which piece holds which hole: left to the overlay
+  out.front().inners() = std::move(holes);
   return out;
 }
 

@@ -261,9 +261,12 @@ TEST(FreeSpace, ObstaclesTouchingAtAPointKeepTheirRegion) {
   ExpectSameRegion(FreeSpace(room, obstacles, 0.0), BoostFreeSpace(room, obstacles, 0.0), room);
 }
 
+// 80 obstacles take the islands' way, 5 to 30 the edge classification's
+// (SubtractSimplePolygon piece by piece, then islands as holes).
 TEST(FreeSpace, MatchesTheGeneralOverlayOnRandomDilatedMaps) {
-  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
-    const auto m = scenario::GenerateRandomMap(seed, {.num_obstacles = 80});  // >= 64: the islands' way
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    const int obstacles_in_map = seed <= 6 ? 80 : 5 + 5 * static_cast<int>(seed - 7);
+    const auto m = scenario::GenerateRandomMap(seed, {.num_obstacles = obstacles_in_map});
     std::vector<Polygon> obstacles;
     for (const auto& o : m.obstacles) obstacles.push_back(ToPolygon(o));
     for (double r : {0.0, 0.2}) {

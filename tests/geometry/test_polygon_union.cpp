@@ -91,6 +91,62 @@ TEST(UniteSimplePolygons, LeavesApartOrPinchedToTheOverlay) {
   EXPECT_FALSE(UniteSimplePolygons(holed, Square(3, 3, 5, 5)).has_value());
 }
 
+// A \ B against Boost's difference: area, sample points, and each piece a
+// valid polygon.
+void ExpectSameDifference(const Polygon& a, const Polygon& b, const MultiPolygon& d) {
+  std::string why;
+  EXPECT_TRUE(bg::is_valid(d, why)) << why << "\n" << bg::wkt(d);
+  MultiPolygon overlay;
+  bg::difference(a, b, overlay);
+  EXPECT_NEAR(bg::area(d), bg::area(overlay), 1e-9 * (1 + bg::area(a))) << bg::wkt(a) << "\n" << bg::wkt(b);
+  Box box;
+  bg::envelope(a, box);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> ux(box.min_corner().x(), box.max_corner().x());
+  std::uniform_real_distribution<double> uy(box.min_corner().y(), box.max_corner().y());
+  const bg::model::linestring<Vec2> ba(a.outer().begin(), a.outer().end()), bb(b.outer().begin(), b.outer().end());
+  for (int k = 0; k < 200; ++k) {
+    const Vec2 x(ux(rng), uy(rng));
+    if (bg::distance(x, ba) < 1e-6 || bg::distance(x, bb) < 1e-6) continue;
+    EXPECT_EQ(bg::within(x, d), bg::within(x, a) && !bg::within(x, b)) << "at " << x.transpose();
+  }
+}
+
+TEST(SubtractSimplePolygon, NotchesHolesPiecesAndNothing) {
+  const Polygon box = Square(0, 0, 4, 4);
+  for (const Polygon& b : {Square(-1, 1, 1, 2), Square(1, 1, 2, 2), Square(-1, 1, 5, 2), Square(0, 0, 4, 1),
+                           Square(4, 0, 5, 4), Square(-1, -1, 5, 5)}) {
+    const auto d = SubtractSimplePolygon(box, b);
+    ASSERT_TRUE(d.has_value()) << bg::wkt(b);
+    ExpectSameDifference(box, b, *d);
+  }
+  EXPECT_EQ(SubtractSimplePolygon(box, Square(-1, 1, 5, 2))->size(), 2u);          // cut in two
+  EXPECT_EQ(SubtractSimplePolygon(box, Square(1, 1, 2, 2))->front().inners().size(), 1u);  // a hole
+  EXPECT_TRUE(SubtractSimplePolygon(box, Square(-1, -1, 5, 5))->empty());           // covered
+  EXPECT_NEAR(bg::area(*SubtractSimplePolygon(box, Square(4, 0, 5, 4))), 16.0, 1e-12);  // touching outside
+}
+
+TEST(SubtractSimplePolygon, SameAsTheOverlayOnWallsAcrossARoom) {
+  std::mt19937 rng(20261223);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int pieces_seen = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    // A wall on a half-metre grid, often through the room's border, and
+    // every other trial an L: the walls paper_sim's free space subtracts.
+    const double x0 = std::round(12 * u(rng)) / 2 - 1, y0 = std::round(12 * u(rng)) / 2 - 1;
+    const double h = 0.5 + std::round(3 * u(rng)) / 2, w = h + 0.5 + std::round(8 * u(rng)) / 2;  // the L simple
+    const Polygon wall = trial % 2 ? Square(x0, y0, x0 + w, y0 + h)
+                                   : ToPolygon(VertexList{{x0, y0}, {x0 + w, y0}, {x0 + w, y0 + h}, {x0 + h, y0 + h},
+                                                          {x0 + h, y0 + w}, {x0, y0 + w}});
+    const Polygon room = Square(0, 0, 5, 5);
+    const auto d = SubtractSimplePolygon(room, wall);
+    ASSERT_TRUE(d.has_value()) << bg::wkt(wall);
+    ExpectSameDifference(room, wall, *d);
+    pieces_seen += d->size() > 1;
+  }
+  EXPECT_GT(pieces_seen, 10);  // walls that cut the room in two
+}
+
 // Two views of a room of axis-aligned crates on a grid (the shared
 // collinear edges the planner's views have), from mutually visible points.
 TEST(UniteSimplePolygons, SameAsTheOverlayOnViewsOfRandomRooms) {

@@ -1,7 +1,8 @@
 #pragma once
-// The union of two small simple polygons without a general overlay: what the
-// global planner needs for V(w_i) ∪ V(w_i+1), the two views of a path
-// segment's ends, before it convexifies them.
+// The union and difference of two small simple polygons without a general
+// overlay: what the global planner needs for V(w_i) ∪ V(w_i+1), the two
+// views of a path segment's ends, for a few walls that meet, and for the
+// free space of a small map.
 
 #include <optional>
 
@@ -34,5 +35,18 @@ namespace coopmmr::geometry {
 ///   piece's midpoint lies within `tolerance` of the other boundary without
 ///   being a shared piece (rounding that the splits did not resolve).
 std::optional<Polygon> UniteSimplePolygons(const Polygon& a, const Polygon& b, double tolerance = 1e-9);
+
+/// A \ B (the closure of A less B) for two simple polygons without holes, by
+/// the same edge classification: the pieces of ∂A outside B, and of ∂A that
+/// B shares running the other way (B touches A from outside there), and the
+/// pieces of ∂B inside A turned round. The pieces: counter-clockwise rings,
+/// with the clockwise ones as holes (B strictly inside A). Empty when B
+/// covers A.
+///
+/// @pre as UniteSimplePolygons.
+/// @return nullopt where UniteSimplePolygons declines, and when the result
+///   has holes and more than one piece (which holds which hole is left to a
+///   general overlay).
+std::optional<MultiPolygon> SubtractSimplePolygon(const Polygon& a, const Polygon& b, double tolerance = 1e-9);
 
 }  // namespace coopmmr::geometry
