@@ -81,11 +81,17 @@ PathSearch SearchPath(const GlobalProblem& p, const std::vector<Polygon>& obstac
 // than their dilation: the dilation and free space come out of polygon
 // overlays, which can fail on near-degenerate input, and an unsafe path
 // must never leave the planner. Returns why not, or "".
+// An obstacle whose box lies r_f or more from the segment's box is passed
+// over: the boxes' distance bounds the segment's from below.
 std::string PathClearanceFault(const std::vector<Vec2>& path, const std::vector<Polygon>& obstacles, double radius) {
   constexpr double kTolerance = 1e-9;  // m
+  std::vector<geometry::Box> boxes;
+  for (const Polygon& o : obstacles) boxes.push_back(bg::return_envelope<geometry::Box>(o));
   for (std::size_t i = 0; i + 1 < path.size(); ++i) {
     const geometry::Segment segment(path[i], path[i + 1]);
+    const geometry::Box reach(path[i].cwiseMin(path[i + 1]), path[i].cwiseMax(path[i + 1]));
     for (std::size_t k = 0; k < obstacles.size(); ++k) {
+      if (bg::distance(boxes[k], reach) >= radius) continue;
       const double d = bg::distance(segment, obstacles[k]);
       if (d < radius - kTolerance)
         return fmt::format("internal geometry failure: path segment {} passes {:.3g} m from obstacle {}, below r_f = "
