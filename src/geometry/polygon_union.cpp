@@ -68,16 +68,21 @@ void SplitPair(Boundary& a, std::size_t i, Boundary& b, std::size_t j, double to
   b.splits[j].emplace_back(Along(x, q0, q1), x);
 }
 
-// Points within tol of each other get one index. A linear search: the
-// unions here have tens to a few hundred points, and a grid of cells cost
-// paper_sim's cold plan more in allocations than it saved.
+// Points within tol of each other get one index. Only points inside `near`
+// (the two polygons' common box, widened by tol) can meet a point of the
+// other polygon, so only they are searched for, linearly: the unions here
+// have tens to a few hundred points near each other, and a grid of cells
+// cost paper_sim's cold plan more in allocations than it saved.
 class PointIndex {
  public:
-  explicit PointIndex(double tol) : tol_(tol) {}
+  PointIndex(double tol, const Box& near) : tol_(tol), near_(near) {}
   std::size_t Of(const Vec2& x) {
-    for (std::size_t k = 0; k < points_.size(); ++k)
-      if ((points_[k] - x).squaredNorm() <= tol_ * tol_) return k;
+    const bool searched = bg::covered_by(x, near_);
+    if (searched)
+      for (std::size_t k : searched_)
+        if ((points_[k] - x).squaredNorm() <= tol_ * tol_) return k;
     points_.push_back(x);
+    if (searched) searched_.push_back(points_.size() - 1);
     return points_.size() - 1;
   }
   const Vec2& operator[](std::size_t k) const { return points_[k]; }
@@ -85,7 +90,9 @@ class PointIndex {
 
  private:
   double tol_;
+  Box near_;
   VertexList points_;
+  std::vector<std::size_t> searched_;
 };
 
 // The boundary as a closed sequence of point indices: vertices and splits
@@ -113,7 +120,8 @@ std::vector<std::size_t> Chain(Boundary& b, PointIndex& index, unsigned owner, s
 // or within tol of its boundary (kNear).
 enum class Side { kInside, kOutside, kNear };
 
-Side Locate(const VertexList& v, const Vec2& x, double tol) {
+Side Locate(const VertexList& v, const Box& box, const Vec2& x, double tol) {
+  if (!bg::covered_by(x, box)) return Side::kOutside;  // box: v's, widened by tol
   bool in = false;
   for (std::size_t i = 0, j = v.size() - 1; i < v.size(); j = i++) {
     const Vec2 &p = v[j], &q = v[i];
@@ -157,7 +165,7 @@ constexpr Keep kDifferenceOfB{false, true, false, false, true};
 // The pieces of `own` (its chain) that `keep` keeps; false when a piece
 // cannot be classified.
 bool KeepPieces(const std::vector<std::size_t>& own, const std::vector<std::size_t>& other_next,
-                const VertexList& other, const PointIndex& index, const Keep& keep, double tol,
+                const VertexList& other, const Box& other_box, const PointIndex& index, const Keep& keep, double tol,
                 std::vector<Edge>& kept) {
   for (std::size_t k = 0; k < own.size(); ++k) {
     const std::size_t from = own[k], to = own[(k + 1) % own.size()];
@@ -167,7 +175,7 @@ bool KeepPieces(const std::vector<std::size_t>& own, const std::vector<std::size
     } else if (other_next[to] == from) {
       take = keep.shared_opposite;
     } else {
-      const Side side = Locate(other, 0.5 * (index[from] + index[to]), tol);
+      const Side side = Locate(other, other_box, 0.5 * (index[from] + index[to]), tol);
       if (side == Side::kNear) return false;
       take = side == Side::kOutside ? keep.outside : keep.inside;
     }
@@ -225,17 +233,30 @@ std::optional<std::vector<Ring>> OverlayRings(const Polygon& a, const Polygon& b
                                               const Keep& keep_b, double tolerance) {
   if (!a.inners().empty() || !b.inners().empty() || a.outer().size() < 4 || b.outer().size() < 4) return std::nullopt;
   Boundary ba = Open(a), bb = Open(b);
-  for (std::size_t i = 0; i < ba.v.size(); ++i)
+  const Vec2 pad(tolerance, tolerance);
+  auto widened = [&](const Polygon& p) {
+    const Box box = bg::return_envelope<Box>(p);
+    return Box(box.min_corner() - pad, box.max_corner() + pad);
+  };
+  const Box box_a = widened(a), box_b = widened(b);
+  // Only the edges of a that reach b's box can meet b (a large free-space
+  // piece less one small obstacle: most of its edges are far away).
+  for (std::size_t i = 0; i < ba.v.size(); ++i) {
+    const Vec2 &p = ba.v[i], &q = ba.v[(i + 1) % ba.v.size()];
+    if (bg::disjoint(Box(p.cwiseMin(q), p.cwiseMax(q)), box_b)) continue;
     for (std::size_t j = 0; j < bb.v.size(); ++j) SplitPair(ba, i, bb, j, tolerance);
-  PointIndex index(tolerance);
+  }
+  Box common;
+  if (!bg::intersection(box_a, box_b, common)) common = Box(Vec2(1, 1), Vec2(0, 0));  // empty: nothing searched
+  PointIndex index(tolerance, common);
   std::vector<unsigned> owners;
   const std::vector<std::size_t> ca = Chain(ba, index, 1, owners), cb = Chain(bb, index, 2, owners);
   if (ca.size() < 3 || cb.size() < 3) return std::nullopt;
   const std::vector<std::size_t> next_a = Successors(ca, index.size()), next_b = Successors(cb, index.size());
   if (next_a.empty() || next_b.empty()) return std::nullopt;
   std::vector<Edge> kept;
-  if (!KeepPieces(ca, next_b, bb.v, index, keep_a, tolerance, kept)) return std::nullopt;
-  if (!KeepPieces(cb, next_a, ba.v, index, keep_b, tolerance, kept)) return std::nullopt;
+  if (!KeepPieces(ca, next_b, bb.v, box_b, index, keep_a, tolerance, kept)) return std::nullopt;
+  if (!KeepPieces(cb, next_a, ba.v, box_a, index, keep_b, tolerance, kept)) return std::nullopt;
   if (kept.empty()) return std::vector<Ring>{};
   const std::vector<std::vector<std::size_t>> linked = Link(kept, index.size());
   if (linked.empty()) return std::nullopt;
