@@ -167,17 +167,22 @@ constexpr Keep kDifferenceOfB{false, true, false, false, true};
 bool KeepPieces(const std::vector<std::size_t>& own, const std::vector<std::size_t>& other_next,
                 const VertexList& other, const Box& other_box, const PointIndex& index, const Keep& keep, double tol,
                 std::vector<Edge>& kept) {
+  // The side changes only where the boundary meets the other's, at a point
+  // of the other's chain (every crossing, touch and vertex within tol of it
+  // is one); from any other point the next piece is on the previous side.
+  std::optional<Side> side;
   for (std::size_t k = 0; k < own.size(); ++k) {
     const std::size_t from = own[k], to = own[(k + 1) % own.size()];
+    if (other_next[from] != kNone) side.reset();
     bool take = false;
     if (other_next[from] == to) {
       take = keep.shared_same;
     } else if (other_next[to] == from) {
       take = keep.shared_opposite;
     } else {
-      const Side side = Locate(other, other_box, 0.5 * (index[from] + index[to]), tol);
-      if (side == Side::kNear) return false;
-      take = side == Side::kOutside ? keep.outside : keep.inside;
+      if (!side) side = Locate(other, other_box, 0.5 * (index[from] + index[to]), tol);
+      if (*side == Side::kNear) return false;
+      take = *side == Side::kOutside ? keep.outside : keep.inside;
     }
     if (take) kept.push_back(keep.reverse ? Edge{to, from} : Edge{from, to});
   }
