@@ -20,6 +20,7 @@ set(COOPMMR_CORE_SOURCES
   geometry/convexify.cpp
   geometry/half_plane_cut.cpp
   geometry/polygon_union.cpp
+  geometry/convex_partition.cpp
   geometry/box_tree.cpp
   geometry/region_locator.cpp
   scenario/dynamic_obstacle.cpp

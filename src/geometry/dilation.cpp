@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "coopmmr/geometry/box_tree.hpp"
+#include "coopmmr/geometry/convex_partition.hpp"
 #include "coopmmr/geometry/polygon.hpp"
 #include "coopmmr/geometry/polygon_union.hpp"
 #include "coopmmr/geometry/region_locator.hpp"
@@ -180,13 +181,78 @@ MultiPolygon UniteObstacles(const std::vector<Polygon>& obstacles) {
 
 namespace {
 
+// Up to this many vertices a concave obstacle is dilated by its convex
+// pieces: the partition is O(n^2) and its merging more, and with no bound
+// the drawn warehouse's concave obstacles (hundreds of vertices) took the
+// plan from 180 to 1031 ms.
+constexpr std::size_t kVerticesForConvexPieces = 16;
+// ... and on maps of fewer obstacles than this. Warm, the pieces cost about
+// twice Boost's buffer (35 against 17 us for the 165 concave obstacles of a
+// random 400-obstacle map: clutter_400's plan 60 -> 63 ms); a small map's
+// plan is its process's first use of Boost's buffer, which costs more
+// (paper_sim's cold plan: median 1.030 -> 0.932 ms over 40 interleaved runs).
+constexpr std::size_t kObstaclesForConvexPieces = 64;
+
+// P ⊕ Q for convex P and Q, counter-clockwise without straight vertices:
+// their edges merged in angle order from each one's lowest vertex.
+VertexList MinkowskiSum(const VertexList& p, const VertexList& q) {
+  auto lowest = [](const VertexList& v) {
+    return static_cast<std::size_t>(std::min_element(v.begin(), v.end(), [](const Vec2& a, const Vec2& b) {
+                                      return a.y() < b.y() || (a.y() == b.y() && a.x() < b.x());
+                                    }) - v.begin());
+  };
+  const std::size_t n = p.size(), m = q.size(), i0 = lowest(p), j0 = lowest(q);
+  VertexList out;
+  for (std::size_t i = 0, j = 0; i < n || j < m;) {
+    out.push_back(p[(i0 + i) % n] + q[(j0 + j) % m]);
+    const double turn = Cross(p[(i0 + i + 1) % n] - p[(i0 + i) % n], q[(j0 + j + 1) % m] - q[(j0 + j) % m]);
+    const bool step_p = j == m || (i < n && turn >= 0), step_q = i == n || (j < m && turn <= 0);
+    i += step_p;
+    j += step_q;
+  }
+  return out;
+}
+
+// P ⊕ D_n for a small concave obstacle P without holes, D_n the regular
+// n-gon of circumradius d (its inradius is the radius: D_n holds the disc):
+// the convex pieces' sums united piece by piece. Minkowski sums distribute
+// over unions, so the pieces' sums meet exactly, each with D_n's same
+// vertices about a vertex the pieces share (each piece's own round joins,
+// as DilateConvex makes them, would zigzag across each other there). On an
+// axis-aligned obstacle this is Boost's round-join buffer vertex for
+// vertex; on paper_sim it spares the buffer, the cold plan's largest single
+// cost. nullopt when the partition or a union declines.
+std::optional<Polygon> DilateByConvexPieces(const Polygon& o, double d, int points_per_circle) {
+  if (!o.inners().empty() || o.outer().size() > kVerticesForConvexPieces + 1) return std::nullopt;
+  const std::optional<std::vector<VertexList>> pieces = ConvexPartition(OpenVertices(o.outer()));
+  if (!pieces) return std::nullopt;
+  VertexList disc;
+  for (int k = 0; k < points_per_circle; ++k) {
+    const double t = 2 * std::numbers::pi * k / points_per_circle;
+    disc.push_back(d * Vec2(std::cos(t), std::sin(t)));
+  }
+  std::optional<Polygon> united;
+  for (const VertexList& piece : *pieces) {
+    Polygon sum = ToPolygon(MinkowskiSum(piece, disc));
+    if (!united) {
+      united = std::move(sum);
+      continue;
+    }
+    if (bg::num_points(*united) * bg::num_points(sum) > kVertexPairsForOwnUnion) return std::nullopt;
+    united = UniteSimplePolygons(*united, sum);
+    if (!united) return std::nullopt;
+  }
+  return united;
+}
+
 // One obstacle's buffer. Boost 1.74's polygon buffer can lose most of a
 // sliver (a triangle 1e-6 m thin kept only one vertex's disc; found by the
 // geometry fuzzer), and its line buffer is wrong without the robustness
 // policy we turn off. So the result is checked at every vertex and edge
 // midpoint, and where it falls short the obstacle itself and its edges'
 // capsules are united in instead.
-MultiPolygon DilateOne(const Polygon& o, double radius, const DilationOptions& options) {
+// `small_map`: the convex pieces are tried first (DilateByConvexPieces).
+MultiPolygon DilateOne(const Polygon& o, double radius, const DilationOptions& options, bool small_map) {
   const double d = CircumscribedBufferDistance(radius, options.points_per_circle);
   namespace sb = bg::strategy::buffer;
   const sb::distance_symmetric<double> distance(d);
@@ -194,6 +260,8 @@ MultiPolygon DilateOne(const Polygon& o, double radius, const DilationOptions& o
   const sb::join_round join(static_cast<std::size_t>(options.points_per_circle));
   const sb::end_round end(static_cast<std::size_t>(options.points_per_circle));
   const sb::point_circle circle(static_cast<std::size_t>(options.points_per_circle));
+  if (std::optional<Polygon> by_pieces = small_map ? DilateByConvexPieces(o, d, options.points_per_circle) : std::nullopt)
+    if (MultiPolygon sum{std::move(*by_pieces)}; HoldsEdges(sum, o, radius)) return sum;
   MultiPolygon out;
   bg::buffer(o, out, distance, side, join, end, circle);
   if (HoldsEdges(out, o, radius)) return out;
@@ -257,7 +325,8 @@ MultiPolygon DilateObstacles(const std::vector<Polygon>& obstacles, double radiu
       dilated.push_back(std::move(*convex));
       continue;
     }
-    for (Polygon& part : DilateOne(o, radius, options)) dilated.push_back(std::move(part));
+    for (Polygon& part : DilateOne(o, radius, options, obstacles.size() < kObstaclesForConvexPieces))
+      dilated.push_back(std::move(part));
   }
   return UniteObstacles(dilated);
 }

@@ -157,6 +157,29 @@ TEST(Dilation, UnitesSmallGroupsAsTheOverlayDoes) {
     }
 }
 
+// On a small map a concave obstacle is the union of its convex pieces'
+// sums with the regular n-gon; for an axis-aligned one that is Boost's
+// round-join buffer, vertex for vertex.
+TEST(Dilation, ConvexPiecesOfAnAxisAlignedObstacleGiveBoostsBuffer) {
+  const std::vector<VertexList> walls{{{0, 2.3}, {5.5, 2.3}, {5.5, 2.9}, {1, 2.9}, {1, 5.6}, {0, 5.6}},
+                                      {{9.8, 3.4}, {9.8, 5.2}, {8.6, 5.2}, {8.6, 4.7}, {9.3, 4.7}, {9.3, 3.9},
+                                       {8.6, 3.9}, {8.6, 3.4}}};
+  for (const VertexList& wall : walls)
+    for (double r : {0.2, 0.7}) {
+      const Polygon o = ToPolygon(wall);
+      const MultiPolygon pieces = DilateObstacles({o}, r);
+      namespace sb = bg::strategy::buffer;
+      MultiPolygon buffer;
+      bg::buffer(o, buffer, sb::distance_symmetric<double>(CircumscribedBufferDistance(r, 32)), sb::side_straight(),
+                 sb::join_round(32), sb::end_round(32), sb::point_circle(32));
+      ASSERT_EQ(pieces.size(), 1u);
+      EXPECT_EQ(bg::num_points(pieces), bg::num_points(buffer));
+      MultiPolygon rest;
+      bg::sym_difference(pieces, buffer, rest);
+      EXPECT_LT(bg::area(rest), 1e-9) << "r " << r;
+    }
+}
+
 // Found by the geometry fuzzer in CI: buffering these two at once (a 9e-5 m
 // edge beside the other's vertex, 4e-12 m away, at r = 4e-8 m) left 5e-7 m^2
 // of their 72 m^2, and the path went through them.
