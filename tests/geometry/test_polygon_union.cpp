@@ -12,18 +12,10 @@ namespace {
 
 Polygon Square(double x0, double y0, double x1, double y1) { return ToPolygon(Box(Vec2(x0, y0), Vec2(x1, y1))); }
 
-// The union as Boost's overlay has it: a valid polygon of the same area,
-// and at sample points away from both boundaries (where rounding decides)
-// inside exactly where A or B is. The boundaries' points themselves must be
-// on A's or B's boundary.
-void ExpectSameAsOverlay(const Polygon& a, const Polygon& b, const Polygon& u) {
-  std::string why;
-  EXPECT_TRUE(bg::is_valid(u, why)) << why << "\n" << bg::wkt(u);
-  MultiPolygon overlay;
-  bg::union_(a, b, overlay);
-  EXPECT_NEAR(bg::area(u), bg::area(overlay), 1e-9 * (1 + bg::area(overlay))) << bg::wkt(a) << "\n" << bg::wkt(b);
-  Box box;
-  bg::envelope(overlay, box);
+// At sample points in `box` away from both boundaries (where rounding
+// decides), `result` holds exactly the points `expected(in_a, in_b)` keeps.
+template <typename Geometry, typename Expected>
+void ExpectSameAtSamples(const Polygon& a, const Polygon& b, const Geometry& result, const Box& box, Expected expected) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> ux(box.min_corner().x(), box.max_corner().x());
   std::uniform_real_distribution<double> uy(box.min_corner().y(), box.max_corner().y());
@@ -31,8 +23,20 @@ void ExpectSameAsOverlay(const Polygon& a, const Polygon& b, const Polygon& u) {
   for (int k = 0; k < 200; ++k) {
     const Vec2 x(ux(rng), uy(rng));
     if (bg::distance(x, ba) < 1e-6 || bg::distance(x, bb) < 1e-6) continue;
-    EXPECT_EQ(bg::within(x, u), bg::within(x, a) || bg::within(x, b)) << "at " << x.transpose();
+    EXPECT_EQ(bg::within(x, result), expected(bg::within(x, a), bg::within(x, b))) << "at " << x.transpose();
   }
+}
+
+// The union as Boost's overlay has it: a valid polygon of the same area,
+// the same at sample points, and its vertices on A's or B's boundary.
+void ExpectSameAsOverlay(const Polygon& a, const Polygon& b, const Polygon& u) {
+  std::string why;
+  EXPECT_TRUE(bg::is_valid(u, why)) << why << "\n" << bg::wkt(u);
+  MultiPolygon overlay;
+  bg::union_(a, b, overlay);
+  EXPECT_NEAR(bg::area(u), bg::area(overlay), 1e-9 * (1 + bg::area(overlay))) << bg::wkt(a) << "\n" << bg::wkt(b);
+  ExpectSameAtSamples(a, b, u, bg::return_envelope<Box>(overlay), [](bool in_a, bool in_b) { return in_a || in_b; });
+  const bg::model::linestring<Vec2> ba(a.outer().begin(), a.outer().end()), bb(b.outer().begin(), b.outer().end());
   for (const Vec2& v : u.outer()) EXPECT_LT(std::min(bg::distance(v, ba), bg::distance(v, bb)), 1e-9);
 }
 
@@ -99,17 +103,7 @@ void ExpectSameDifference(const Polygon& a, const Polygon& b, const MultiPolygon
   MultiPolygon overlay;
   bg::difference(a, b, overlay);
   EXPECT_NEAR(bg::area(d), bg::area(overlay), 1e-9 * (1 + bg::area(a))) << bg::wkt(a) << "\n" << bg::wkt(b);
-  Box box;
-  bg::envelope(a, box);
-  std::mt19937 rng(5);
-  std::uniform_real_distribution<double> ux(box.min_corner().x(), box.max_corner().x());
-  std::uniform_real_distribution<double> uy(box.min_corner().y(), box.max_corner().y());
-  const bg::model::linestring<Vec2> ba(a.outer().begin(), a.outer().end()), bb(b.outer().begin(), b.outer().end());
-  for (int k = 0; k < 200; ++k) {
-    const Vec2 x(ux(rng), uy(rng));
-    if (bg::distance(x, ba) < 1e-6 || bg::distance(x, bb) < 1e-6) continue;
-    EXPECT_EQ(bg::within(x, d), bg::within(x, a) && !bg::within(x, b)) << "at " << x.transpose();
-  }
+  ExpectSameAtSamples(a, b, d, bg::return_envelope<Box>(a), [](bool in_a, bool in_b) { return in_a && !in_b; });
 }
 
 TEST(SubtractSimplePolygon, NotchesHolesPiecesAndNothing) {
