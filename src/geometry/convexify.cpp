@@ -123,6 +123,7 @@ std::optional<Ellipse> BaseEllipse(const std::vector<Vec2>& candidates, const Ve
 }
 
 Polygon KeepPieceWithSegment(const MultiPolygon& pieces, const Vec2& p0, const Vec2& p1) {
+  if (pieces.size() == 1) return pieces.front();  // HoldsSegment judges it
   const Vec2 mid = 0.5 * (p0 + p1);
   const Polygon* best = nullptr;
   double best_d = std::numeric_limits<double>::infinity();
