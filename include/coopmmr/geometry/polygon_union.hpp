@@ -21,7 +21,9 @@ namespace coopmmr::geometry {
 /// - the kept pieces are linked end to start into rings: the
 ///   counter-clockwise one is the boundary, the clockwise ones the holes.
 ///
-/// O(n m) for n and m vertices, with no sweep: on the views of paper_sim's
+/// O(n m) for n and m vertices at worst, with no sweep; only the edges and
+/// points where the two boxes meet are compared, and a run of pieces
+/// between meeting points is located once. On the views of paper_sim's
 /// path (8-36 vertices) it replaces Boost's union_, 20-50 µs each, which
 /// spends most of that on the collinear edges two views of the same room
 /// share. Callers bound n m and use Boost's overlay above the bound.
