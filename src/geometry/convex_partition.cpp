@@ -9,7 +9,7 @@
 namespace coopmmr::geometry {
 namespace {
 
-constexpr double kSame = 1e-12;      // m: coincident points
+constexpr double kSame = 1e-12;      // m: coincident points, and a vertex this near the line through its neighbours
 constexpr double kStraight = 1e-12;  // sine of a turn that counts as going straight on
 
 double Turn(const Vec2& prev, const Vec2& at, const Vec2& next) {
@@ -19,22 +19,10 @@ double Turn(const Vec2& prev, const Vec2& at, const Vec2& next) {
 
 // Counter-clockwise, without repeated points or vertices on a straight stretch.
 VertexList Prepared(const VertexList& in) {
-  VertexList v;
-  for (const Vec2& p : in)
-    if (v.empty() || (p - v.back()).norm() > kSame) v.push_back(p);
-  while (v.size() > 1 && (v.front() - v.back()).norm() <= kSame) v.pop_back();
-  if (v.size() >= 3 && SignedArea(v) < 0) std::reverse(v.begin(), v.end());
-  for (std::size_t i = 0; v.size() >= 3 && i < v.size();) {
-    const std::size_t n = v.size();
-    const Vec2 &prev = v[(i + n - 1) % n], &next = v[(i + 1) % n];
-    if (std::abs(Turn(prev, v[i], next)) <= kStraight && (v[i] - prev).dot(next - v[i]) > 0) {
-      v.erase(v.begin() + static_cast<std::ptrdiff_t>(i));
-      i = i > 0 ? i - 1 : 0;
-    } else {
-      ++i;
-    }
-  }
-  return v;
+  if (in.size() < 3) return {};
+  Polygon p = ToPolygon(in);  // closed and counter-clockwise
+  RemoveCollinear(p.outer(), kSame);
+  return OpenVertices(p.outer());
 }
 
 bool InClosedTriangle(const Vec2& x, const Vec2& a, const Vec2& b, const Vec2& c) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <numeric>
 #include <optional>
 
 #include "coopmmr/geometry/box_tree.hpp"
@@ -231,18 +232,11 @@ std::optional<Polygon> DilateByConvexPieces(const Polygon& o, double d, int poin
     const double t = 2 * std::numbers::pi * k / points_per_circle;
     disc.push_back(d * Vec2(std::cos(t), std::sin(t)));
   }
-  std::optional<Polygon> united;
-  for (const VertexList& piece : *pieces) {
-    Polygon sum = ToPolygon(MinkowskiSum(piece, disc));
-    if (!united) {
-      united = std::move(sum);
-      continue;
-    }
-    if (bg::num_points(*united) * bg::num_points(sum) > kVertexPairsForOwnUnion) return std::nullopt;
-    united = UniteSimplePolygons(*united, sum);
-    if (!united) return std::nullopt;
-  }
-  return united;
+  std::vector<Polygon> sums;
+  for (const VertexList& piece : *pieces) sums.push_back(ToPolygon(MinkowskiSum(piece, disc)));
+  std::vector<std::size_t> order(sums.size());  // the partition's: each piece touches one before it
+  std::iota(order.begin(), order.end(), 0);
+  return UniteInOrder(sums, order);
 }
 
 // One obstacle's buffer. Boost 1.74's polygon buffer can lose most of a
@@ -365,12 +359,11 @@ std::size_t PieceHolding(const Vec2& x, const MultiPolygon& pieces, const std::v
   return largest;
 }
 
-// The free space of a small map without Boost's overlay: the box less each
-// obstacle that is no island, piece by piece (SubtractSimplePolygon), then
-// the islands as holes of the pieces holding them. nullopt when a step
-// declines; the caller then uses Boost's difference.
-std::optional<MultiPolygon> FreeSpaceByClassification(const Box& box, const MultiPolygon& obstacles,
-                                                       const std::vector<bool>& island) {
+// The box less every obstacle that is no island, without Boost's overlay:
+// each subtracted from the pieces so far (SubtractSimplePolygon). nullopt
+// when a step declines; the caller then uses Boost's difference.
+std::optional<MultiPolygon> BoxLessNonIslands(const Box& box, const MultiPolygon& obstacles,
+                                              const std::vector<bool>& island) {
   MultiPolygon free{ToPolygon(box)};
   for (std::size_t i = 0; i < obstacles.size(); ++i) {
     if (island[i]) continue;
@@ -391,14 +384,31 @@ std::optional<MultiPolygon> FreeSpaceByClassification(const Box& box, const Mult
     }
     free = std::move(next);
   }
-  for (std::size_t i = 0; i < obstacles.size(); ++i) {
-    if (!island[i]) continue;
-    const Vec2& x = obstacles[i].outer().front();
-    const auto holder = std::find_if(free.begin(), free.end(), [&](const Polygon& p) { return bg::within(x, p); });
-    if (holder == free.end()) return std::nullopt;
-    holder->inners().emplace_back(obstacles[i].outer().rbegin(), obstacles[i].outer().rend());
-  }
   return free;
+}
+
+// Each island added as a hole of the piece of `free` that holds it. Each
+// island's piece is found among the pieces as they were given: testing
+// against pieces already holding islands cost grid_128_10 40 ms. false, and
+// `free` unchanged, when some island's piece is not found (rounding in the
+// overlay that made the pieces).
+bool AddIslandsAsHoles(MultiPolygon& free, const MultiPolygon& obstacles, const std::vector<bool>& island) {
+  std::vector<std::size_t> piece_of(obstacles.size(), 0);
+  std::vector<Box> boxes;
+  std::vector<std::size_t> points;
+  if (free.size() != 1)  // with one piece there is nothing to find
+    for (const Polygon& f : free) {
+      boxes.push_back(bg::return_envelope<Box>(f));
+      points.push_back(bg::num_points(f));
+    }
+  for (std::size_t i = 0; i < obstacles.size() && free.size() != 1; ++i) {
+    if (!island[i]) continue;
+    piece_of[i] = PieceHolding(obstacles[i].outer().front(), free, boxes, points);
+    if (piece_of[i] == free.size()) return false;
+  }
+  for (std::size_t i = 0; i < obstacles.size(); ++i)
+    if (island[i]) free[piece_of[i]].inners().emplace_back(obstacles[i].outer().rbegin(), obstacles[i].outer().rend());
+  return true;
 }
 
 }  // namespace
@@ -411,42 +421,26 @@ MultiPolygon FreeSpace(const Box& workspace, const MultiPolygon& dilated, double
   // Boost's difference only copies islands in as holes, but its cost grows
   // with them (grid_128_10's 790 holes: 42 ms); it gets the others alone.
   const Box box(lo, hi);
-  // Below this many obstacles the overlay is cheap, and the islands' way
-  // (with an R-tree and Boost's intersects, as first written) made
-  // paper_sim's cold plan 1.45 -> 1.56 ms.
+  // Either way the islands become holes afterwards. Below this many
+  // obstacles the others are subtracted by edge classification, with no
+  // general overlay at all: a small map's plan is its process's first use
+  // of Boost's difference, which costs more than the work (paper_sim's cold
+  // plan 1.339 -> 1.234 ms); from it on, by one Boost difference.
   constexpr std::size_t kObstaclesForIslands = 64;
   const std::vector<bool> island = Islands(box, dilated);
   if (dilated.size() < kObstaclesForIslands) {
-    if (std::optional<MultiPolygon> own = FreeSpaceByClassification(box, dilated, island)) return std::move(*own);
-    bg::difference(ToPolygon(box), dilated, free);
-    return free;
+    if (std::optional<MultiPolygon> pieces = BoxLessNonIslands(box, dilated, island))
+      if (AddIslandsAsHoles(*pieces, dilated, island)) return std::move(*pieces);
+  } else {
+    MultiPolygon others;
+    for (std::size_t i = 0; i < dilated.size(); ++i)
+      if (!island[i]) others.push_back(dilated[i]);
+    if (others.empty()) free.push_back(ToPolygon(box));
+    else bg::difference(ToPolygon(box), others, free);
+    if (AddIslandsAsHoles(free, dilated, island)) return free;
   }
-  MultiPolygon others;
-  for (std::size_t i = 0; i < dilated.size(); ++i)
-    if (!island[i]) others.push_back(dilated[i]);
-  if (others.empty()) free.push_back(ToPolygon(box));
-  else bg::difference(ToPolygon(box), others, free);
-  // Each island's piece is found among the pieces as the overlay gave them:
-  // testing against pieces already holding islands cost grid_128_10 40 ms.
-  std::vector<std::size_t> piece_of(dilated.size(), 0);
-  std::vector<Box> boxes;
-  std::vector<std::size_t> points;
-  if (free.size() != 1)  // with one piece there is nothing to find
-    for (const Polygon& f : free) {
-      boxes.push_back(bg::return_envelope<Box>(f));
-      points.push_back(bg::num_points(f));
-    }
-  for (std::size_t i = 0; i < dilated.size() && free.size() != 1; ++i) {
-    if (!island[i]) continue;
-    piece_of[i] = PieceHolding(dilated[i].outer().front(), free, boxes, points);
-    if (piece_of[i] == free.size()) {  // rounding in the overlay above: the general way
-      free.clear();
-      bg::difference(ToPolygon(box), dilated, free);
-      return free;
-    }
-  }
-  for (std::size_t i = 0; i < dilated.size(); ++i)
-    if (island[i]) free[piece_of[i]].inners().emplace_back(dilated[i].outer().rbegin(), dilated[i].outer().rend());
+  free.clear();  // the general way
+  bg::difference(ToPolygon(box), dilated, free);
   return free;
 }
 

@@ -163,7 +163,7 @@ std::string BlockedReason(const char* which, const Vec2& x, const GlobalProblem&
 
 // Up to this many vertex pairs the views' own union (O(n m) edge tests)
 // is used; above it Boost's overlay, whose sweep scales.
-constexpr std::size_t kVertexPairsForOwnUnion = 40000;
+constexpr std::size_t kVertexPairsForOwnViewsUnion = 40000;
 
 // V(w_i) ∪ V(w_i+1), the piece holding the segment. The views share the
 // room's collinear edges, on which Boost's overlay is slow (20-50 µs for
@@ -181,7 +181,7 @@ Polygon UnionAroundSegment(const Polygon& a, const Polygon& b, const Vec2& p0, c
     return area >= std::max(area_a, area_b) - slack && area <= area_a + area_b + slack;
   };
   const Vec2 mid = 0.5 * (p0 + p1);
-  if (bg::num_points(a) * bg::num_points(b) <= kVertexPairsForOwnUnion)
+  if (bg::num_points(a) * bg::num_points(b) <= kVertexPairsForOwnViewsUnion)
     if (std::optional<Polygon> own = geometry::UniteSimplePolygons(a, b))
       return bg::covered_by(mid, *own) && has_union_area(*own) ? *own : larger;
   MultiPolygon both;
