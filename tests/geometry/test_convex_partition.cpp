@@ -1,11 +1,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <numbers>
 #include <random>
 
 #include "coopmmr/geometry/convex_partition.hpp"
 #include "coopmmr/geometry/polygon.hpp"
+#include "support/random_polygons.hpp"
 
 namespace coopmmr::geometry {
 namespace {
@@ -87,16 +87,7 @@ TEST(ConvexPartition, RandomStarsAndCombs) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   int tried = 0;
   for (int trial = 0; trial < 300; ++trial) {
-    const int m = 4 + static_cast<int>(u(rng) * 30);
-    std::vector<double> angles(m);
-    for (double& a : angles) a = 2 * std::numbers::pi * u(rng);
-    std::sort(angles.begin(), angles.end());
-    VertexList v;
-    for (double a : angles) {
-      Vec2 p = (0.3 + 2.0 * u(rng)) * Vec2(std::cos(a), std::sin(a));
-      if (trial % 2) p = (4.0 * p).array().round() / 4.0;  // on a grid: straight stretches and ties
-      if (v.empty() || (p - v.back()).norm() > 1e-9) v.push_back(p);
-    }
+    const VertexList v = testing::RandomStarPolygon(rng, 4, 30, trial % 2 == 1);
     if (v.size() < 3 || !IsSimplePolygon(v) || SignedArea(v) <= 0) continue;
     ++tried;
     const auto pieces = ConvexPartition(v);

@@ -6,6 +6,7 @@
 
 #include "coopmmr/geometry/half_plane_cut.hpp"
 #include "coopmmr/geometry/polygon.hpp"
+#include "support/random_polygons.hpp"
 
 namespace coopmmr::geometry {
 namespace {
@@ -114,19 +115,9 @@ TEST(CutByHalfPlane, SameAsTheOverlayOnRandomStarPolygons) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   int pieces_seen = 0;
   for (int trial = 0; trial < 400; ++trial) {
-    // Star-shaped about the origin: sorted angles, random radii; on a grid
-    // every other trial, so vertices fall exactly on axis-aligned lines.
-    const int m = 5 + static_cast<int>(u(rng) * 40);
+    // On a grid every other trial, so vertices fall exactly on axis-aligned lines.
     const bool grid = trial % 2 == 1;
-    std::vector<double> angles(m);
-    for (double& a : angles) a = 2 * std::numbers::pi * u(rng);
-    std::sort(angles.begin(), angles.end());
-    VertexList v;
-    for (double a : angles) {
-      Vec2 p = (0.3 + 2.0 * u(rng)) * Unit(a);
-      if (grid) p = (4.0 * p).array().round() / 4.0;
-      if (v.empty() || (p - v.back()).norm() > 1e-9) v.push_back(p);
-    }
+    const VertexList v = testing::RandomStarPolygon(rng, 5, 40, grid);
     if (v.size() < 3 || !IsSimplePolygon(v) || SignedArea(v) <= 0) continue;
     const Polygon polygon = ToPolygon(v);
     for (int cut = 0; cut < 4; ++cut) {
