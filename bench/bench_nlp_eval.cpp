@@ -8,6 +8,7 @@
 //
 //   ./build/bench/bench_nlp_eval
 //   ./build/bench/bench_nlp_eval --benchmark_filter=Newton
+//   ./build/bench/bench_nlp_eval --benchmark_filter=InteriorPointSolve
 
 #include <benchmark/benchmark.h>
 
@@ -16,6 +17,7 @@
 #include "coopmmr/scenario/load.hpp"
 #include "coopmmr/sim/from_scenario.hpp"
 #include "coopmmr/solver/kkt_system.hpp"
+#include "coopmmr/solver/nlp_solver.hpp"
 
 using namespace coopmmr;
 
@@ -126,8 +128,32 @@ void NewtonSolve(benchmark::State& state, const std::string& name) {
   for (auto _ : state) benchmark::DoNotOptimize(k.kkt->Solve(rhs, k.d, 0.0, 0));
 }
 
+// One whole solve by our interior-point solver of the program above from
+// its held-still start (a plan from rest; no time cap): what the solver's
+// linear algebra and evaluations cost together, with its iterations.
+// Argument: SolverOptions::condense_inequalities (1) or not (0).
+void InteriorPointSolve(benchmark::State& state, const std::string& name) {
+  Fixture& f = Get(name);
+  f.nlp->SetInitialPoint(f.x);
+  solver::SolverOptions options;
+  options.condense_inequalities = state.range(0) != 0;
+  options.max_cpu_time = 1e3;
+  options.max_iterations = 500;
+  const auto solver = solver::MakeInteriorPointSolver();
+  solver::SolveResult r;
+  for (auto _ : state) r = solver->Solve(*f.nlp, options);
+  state.counters["iterations"] = r.iterations;
+  state.counters["factorizations"] = r.timing.factorizations;
+  state.counters["linear_solver_s"] = r.timing.linear_solver;
+  state.counters["evaluation_s"] = r.timing.evaluation;
+  state.counters["solved"] = r.converged() ? 1 : 0;
+}
+
 }  // namespace
 
+BENCHMARK_CAPTURE(InteriorPointSolve, compare, std::string("compare"))->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(InteriorPointSolve, paper_sim, std::string("paper_sim"))->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(InteriorPointSolve, eight_robots, std::string("eight_robots"))->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(NewtonFactorize, compare, std::string("compare"))->Arg(36)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(NewtonFactorize, eight_robots, std::string("eight_robots"))->Arg(36)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(NewtonFactorize, paper_sim, std::string("paper_sim"))

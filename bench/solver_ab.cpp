@@ -20,9 +20,11 @@
 //                            controller turns it on for warm starts: B is
 //                            the setting before ControllerOptions::
 //                            warm_start_perturb_after_perturbed)
+//   whole_kkt                SolverOptions::condense_inequalities off
 //   warm_barrier=X           warm starts begin at barrier X
 //   cold_push=X              plans from rest with bound_push X
 //   decrease=X, power=X      the monotone barrier update's kappa and theta
+//   acceptable_iter=X        SolverOptions::acceptable_iterations (warm_...: warm starts only)
 // SCENARIO: a shipped name or a YAML file. The table goes to stdout, one
 // line per program (start, status, iterations, factorisations) to stderr.
 
@@ -48,7 +50,8 @@ namespace {
 using Variant = std::function<void(solver::SolverOptions&, bool warm_start)>;
 
 constexpr const char* kVariants =
-    "monotone | trace | adaptive | perturb_after_perturbed | textbook_inertia | warm_barrier=X | cold_push=X | decrease=X | power=X";
+    "monotone | trace | adaptive | perturb_after_perturbed | textbook_inertia | whole_kkt | warm_barrier=X | cold_push=X | decrease=X | power=X | "
+    "acceptable_iter=X | warm_acceptable_iter=X";
 
 Variant ParseVariant(const std::string& name) {
   if (name == "monotone") return [](solver::SolverOptions&, bool) {};
@@ -56,6 +59,7 @@ Variant ParseVariant(const std::string& name) {
   if (name == "adaptive") return [](solver::SolverOptions& o, bool) { o.barrier = solver::BarrierStrategy::kAdaptive; };
   if (name == "perturb_after_perturbed") return [](solver::SolverOptions& o, bool) { o.perturb_after_perturbed = true; };
   if (name == "textbook_inertia") return [](solver::SolverOptions& o, bool) { o.perturb_after_perturbed = false; };
+  if (name == "whole_kkt") return [](solver::SolverOptions& o, bool) { o.condense_inequalities = false; };
   // KEY=X: one number, to the program starts the setting names.
   struct Numeric {
     const char* key;
@@ -67,6 +71,8 @@ Variant ParseVariant(const std::string& name) {
       {"cold_push=", [](solver::SolverOptions& o, double v) { o.bound_push = v; }, Numeric::kCold},
       {"decrease=", [](solver::SolverOptions& o, double v) { o.barrier_decrease_factor = v; }, Numeric::kAll},
       {"power=", [](solver::SolverOptions& o, double v) { o.barrier_decrease_power = v; }, Numeric::kAll},
+      {"acceptable_iter=", [](solver::SolverOptions& o, double v) { o.acceptable_iterations = static_cast<int>(v); }, Numeric::kAll},
+      {"warm_acceptable_iter=", [](solver::SolverOptions& o, double v) { o.acceptable_iterations = static_cast<int>(v); }, Numeric::kWarm},
   };
   for (const Numeric& k : kNumeric) {
     const std::string key = k.key;

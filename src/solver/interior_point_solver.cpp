@@ -177,7 +177,11 @@ void InteriorPointRun::Classify() {
     if (hessian.cols[At(e)] < 0) hessian.rows[At(e)] = -1;
   }
   for (int e = 0; e < jacobian.size(); ++e) jacobian.cols[At(e)] = free_of[At(jacobian.cols[At(e)])];
-  kkt_ = std::make_unique<KktSystem>(nf_, m_, hessian, jacobian);
+  // Inequality rows always have d = 1 / sigma_s + delta_c > 0: they can be
+  // eliminated before the factorisation.
+  std::vector<char> condensed(At(m_), 0);
+  for (int r = 0; r < m_ && options_.condense_inequalities; ++r) condensed[At(r)] = slack_of_[At(r)] >= 0 ? 1 : 0;
+  kkt_ = std::make_unique<KktSystem>(nf_, m_, hessian, jacobian, condensed);
 }
 
 VectorXd InteriorPointRun::Full(const VectorXd& free_x) const {
@@ -641,7 +645,7 @@ SolveResult InteriorPointRun::Run() {
     }
     const bool acceptable_point = error <= 100 * options_.tolerance && violation <= 100 * options_.constraint_tolerance;
     acceptable_count = acceptable_point ? acceptable_count + 1 : 0;
-    if (acceptable_count >= 10) {
+    if (acceptable_count >= options_.acceptable_iterations) {
       result_.status = SolveStatus::kAcceptable;
       break;
     }

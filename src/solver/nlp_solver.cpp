@@ -73,6 +73,7 @@ bool SolverOptions::IsValid(std::string* error) const {
   if (!(bound_push > 0 && bound_push < 0.5)) return fail("bound_push must be in (0, 0.5)");
   if (!(barrier_decrease_factor > 0 && barrier_decrease_factor < 1)) return fail("barrier_decrease_factor must be in (0, 1)");
   if (!(barrier_decrease_power > 1)) return fail("barrier_decrease_power must be > 1");
+  if (acceptable_iterations < 1) return fail("acceptable_iterations must be >= 1");
   return true;
 }
 

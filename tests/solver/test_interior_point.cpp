@@ -69,6 +69,38 @@ TEST(KktSystem, SolvesAndCountsTheInertiaOfAQuasiDefiniteSystem) {
   EXPECT_LT((k.dense * system.Solve(rhs, d, 0.0, 0) - rhs).lpNorm<Eigen::Infinity>(), 1e-10) << "solve0";
 }
 
+// Rows 1 and 3 condensed (as the solver does with inequalities): the same
+// solves, products and inertia as the whole system, with refinement against
+// another row diagonal than the factorised one, and a smaller factor.
+TEST(KktSystem, CondensedRowsGiveTheWholeSystemsSolveAndInertia) {
+  const Eigen::VectorXd p = Eigen::VectorXd::Constant(12, 0.1);
+  Eigen::VectorXd d(5);
+  d << 1e-8, 2e-2, 1e-8, 5e-4, 1e-8;
+  Eigen::VectorXd exact = d;
+  exact[0] = exact[2] = exact[4] = 0.0;
+  RandomKkt k = MakeKkt(4, 0.5, p, exact);
+  const std::vector<char> condensed{0, 1, 0, 1, 0};
+  KktSystem whole(k.n, k.m, k.hessian, k.jacobian), reduced(k.n, k.m, k.hessian, k.jacobian, condensed);
+  EXPECT_EQ(reduced.factored_size(), k.n + 3);
+  Inertia a, b;
+  ASSERT_TRUE(whole.Factorize(k.h.data(), 1.0, k.j.data(), p, d, &a));
+  ASSERT_TRUE(reduced.Factorize(k.h.data(), 1.0, k.j.data(), p, d, &b));
+  EXPECT_EQ(b.positive, a.positive);
+  EXPECT_EQ(b.negative, a.negative);
+  EXPECT_EQ(b.negative, k.m);
+  const Eigen::VectorXd rhs = Eigen::VectorXd::LinSpaced(k.n + k.m, -1.0, 2.0);
+  const Eigen::VectorXd v = reduced.Solve(rhs, exact, 0.0, 3);
+  EXPECT_LT((k.dense * v - rhs).lpNorm<Eigen::Infinity>(), 1e-10);
+  EXPECT_LT((v - whole.Solve(rhs, exact, 0.0, 3)).lpNorm<Eigen::Infinity>(), 1e-9);
+  EXPECT_LT((k.dense * rhs - reduced.Multiply(rhs, exact, 0.0)).lpNorm<Eigen::Infinity>(), 1e-10) << "multiply";
+  EXPECT_LT(reduced.FactorNonZeros(), whole.FactorNonZeros());
+  // A condensed row needs d > 0.
+  Eigen::VectorXd broken = d;
+  broken[3] = 0.0;
+  EXPECT_FALSE(reduced.Factorize(k.h.data(), 1.0, k.j.data(), p, broken, &b));
+  EXPECT_THROW(KktSystem(k.n, k.m, k.hessian, k.jacobian, std::vector<char>(2, 1)), std::invalid_argument);
+}
+
 TEST(KktSystem, SeesANegativeCurvatureInTheInertia) {
   const Eigen::VectorXd p = Eigen::VectorXd::Zero(12), d = Eigen::VectorXd::Constant(5, 1e-3);
   RandomKkt k = MakeKkt(2, -3.0, p, d);  // H has eigenvalues below zero
@@ -293,6 +325,28 @@ TEST(InteriorPoint, StartingFromTheLastPerturbationSavesFactorisationsWhereEvery
   // The textbook order factorises unperturbed first on every iteration.
   EXPECT_GE(a.timing.factorizations, 2 * a.iterations);
   EXPECT_LT(b.timing.factorizations, a.timing.factorizations);
+}
+
+// acceptable_iterations = 1 ends a solve at its first acceptable point:
+// HS071 passes one on its way, so the solve is shorter, and its point meets
+// the acceptable tolerances though not the strict ones.
+TEST(InteriorPoint, EndsAtTheFirstAcceptablePointWhenAskedTo) {
+  const DenseNlp p = Hs071();
+  SolverOptions strict;
+  strict.bound_push = 1e-2;
+  SolverOptions early = strict;
+  early.acceptable_iterations = 1;
+  const SolveResult a = MakeInteriorPointSolver()->Solve(p, strict);
+  const SolveResult b = MakeInteriorPointSolver()->Solve(p, early);
+  ASSERT_EQ(a.status, SolveStatus::kSolved);
+  ASSERT_EQ(b.status, SolveStatus::kAcceptable);
+  EXPECT_LT(b.iterations, a.iterations);
+  EXPECT_LE(b.max_violation, 100 * strict.constraint_tolerance);
+  EXPECT_NEAR(b.cost, a.cost, 1e-3 * std::abs(a.cost));
+  std::string error;
+  early.acceptable_iterations = 0;
+  EXPECT_FALSE(early.IsValid(&error));
+  EXPECT_NE(error.find("acceptable_iterations"), std::string::npos);
 }
 
 TEST(SolverOptions, RefusesABarrierUpdateThatDoesNotDecrease) {

@@ -62,6 +62,21 @@ struct SolverOptions {
   /// 150-iteration cap it had made (FailurePaths.ADynamicObstacleFasterThan
   /// TheRobotsIsWaitedFor), so it stays off. Default false.
   bool perturb_after_perturbed = false;
+  /// Our interior-point solver ends as kAcceptable after this many
+  /// consecutive iterations at an "acceptable" point: scaled KKT error at
+  /// most 100 tolerance, violation at most 100 constraint_tolerance (Ipopt's
+  /// acceptable_iter; the Ipopt backend keeps its own). 1 ends at the first
+  /// such point: on the same NMPC programs 2-17 % fewer iterations
+  /// (bench/solver_ab acceptable_iter=1), but closed loops with it were not
+  /// better (bench/README.md, stop 39). Default 10.
+  int acceptable_iterations = 10;
+  /// Our interior-point solver eliminates the inequality rows from the
+  /// Newton matrix before factorising it (KktSystem's condensed rows): the
+  /// same steps from a smaller factor. Measured on whole plans from rest
+  /// (bench/bench_nlp_eval InteriorPointSolve, same iterations either way):
+  /// paper_sim 242 -> 211 ms, eight_robots 868 -> 774 ms, compare 94 -> 85 ms.
+  /// Default true.
+  bool condense_inequalities = true;
   bool IsValid(std::string* error) const;
 };
 
