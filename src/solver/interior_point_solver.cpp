@@ -179,8 +179,9 @@ void InteriorPointRun::Classify() {
   for (int e = 0; e < jacobian.size(); ++e) jacobian.cols[At(e)] = free_of[At(jacobian.cols[At(e)])];
   // Inequality rows always have d = 1 / sigma_s + delta_c > 0: they can be
   // eliminated before the factorisation.
-  std::vector<char> condensed(At(m_), 0);
-  for (int r = 0; r < m_ && options_.condense_inequalities; ++r) condensed[At(r)] = slack_of_[At(r)] >= 0 ? 1 : 0;
+  std::vector<char> condensed;
+  if (options_.condense_inequalities)
+    for (int r = 0; r < m_; ++r) condensed.push_back(slack_of_[At(r)] >= 0 ? 1 : 0);
   kkt_ = std::make_unique<KktSystem>(nf_, m_, hessian, jacobian, condensed);
 }
 

@@ -27,57 +27,59 @@ KktSystem::KktSystem(int n, int m, const SparsityPattern& hessian, const Sparsit
     : n_(n), m_(m) {
   if (!condensed.empty() && static_cast<int>(condensed.size()) != m)
     throw std::invalid_argument("KktSystem: condensed needs no flag or one per row");
-  kept_index_.assign(static_cast<std::size_t>(m), -1);
-  std::vector<int> condensed_of(static_cast<std::size_t>(m), -1);
+  std::vector<int> kept_index(static_cast<std::size_t>(m), -1), condensed_index(static_cast<std::size_t>(m), -1);
   for (int r = 0; r < m; ++r) {
     if (!condensed.empty() && condensed[static_cast<std::size_t>(r)]) {
-      condensed_of[static_cast<std::size_t>(r)] = static_cast<int>(condensed_rows_.size());
+      condensed_index[static_cast<std::size_t>(r)] = static_cast<int>(condensed_rows_.size());
       condensed_rows_.push_back(r);
     } else {
-      kept_index_[static_cast<std::size_t>(r)] = m_kept_++;
+      kept_index[static_cast<std::size_t>(r)] = static_cast<int>(kept_rows_.size());
+      kept_rows_.push_back(r);
     }
   }
-  // J_I's entries, grouped by row in the order the rows were condensed.
-  std::vector<std::vector<std::pair<int, int>>> by_row(condensed_rows_.size());
+  const int m_kept = static_cast<int>(kept_rows_.size());
+  auto row_in = [&](const std::vector<int>& index, int e) {
+    return jacobian.rows[e] < 0 || jacobian.cols[e] < 0 ? -1 : index[static_cast<std::size_t>(jacobian.rows[e])];
+  };
+  // J_I^T: column i is condensed row i (repeated entries summed).
+  std::vector<Triplet> ji;
+  for (int e = 0; e < jacobian.size(); ++e)
+    if (const int i = row_in(condensed_index, e); i >= 0) ji.emplace_back(jacobian.cols[e], i, 0.0);
+  jit_.resize(n, static_cast<Eigen::Index>(condensed_rows_.size()));
+  jit_.setFromTriplets(ji.begin(), ji.end());
+  jit_.makeCompressed();
   for (int e = 0; e < jacobian.size(); ++e) {
-    const int r = jacobian.rows[e], c = jacobian.cols[e];
-    if (r >= 0 && c >= 0 && condensed_of[static_cast<std::size_t>(r)] >= 0)
-      by_row[static_cast<std::size_t>(condensed_of[static_cast<std::size_t>(r)])].emplace_back(c, e);
+    const int i = row_in(condensed_index, e);
+    jit_slot_.push_back(i < 0 ? -1 : SlotOf(jit_, jacobian.cols[e], i));
   }
-  ji_start_.push_back(0);
-  for (const auto& row : by_row) {
-    for (const auto& [c, e] : row) {
-      ji_col_.push_back(c);
-      ji_value_.push_back(e);
-    }
-    ji_start_.push_back(static_cast<int>(ji_col_.size()));
-  }
-  ji_val_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(ji_col_.size()));
 
-  const int size = n + m_kept_;
+  const int size = n + m_kept;
   Eigen::SparseMatrix<double> k(size, size);  // K''s lower triangle in its own order: the pattern
   std::vector<Triplet> entries;
   entries.reserve(static_cast<std::size_t>(hessian.size() + jacobian.size() + size));
   for (int e = 0; e < hessian.size(); ++e)
     if (hessian.rows[e] >= 0 && hessian.cols[e] >= 0) entries.emplace_back(hessian.rows[e], hessian.cols[e], 0.0);
-  auto kept_row = [&](int e) { return jacobian.rows[e] < 0 ? -1 : kept_index_[static_cast<std::size_t>(jacobian.rows[e])]; };
   for (int e = 0; e < jacobian.size(); ++e)
-    if (kept_row(e) >= 0 && jacobian.cols[e] >= 0) entries.emplace_back(n + kept_row(e), jacobian.cols[e], 0.0);
+    if (const int kept = row_in(kept_index, e); kept >= 0) entries.emplace_back(n + kept, jacobian.cols[e], 0.0);
+  // Each condensed row's products of two entries a <= b: (c_b, c_a), the
+  // columns sorted within the row.
   auto for_each_product = [&](auto&& f) {
-    for (std::size_t i = 0; i + 1 < ji_start_.size(); ++i)
-      for (int a = ji_start_[i]; a < ji_start_[i + 1]; ++a)
-        for (int b = a; b < ji_start_[i + 1]; ++b) {
-          const int ca = ji_col_[static_cast<std::size_t>(a)], cb = ji_col_[static_cast<std::size_t>(b)];
-          f(std::max(ca, cb), std::min(ca, cb));
-        }
+    const int* outer = jit_.outerIndexPtr();
+    const int* col = jit_.innerIndexPtr();
+    for (Eigen::Index i = 0; i < jit_.outerSize(); ++i)
+      for (int a = outer[i]; a < outer[i + 1]; ++a)
+        for (int b = a; b < outer[i + 1]; ++b) f(col[b], col[a]);
   };
   for_each_product([&](int r, int c) { entries.emplace_back(r, c, 0.0); });
   for (int i = 0; i < size; ++i) entries.emplace_back(i, i, 0.0);
   k.setFromTriplets(entries.begin(), entries.end());
   k.makeCompressed();
-  auto slot = [&](int r, int c) { return r < 0 || c < 0 ? -1 : SlotOf(k, r, c); };
-  for (int e = 0; e < hessian.size(); ++e) hessian_slot_.push_back(slot(hessian.rows[e], hessian.cols[e]));
-  for (int e = 0; e < jacobian.size(); ++e) jacobian_slot_.push_back(kept_row(e) < 0 ? -1 : slot(n + kept_row(e), jacobian.cols[e]));
+  for (int e = 0; e < hessian.size(); ++e)
+    hessian_slot_.push_back(hessian.rows[e] < 0 || hessian.cols[e] < 0 ? -1 : SlotOf(k, hessian.rows[e], hessian.cols[e]));
+  for (int e = 0; e < jacobian.size(); ++e) {
+    const int kept = row_in(kept_index, e);
+    jacobian_slot_.push_back(kept < 0 ? -1 : SlotOf(k, n + kept, jacobian.cols[e]));
+  }
   for (int i = 0; i < size; ++i) diagonal_slot_.push_back(SlotOf(k, i, i));
   for_each_product([&](int r, int c) { product_slot_.push_back(SlotOf(k, r, c)); });
   Permute(std::move(k));
@@ -121,8 +123,7 @@ bool KktSystem::Factorize(const double* hessian, double hessian_scale, const dou
   for (std::size_t e = 0; e < jacobian_slot_.size(); ++e)
     if (jacobian_slot_[e] >= 0) v[jacobian_slot_[e]] += jacobian[e];
   for (int i = 0; i < n_; ++i) v[diagonal_slot_[static_cast<std::size_t>(i)]] += p[i];
-  for (int r = 0; r < m_; ++r)
-    if (const int kept = kept_index_[static_cast<std::size_t>(r)]; kept >= 0) v[diagonal_slot_[static_cast<std::size_t>(n_ + kept)]] -= d[r];
+  for (std::size_t j = 0; j < kept_rows_.size(); ++j) v[diagonal_slot_[static_cast<std::size_t>(n_) + j]] -= d[kept_rows_[j]];
   last_d_ = d;
   Inertia in;
   bool ok = CondenseRows(jacobian, d, v);
@@ -137,7 +138,7 @@ bool KktSystem::Factorize(const double* hessian, double hessian_scale, const dou
       else if (diag[i] < 0) ++in.negative;
       else ++in.zero;
     }
-    in.negative += m_ - m_kept_;
+    in.negative += static_cast<int>(condensed_rows_.size());
   } else {
     in.zero = 1;
   }
@@ -146,20 +147,20 @@ bool KktSystem::Factorize(const double* hessian, double hessian_scale, const dou
 }
 
 // Adds J_I^T diag(d_I)^-1 J_I into K''s values v (lower triangle: each
-// product of two entries of a row once, twice where both sit in one column).
+// product of two entries of a row once).
 bool KktSystem::CondenseRows(const double* jacobian, const Eigen::VectorXd& d, double* v) {
+  double* ji = jit_.valuePtr();
+  std::fill(ji, ji + jit_.nonZeros(), 0.0);
+  for (std::size_t e = 0; e < jit_slot_.size(); ++e)
+    if (jit_slot_[e] >= 0) ji[jit_slot_[e]] += jacobian[e];
+  const int* outer = jit_.outerIndexPtr();
   std::size_t q = 0;
   for (std::size_t i = 0; i < condensed_rows_.size(); ++i) {
     const double di = d[condensed_rows_[i]];
     if (!(di > 0)) return false;
-    const double w = 1.0 / di;
-    const int first = ji_start_[i], last = ji_start_[i + 1];
-    for (int a = first; a < last; ++a) ji_val_[a] = jacobian[ji_value_[static_cast<std::size_t>(a)]];
-    for (int a = first; a < last; ++a) {
-      const double wa = w * ji_val_[a];
-      v[product_slot_[q++]] += wa * ji_val_[a];
-      for (int b = a + 1; b < last; ++b)
-        v[product_slot_[q++]] += (ji_col_[static_cast<std::size_t>(a)] == ji_col_[static_cast<std::size_t>(b)] ? 2.0 : 1.0) * wa * ji_val_[b];
+    for (int a = outer[i]; a < outer[i + 1]; ++a) {
+      const double wa = ji[a] / di;
+      for (int b = a; b < outer[i + 1]; ++b) v[product_slot_[q++]] += wa * ji[b];
     }
   }
   return true;
@@ -192,22 +193,9 @@ Eigen::VectorXd KktSystem::MultiplyFactored(const Eigen::VectorXd& v) const {
   return permutation_.transpose() * Eigen::VectorXd(kp_.selfadjointView<Eigen::Upper>() * vp);
 }
 
-// J_r . v_x for condensed row i.
-double KktSystem::RowTimes(std::size_t i, const Eigen::VectorXd& v) const {
-  double s = 0.0;
-  for (int e = ji_start_[i]; e < ji_start_[i + 1]; ++e) s += ji_val_[e] * v[ji_col_[static_cast<std::size_t>(e)]];
-  return s;
-}
-
-void KktSystem::AddRowTransposed(std::size_t i, double t, Eigen::VectorXd& v) const {
-  for (int e = ji_start_[i]; e < ji_start_[i + 1]; ++e) v[ji_col_[static_cast<std::size_t>(e)]] += ji_val_[e] * t;
-}
-
 Eigen::VectorXd KktSystem::Factored(const Eigen::VectorXd& v) const {
-  Eigen::VectorXd f(n_ + m_kept_);
-  f.head(n_) = v.head(n_);
-  for (int r = 0; r < m_; ++r)
-    if (const int kept = kept_index_[static_cast<std::size_t>(r)]; kept >= 0) f[n_ + kept] = v[n_ + r];
+  Eigen::VectorXd f(n_ + static_cast<Eigen::Index>(kept_rows_.size()));
+  f << v.head(n_), v.tail(m_)(kept_rows_);
   return f;
 }
 
@@ -216,35 +204,24 @@ Eigen::VectorXd KktSystem::Multiply(const Eigen::VectorXd& v, const Eigen::Vecto
   Eigen::VectorXd out(n_ + m_);
   out.head(n_) = kv.head(n_) - primal_shift * v.head(n_);
   // K' holds -last_d_ on the kept rows' diagonal; swap in -d.
-  for (int r = 0; r < m_; ++r)
-    if (const int kept = kept_index_[static_cast<std::size_t>(r)]; kept >= 0)
-      out[n_ + r] = kv[n_ + kept] + (last_d_[r] - d[r]) * v[n_ + r];
+  out.tail(m_)(kept_rows_) = kv.tail(kept_rows_.size()) + (last_d_(kept_rows_) - d(kept_rows_)).cwiseProduct(v.tail(m_)(kept_rows_));
   // A condensed row's part of K' is J_r^T J_r / d_r in the primal block:
   // take it out, and put back its own column J_r^T and row.
-  for (std::size_t i = 0; i < condensed_rows_.size(); ++i) {
-    const int r = condensed_rows_[i];
-    const double jv = RowTimes(i, v);
-    AddRowTransposed(i, v[n_ + r] - jv / last_d_[r], out);
-    out[n_ + r] = jv - d[r] * v[n_ + r];
-  }
+  const Eigen::VectorXd jv = jit_.transpose() * v.head(n_), vi = v.tail(m_)(condensed_rows_);
+  out.head(n_) += jit_ * (vi - jv.cwiseQuotient(last_d_(condensed_rows_)));
+  out.tail(m_)(condensed_rows_) = jv - d(condensed_rows_).cwiseProduct(vi);
   return out;
 }
 
 Eigen::VectorXd KktSystem::SolveOnce(const Eigen::VectorXd& rhs) const {
+  const Eigen::VectorXd di = last_d_(condensed_rows_), ri = rhs.tail(m_)(condensed_rows_);
   Eigen::VectorXd reduced = Factored(rhs);
-  for (std::size_t i = 0; i < condensed_rows_.size(); ++i) {
-    const int r = condensed_rows_[i];
-    AddRowTransposed(i, rhs[n_ + r] / last_d_[r], reduced);
-  }
+  reduced.head(n_) += jit_ * ri.cwiseQuotient(di);
   const Eigen::VectorXd sol = permutation_.transpose() * Eigen::VectorXd(ldlt_.solve(Eigen::VectorXd(permutation_ * reduced)));
   Eigen::VectorXd out(n_ + m_);
   out.head(n_) = sol.head(n_);
-  for (int r = 0; r < m_; ++r)
-    if (const int kept = kept_index_[static_cast<std::size_t>(r)]; kept >= 0) out[n_ + r] = sol[n_ + kept];
-  for (std::size_t i = 0; i < condensed_rows_.size(); ++i) {
-    const int r = condensed_rows_[i];
-    out[n_ + r] = (RowTimes(i, out) - rhs[n_ + r]) / last_d_[r];
-  }
+  out.tail(m_)(kept_rows_) = sol.tail(kept_rows_.size());
+  out.tail(m_)(condensed_rows_) = (jit_.transpose() * sol.head(n_) - ri).cwiseQuotient(di);
   return out;
 }
 

@@ -56,7 +56,7 @@ class KktSystem {
   int num_rows() const { return m_; }
   int size() const { return n_ + m_; }
   /// Rows of K' (those not condensed) plus n: the size of what is factorised.
-  int factored_size() const { return n_ + m_kept_; }
+  int factored_size() const { return n_ + static_cast<int>(kept_rows_.size()); }
 
   /// Numeric factorisation of K with Hessian values scaled by
   /// `hessian_scale` (0 leaves H out). Returns false when a pivot is
@@ -97,25 +97,19 @@ class KktSystem {
   /// Adds the condensed rows' J_I^T diag(d_I)^-1 J_I into K''s values;
   /// false where a condensed row's d is not > 0.
   bool CondenseRows(const double* jacobian, const Eigen::VectorXd& d, double* v);
-  /// J_r . v over the primal part, r the i-th condensed row.
-  double RowTimes(std::size_t i, const Eigen::VectorXd& v) const;
-  /// v's primal part += J_r^T t, r the i-th condensed row.
-  void AddRowTransposed(std::size_t i, double t, Eigen::VectorXd& v) const;
   /// A vector of K's size cut to K''s: the primal part and the kept rows.
   Eigen::VectorXd Factored(const Eigen::VectorXd& v) const;
 
-  int n_ = 0, m_ = 0, m_kept_ = 0;
+  int n_ = 0, m_ = 0;
   Eigen::SparseMatrix<double> kp_;  ///< upper triangle of P K' P^T, column-major
   Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> permutation_;  ///< P
   std::vector<int> hessian_slot_, jacobian_slot_, diagonal_slot_;  ///< into kp_.valuePtr()
-  std::vector<int> kept_index_;  ///< a row's index among the kept rows, -1 if condensed
-  std::vector<int> condensed_rows_;  ///< the condensed rows, in order
-  /// J_I by rows: condensed row i's entries are [ji_start_[i], ji_start_[i+1]),
-  /// each with its column, its index among the Jacobian values and its last
-  /// value; product_slot_ holds, row by row, the slot in kp_ of each product
-  /// of two of a row's entries a <= b.
-  std::vector<int> ji_start_, ji_col_, ji_value_, product_slot_;
-  Eigen::VectorXd ji_val_;
+  std::vector<int> kept_rows_, condensed_rows_;  ///< K's rows kept in K' and condensed, in order
+  /// J_I^T (n x condensed rows) with its last values, the slot in it of
+  /// each Jacobian value (-1: a kept row's), and product_slot_: row by row,
+  /// the slot in kp_ of each product of two of a row's entries a <= b.
+  Eigen::SparseMatrix<double> jit_;
+  std::vector<int> jit_slot_, product_slot_;
   Eigen::VectorXd last_d_;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper, Eigen::NaturalOrdering<int>> ldlt_;
 };
