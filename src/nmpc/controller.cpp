@@ -67,6 +67,8 @@ bool ControllerOptions::IsValid(std::string* error) const {
   if (!(parked_speed >= 0) || !std::isfinite(parked_speed)) return fail("parked_speed must be >= 0 and finite");
   if (!(standing_safe_seconds >= 0) || !std::isfinite(standing_safe_seconds))
     return fail("standing_safe_seconds must be >= 0 and finite");
+  if (!(terminal_clear_seconds >= 0) || !std::isfinite(terminal_clear_seconds))
+    return fail("terminal_clear_seconds must be >= 0 and finite");
   if (!(prediction_spread >= 0) || !std::isfinite(prediction_spread)) return fail("prediction_spread must be >= 0 and finite");
   if (evaluation_threads < 1) return fail("evaluation_threads must be >= 1");
   if (!(evasive_slack_weight >= 0) || !std::isfinite(evasive_slack_weight))
@@ -338,6 +340,7 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
   data.prediction_spread = options_.prediction_spread;
   data.standing_safe_seconds = options_.standing_safe_seconds;
   data.standing_safe_step = options_.execute_steps;
+  data.terminal_clear_seconds = options_.terminal_clear_seconds;
   data.evaluation_threads = options_.evaluation_threads;
   data.region_of_step = region_of_step;
   data.dynamic_slack_weight = kind.slack_weight;

@@ -86,6 +86,8 @@ HorizonNlp::HorizonNlp(const FormationModel& model, HorizonData data)
     throw std::invalid_argument("HorizonNlp: prediction_spread must be >= 0 and finite");
   if (!(data_.standing_safe_seconds >= 0) || !std::isfinite(data_.standing_safe_seconds))
     throw std::invalid_argument("HorizonNlp: standing_safe_seconds must be >= 0 and finite");
+  if (!(data_.terminal_clear_seconds >= 0) || !std::isfinite(data_.terminal_clear_seconds))
+    throw std::invalid_argument("HorizonNlp: terminal_clear_seconds must be >= 0 and finite");
   if (!(data_.joint_limit_margin >= 0) || !std::isfinite(data_.joint_limit_margin))
     throw std::invalid_argument("HorizonNlp: joint_limit_margin must be >= 0 and finite");
   if (data_.pull_weight > 0 && !data_.pull_faces.empty()) pull_index_ = num_variables_++;
@@ -170,6 +172,15 @@ double HorizonNlp::FullViolation(const std::vector<double>& x) const {
   return worst;
 }
 
+void HorizonNlp::AddTerminalClearance(std::vector<ObstacleDisc>& discs) const {
+  const double dt = model_.dt, end = data_.steps * dt;
+  for (const PredictedObstacle& o : data_.obstacles) {
+    if (o.velocity.squaredNorm() == 0.0) continue;  // the step's own disc holds it
+    for (double after = dt; after <= data_.terminal_clear_seconds + 1e-9; after += dt)
+      discs.push_back(o.Predicted(end + after, model_.d_safe_dyn, data_.prediction_spread));
+  }
+}
+
 void HorizonNlp::BuildBlocks() {
   const int n = static_cast<int>(model_.robots.size());
   const double dt = model_.dt;
@@ -197,6 +208,7 @@ void HorizonNlp::BuildBlocks() {
     if (k == data_.standing_safe_step && data_.standing_safe_seconds > 0)
       for (const ObstacleDisc& d : AlongTheirLines(data_.obstacles, k * dt + data_.standing_safe_seconds, model_.d_safe_dyn))
         obstacles.push_back(d);
+    if (k == data_.steps) AddTerminalClearance(obstacles);
     const int o = ObjectIndex(k);
     const bool soft = slack_index_ >= 0 && k > data_.hard_dynamic_steps && !obstacles.empty();
     auto add = [&](std::vector<int> vars, auto rows, RowTag tag) {

@@ -339,6 +339,42 @@ TEST(HorizonNlp, StandingSafetyAddsTheObstaclesLineAtItsStepOnly) {
   EXPECT_TRUE(std::includes(safe_values.begin(), safe_values.end(), plain_values.begin(), plain_values.end()));
 }
 
+// A team standing at its start, an obstacle 3 m off coming at it at 1 m/s:
+// clear of it over a 1 s horizon, run into 2-3 s later. The terminal rows
+// see that and only they do; a standing obstacle adds none.
+TEST(HorizonNlp, TerminalClearanceSeesAnObstacleArriveAfterTheHorizon) {
+  const Fixture f = Make("compare");
+  auto program = [&](double seconds, const std::vector<PredictedObstacle>& obstacles, std::vector<double>& x) {
+    HorizonData d;
+    d.steps = 4;
+    d.initial = sim::StartState(f.s, f.formation.robots);
+    for (int k = 0; k <= d.steps; ++k) {
+      d.reference.push_back(d.initial.object.xy());
+      d.faces.push_back({});
+    }
+    d.obstacles = obstacles;
+    d.terminal_clear_seconds = seconds;
+    std::vector<FormationState> states(5, d.initial);
+    std::vector<std::vector<Eigen::VectorXd>> inputs(4);
+    for (auto& u : inputs)
+      for (const auto& r : f.model.robots) u.push_back(Eigen::VectorXd::Zero(r.num_inputs()));
+    x = HorizonLayout(f.model, d.steps).Pack(states, inputs);
+    return std::make_unique<HorizonNlp>(f.model, d);
+  };
+  const Vec2 centre = sim::StartState(f.s, f.formation.robots).object.xy();
+  const std::vector<PredictedObstacle> coming{{centre + Vec2(3.0, 0.0), Vec2(-1.0, 0.0), 0.2}};
+  std::vector<double> x;
+  const auto plain = program(0.0, coming, x);
+  EXPECT_LE(plain->FullViolation(x), 1e-9) << "clear of it until the horizon's end";
+  const auto terminal = program(3.0, coming, x);
+  EXPECT_GT(terminal->FullViolation(x), 0.1) << "run into after it";
+  int per_step = static_cast<int>(f.model.object_discs.size());
+  for (const auto& r : f.model.robots) per_step += 1 + static_cast<int>(r.collision.link_discs.size());
+  EXPECT_EQ(terminal->num_constraints() - plain->num_constraints(), per_step * 12);  // 3 s in 0.25 s steps
+  const std::vector<PredictedObstacle> parked{{centre + Vec2(3.0, 0.0), Vec2::Zero(), 0.2}};
+  EXPECT_EQ(program(3.0, parked, x)->num_constraints(), program(0.0, parked, x)->num_constraints());
+}
+
 // The discs along an obstacle's line cover the segment p +- v t (every point
 // of it within a quarter radius of some centre, so their union holds a band
 // 0.97 radius wide either side), reach both ends and nothing beyond; a standing

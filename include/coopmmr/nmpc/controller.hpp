@@ -153,6 +153,12 @@ struct ControllerOptions {
   /// random runs it traded reached goals for strikes (docs/algorithms.md
   /// section 13, bench/README.md).
   double standing_safe_seconds = 0.0;
+  /// S > 0: every plan ends where the formation, standing, keeps clear of
+  /// each moving obstacle's constant-velocity prediction for S seconds after
+  /// the horizon (HorizonData::terminal_clear_seconds): a plan that only
+  /// keeps clear until T_h may end in a mover's way, and every plan after it
+  /// is then infeasible while the mover comes on. Default 0 (off).
+  double terminal_clear_seconds = 0.0;
   /// When no program gives a plan that may run, execute the next T_e of the
   /// last plan that ran (its planned steps, not its standing tail) if those
   /// steps keep clear of every place each obstacle can reach at its measured

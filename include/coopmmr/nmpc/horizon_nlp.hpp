@@ -104,6 +104,12 @@ struct HorizonData {
   /// obstacle that keeps to its line. Default 0 (off).
   double standing_safe_seconds = 0.0;
   int standing_safe_step = 0;
+  /// > 0: the last step N also keeps clear of each moving obstacle's
+  /// constant-velocity prediction at N dt + j dt for every j dt <=
+  /// terminal_clear_seconds: the plan does not end where the team, standing
+  /// there, would be run into by an obstacle going on as predicted just
+  /// after the horizon (its next plan could only watch it come). Default 0.
+  double terminal_clear_seconds = 0.0;
   /// When not empty (a point of the program without the evasive slack,
   /// e.g. the warm start): inequality rows with g <= -prune_distance there,
   /// the slack taken as 0, are left out of the program; FullViolation still
@@ -226,6 +232,8 @@ class HorizonNlp final : public solver::Nlp {
   template <class F>
   void AddInequalities(std::vector<int> vars, F f, RowTag tag);
   void BuildBlocks();
+  // HorizonData::terminal_clear_seconds's discs, added to the last step's.
+  void AddTerminalClearance(std::vector<ObstacleDisc>& discs) const;
   void AddPullRows();
   void BuildPatterns();
   /// The yaw tracking weight of step k (0 without a yaw reference).
