@@ -289,16 +289,31 @@ struct RegionInputs {
   const geometry::ConvexifyOptions& convexify;
 };
 
+// Room a region leaves the formation about a segment's ends (up to r_f).
+double RoomAtEnds(const geometry::HPolygon& region, const Vec2& p0, const Vec2& p1, double r_f) {
+  return std::min({r_f, region.Clearance(p0), region.Clearance(p1)});
+}
+
+// A region built for an earlier segment serves the next one only while it
+// leaves this share of the room it left about its own segment. Holding the
+// segment is not enough: a region built about a 0.12 m segment at a
+// corridor's mouth reached 3 m down the corridor, narrowing to 0.19 m about
+// the path, and served that segment; a 1.44 m wide team then stood at the
+// mouth for good, every solve "solved" (campaign seed 500002 on the depot
+// map). Convex regions have their least room along a segment at an end.
+constexpr double kReusedRoom = 0.9;
+
 // The segments' regions in path order. `done` counts the segments finished,
 // for a helper building views ahead. Throws when a segment gets none.
 std::vector<ConvexRegion> SegmentRegions(const RegionInputs& in, std::atomic<std::size_t>& done) {
   const std::vector<Vec2>& path = in.path;
+  const double r_f = in.problem.formation_radius;
   std::vector<ConvexRegion> regions;
+  double built_room = 0.0;  // RoomAtEnds of the last region built, about its own segment
   for (std::size_t i = 0; i + 1 < path.size(); done = ++i) {
     // Around a dilated corner the path is many short segments; the region
     // built for one usually holds the next whole, and then serves it too.
-    if (!regions.empty() && regions.back().polygon.Contains(path[i], 0.0) &&
-        regions.back().polygon.Contains(path[i + 1], 0.0)) {
+    if (!regions.empty() && RoomAtEnds(regions.back().polygon, path[i], path[i + 1], r_f) >= kReusedRoom * built_room) {
       ConvexRegion reused = regions.back();
       reused.segment = static_cast<int>(i);
       reused.reused = true;
@@ -309,6 +324,7 @@ std::vector<ConvexRegion> SegmentRegions(const RegionInputs& in, std::atomic<std
                                                                     in.problem, in.obstacles, in.convexify);
     if (!c) throw std::runtime_error(fmt::format("no convex region could be built around path segment {}", i));
     regions.push_back({static_cast<int>(i), c->region, c->base_ellipse, static_cast<int>(c->cuts.size())});
+    built_room = std::max(0.0, RoomAtEnds(c->region, path[i], path[i + 1], r_f));
   }
   return regions;
 }
