@@ -3,7 +3,9 @@
 // rate and every failure mode counted (tests/support/stress.hpp).
 //   ./build/bench/stress [PLANS] [RUNS] [ROOM_SIDE_M]        (--help for the whole usage)
 //   ./build/bench/stress --yaml SEED [ROOM_SIDE_M]   prints one run case's scenario
-//   ./build/bench/stress campaign [RUNS] [FIRST_SEED] [ROOM_SIDE_M] [spread=S] [escape=0|1] [standing_safe=SECONDS] [backup_ahead=0|1] [retreat=0|1] [elastic=0|1] [resume=0|1] [--keep DIR]
+//   --map MAP_YAML (with --yaml or campaign): scenarios on a ROS map instead
+//       (RandomMapScenarioYaml), e.g. scenarios/maps/depot.yaml
+//   ./build/bench/stress campaign [RUNS] [FIRST_SEED] [ROOM_SIDE_M] [spread=S] [escape=0|1] [standing_safe=SECONDS] [backup_ahead=0|1] [retreat=0|1] [elastic=0|1] [resume=0|1] [terminal_clear=SECONDS] [--keep DIR] [--map MAP_YAML]
 //       the closed-loop campaign (issue 14): default 200 runs from seed
 //       200001, each run alone on the machine with the scenario's real-time
 //       solve caps, reported by verdict, team size, base model and movers,
@@ -22,6 +24,12 @@
 
 #include <CLI/CLI.hpp>
 
+#include <fmt/format.h>
+
+#include <memory>
+
+#include "coopmmr/scenario/load.hpp"
+#include "coopmmr/scenario/random_map_scenario.hpp"
 #include "coopmmr/solver/retained_memory.hpp"
 #include "support/stress.hpp"
 
@@ -57,6 +65,7 @@ Adjust ParseSettings(const std::vector<std::string>& settings) {
       {"retreat", [](Options& o, double v) { o.retreat_when_standing_is_struck = v != 0; }},
       {"elastic", [](Options& o, double v) { o.elastic_when_start_breaks_rows = v != 0; }},
       {"resume", [](Options& o, double v) { o.resume_unfinished_solves = v != 0; }},
+      {"terminal_clear", [](Options& o, double v) { o.terminal_clear_seconds = v; }},
   };
   std::vector<std::pair<void (*)(Options&, double), double>> given;
   for (const std::string& s : settings) {
@@ -67,7 +76,7 @@ Adjust ParseSettings(const std::vector<std::string>& settings) {
     char* end = nullptr;
     const double value = found ? std::strtod(s.c_str() + eq + 1, &end) : 0.0;
     if (!found || end == s.c_str() + eq + 1 || *end != '\0') {
-      std::fprintf(stderr, "bad setting %s (spread=S, escape=0|1, standing_safe=SECONDS, backup_ahead=0|1, retreat=0|1, elastic=0|1, resume=0|1)\n", s.c_str());
+      std::fprintf(stderr, "bad setting %s (spread=S, escape=0|1, standing_safe=SECONDS, backup_ahead=0|1, retreat=0|1, elastic=0|1, resume=0|1, terminal_clear=SECONDS)\n", s.c_str());
       std::exit(2);
     }
     given.emplace_back(found->set, value);
@@ -75,6 +84,23 @@ Adjust ParseSettings(const std::vector<std::string>& settings) {
   return [given](Options& o) {
     for (const auto& [set, value] : given) set(o, value);
   };
+}
+
+// The campaign's scenarios: random rooms, or random trips on a map (read
+// once; an unreadable map stops the bench with the loader's message).
+coopmmr::testing::ScenarioSource Source(const std::string& map_yaml, double room) {
+  using namespace coopmmr;
+  if (map_yaml.empty()) {
+    const scenario::RandomScenarioOptions o = RunOptions(room);
+    return [o](std::uint64_t seed) { return scenario::RandomScenarioYaml(seed, o); };
+  }
+  try {
+    auto map = std::make_shared<const scenario::OccupancyMap>(scenario::LoadOccupancyMap(map_yaml));
+    return [map](std::uint64_t seed) { return scenario::RandomMapScenarioYaml(seed, *map); };
+  } catch (const scenario::ScenarioError& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    std::exit(2);
+  }
 }
 
 }  // namespace
@@ -95,6 +121,10 @@ int main(int argc, char** argv) {
   app.add_option("--yaml", yaml, "SEED [ROOM_SIDE_M]: print one run case's scenario YAML (room default 5.5)")
       ->expected(1, 2)
       ->check(CLI::Range(0.0, 9007199254740992.0));  // seeds are exact in a double up to 2^53
+  std::string map_yaml;
+  const char* map_help = "a ROS map_server map (e.g. scenarios/maps/depot.yaml): scenarios on it "
+                         "(RandomMapScenarioYaml: 4-12 m trips, movers crossing them) instead of random rooms";
+  app.add_option("--map", map_yaml, map_help)->check(CLI::ExistingFile);
   CLI::App* campaign = app.add_subcommand(
       "campaign", "the closed-loop campaign (issue 14): each run alone with the scenario's real-time solve caps, "
                   "reported by verdict, team size, base model and movers, with every miss's seed and cause");
@@ -105,25 +135,28 @@ int main(int argc, char** argv) {
   campaign->add_option("--keep", keep,
                        "write every miss's scenario.yaml, trajectory.csv and summary.json to DIR/seed_<seed>/ "
                        "(then: coopmmr verify DIR/seed_N/scenario.yaml DIR/seed_N)");
+  campaign->add_option("--map", map_yaml, map_help)->check(CLI::ExistingFile);
   campaign->add_option("runs", runs, "runs")->capture_default_str()->check(CLI::Range(0, 10000000));
   campaign->add_option("first_seed", first, "first seed")->capture_default_str();
   campaign->add_option("room", room, "room side, m")->capture_default_str()->check(CLI::Range(0.0, 1000.0));
-  campaign->add_option("settings", settings, "controller settings: spread=S, escape=0|1, standing_safe=SECONDS, backup_ahead=0|1, retreat=0|1, elastic=0|1, resume=0|1");
+  campaign->add_option("settings", settings, "controller settings: spread=S, escape=0|1, standing_safe=SECONDS, backup_ahead=0|1, retreat=0|1, elastic=0|1, resume=0|1, terminal_clear=SECONDS");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
+  const testing::ScenarioSource source = Source(map_yaml, room);
   if (!yaml.empty()) {
     const auto seed = static_cast<unsigned long long>(yaml[0]);
-    std::printf("%s", scenario::RandomScenarioYaml(seed, RunOptions(yaml.size() > 1 ? yaml[1] : 5.5)).c_str());
+    const double side = yaml.size() > 1 ? yaml[1] : 5.5;
+    std::printf("%s", (map_yaml.empty() ? scenario::RandomScenarioYaml(seed, RunOptions(side)) : source(seed)).c_str());
     return 0;
   }
   if (campaign->parsed()) {
     const Adjust adjust = ParseSettings(settings);  // the controller's defaults unless given
     std::vector<testing::StressCase> ran;
     for (unsigned long long seed = first; seed < first + static_cast<unsigned long long>(runs); ++seed) {
-      ran.push_back(testing::StressRun(seed, RunOptions(room), 0.0, adjust, keep));
+      ran.push_back(testing::StressRun(seed, source, 0.0, adjust, keep));
       const auto& c = ran.back();
       std::fprintf(stderr, "[%zu/%d] seed %llu: %d robots (%s), %d movers: %s (%s) in %.1f s%s%s\n", ran.size(), runs, seed,
                    c.robots, c.holonomic ? "holonomic" : "diff. drive", c.dynamic_obstacles, testing::Verdict(c).c_str(),
@@ -132,8 +165,10 @@ int main(int argc, char** argv) {
     }
     std::string given;
     for (const std::string& s : settings) given += " " + s;
-    std::printf("## Closed-loop campaign, seeds %llu..%llu (room %.1f m, 2-4 obstacles, real-time caps%s)\n\n%s", first,
-                first + static_cast<unsigned long long>(runs) - 1, room, given.c_str(), testing::CampaignReport(ran).c_str());
+    const std::string where = map_yaml.empty() ? fmt::format("room {:.1f} m, 2-4 obstacles", room) : "map " + map_yaml;
+    std::printf("## Closed-loop campaign, seeds %llu..%llu (%s, real-time caps%s)\n\n%s", first,
+                first + static_cast<unsigned long long>(runs) - 1, where.c_str(), given.c_str(),
+                testing::CampaignReport(ran).c_str());
     return 0;
   }
   std::vector<testing::StressCase> planned;

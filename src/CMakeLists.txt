@@ -27,6 +27,8 @@ set(COOPMMR_CORE_SOURCES
   scenario/load.cpp
   scenario/random_map.cpp
   scenario/random_scenario.cpp
+  scenario/random_team.cpp
+  scenario/random_map_scenario.cpp
   robot/kinematics.cpp
   robot/formation.cpp
   global/reference.cpp

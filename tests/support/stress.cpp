@@ -23,11 +23,12 @@ using Clock = std::chrono::steady_clock;
 
 // Loads and plans seed's scenario; false with the outcome set when it
 // stops there (invalid input, no plan, broken region guarantee).
-bool Prepare(std::uint64_t seed, const scenario::RandomScenarioOptions& options, StressCase& c, scenario::Scenario& s,
-             sim::PlannedScenario& planned) {
+bool Prepare(std::uint64_t seed, const ScenarioSource& source, StressCase& c, scenario::Scenario& s,
+             sim::PlannedScenario& planned, std::string& text) {
   c.seed = seed;
   try {
-    s = scenario::ParseScenario(scenario::RandomScenarioYaml(seed, options), fmt::format("random_{}.yaml", seed));
+    text = source(seed);
+    s = scenario::ParseScenario(text, fmt::format("random_{}.yaml", seed));
     c.robots = static_cast<int>(s.robots.size());
     c.dynamic_obstacles = static_cast<int>(s.dynamic_obstacles.size());
     c.holonomic = !s.robots.empty() && s.robots.front().type.base_model == scenario::BaseModel::kHolonomic;
@@ -85,6 +86,10 @@ void KeepMiss(const std::string& dir, const std::string& scenario_yaml, const io
   WriteFile(to / "summary.json", m.summary_json);
 }
 
+ScenarioSource RandomRooms(const scenario::RandomScenarioOptions& options) {
+  return [options](std::uint64_t seed) { return scenario::RandomScenarioYaml(seed, options); };
+}
+
 }  // namespace
 
 StressCase StressPlan(std::uint64_t seed, const scenario::RandomScenarioOptions& options) {
@@ -92,7 +97,8 @@ StressCase StressPlan(std::uint64_t seed, const scenario::RandomScenarioOptions&
   StressCase c;
   scenario::Scenario s;
   sim::PlannedScenario planned;
-  if (Prepare(seed, options, c, s, planned)) c.outcome = "plan solved";
+  std::string text;
+  if (Prepare(seed, RandomRooms(options), c, s, planned, text)) c.outcome = "plan solved";
   c.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   return c;
 }
@@ -100,11 +106,18 @@ StressCase StressPlan(std::uint64_t seed, const scenario::RandomScenarioOptions&
 StressCase StressRun(std::uint64_t seed, const scenario::RandomScenarioOptions& options, double solve_time_cap,
                      const std::function<void(nmpc::ControllerOptions&)>& adjust_controller,
                      const std::string& keep_misses_in) {
+  return StressRun(seed, RandomRooms(options), solve_time_cap, adjust_controller, keep_misses_in);
+}
+
+StressCase StressRun(std::uint64_t seed, const ScenarioSource& source, double solve_time_cap,
+                     const std::function<void(nmpc::ControllerOptions&)>& adjust_controller,
+                     const std::string& keep_misses_in) {
   const auto t0 = Clock::now();
   StressCase c;
   scenario::Scenario s;
   sim::PlannedScenario planned;
-  if (Prepare(seed, options, c, s, planned)) {
+  std::string text;
+  if (Prepare(seed, source, c, s, planned, text)) {
     sim::RunScenarioOptions run_options;
     run_options.solve_time_cap = solve_time_cap;
     run_options.adjust_controller = adjust_controller;
@@ -134,7 +147,7 @@ StressCase StressRun(std::uint64_t seed, const scenario::RandomScenarioOptions& 
         c.detail = what;
       }
     }
-    if (!keep_misses_in.empty() && Verdict(c) != "reached") KeepMiss(keep_misses_in, scenario::RandomScenarioYaml(seed, options), m, c);
+    if (!keep_misses_in.empty() && Verdict(c) != "reached") KeepMiss(keep_misses_in, text, m, c);
   }
   c.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   return c;

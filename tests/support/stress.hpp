@@ -49,6 +49,15 @@ StressCase StressRun(std::uint64_t seed, const scenario::RandomScenarioOptions& 
                      const std::function<void(nmpc::ControllerOptions&)>& adjust_controller = {},
                      const std::string& keep_misses_in = {});
 
+/// A seed's scenario text (RandomScenarioYaml, RandomMapScenarioYaml, ...).
+using ScenarioSource = std::function<std::string(std::uint64_t seed)>;
+
+/// The same for the scenario `source` makes of seed; a source that throws
+/// ScenarioError gives an "invalid" case.
+StressCase StressRun(std::uint64_t seed, const ScenarioSource& source, double solve_time_cap = 0.0,
+                     const std::function<void(nmpc::ControllerOptions&)>& adjust_controller = {},
+                     const std::string& keep_misses_in = {});
+
 /// Counts per outcome, unsafe cases listed with their seeds (Markdown).
 std::string StressReport(const std::vector<StressCase>& cases);
 
