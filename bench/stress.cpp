@@ -5,7 +5,7 @@
 //   ./build/bench/stress --yaml SEED [ROOM_SIDE_M]   prints one run case's scenario
 //   --map MAP_YAML (with --yaml or campaign): scenarios on a ROS map instead
 //       (RandomMapScenarioYaml), e.g. scenarios/maps/depot.yaml
-//   ./build/bench/stress campaign [RUNS] [FIRST_SEED] [ROOM_SIDE_M] [spread=S] [escape=0|1] [standing_safe=SECONDS] [backup_ahead=0|1] [retreat=0|1] [elastic=0|1] [resume=0|1] [terminal_clear=SECONDS] [--keep DIR] [--map MAP_YAML]
+//   ./build/bench/stress campaign [RUNS] [FIRST_SEED] [ROOM_SIDE_M] [spread=S] [escape=0|1] [standing_safe=SECONDS] [backup_ahead=0|1] [retreat=0|1] [elastic=0|1] [resume=0|1] [terminal_clear=SECONDS] [stops=0|1] [--keep DIR] [--map MAP_YAML]
 //       the closed-loop campaign (issue 14): default 200 runs from seed
 //       200001, each run alone on the machine with the scenario's real-time
 //       solve caps, reported by verdict, team size, base model and movers,
@@ -66,6 +66,7 @@ Adjust ParseSettings(const std::vector<std::string>& settings) {
       {"elastic", [](Options& o, double v) { o.elastic_when_start_breaks_rows = v != 0; }},
       {"resume", [](Options& o, double v) { o.resume_unfinished_solves = v != 0; }},
       {"terminal_clear", [](Options& o, double v) { o.terminal_clear_seconds = v; }},
+      {"stops", [](Options& o, double v) { o.escape_backup_keeps_clear_of_stops = v != 0; }},
   };
   std::vector<std::pair<void (*)(Options&, double), double>> given;
   for (const std::string& s : settings) {
@@ -76,7 +77,7 @@ Adjust ParseSettings(const std::vector<std::string>& settings) {
     char* end = nullptr;
     const double value = found ? std::strtod(s.c_str() + eq + 1, &end) : 0.0;
     if (!found || end == s.c_str() + eq + 1 || *end != '\0') {
-      std::fprintf(stderr, "bad setting %s (spread=S, escape=0|1, standing_safe=SECONDS, backup_ahead=0|1, retreat=0|1, elastic=0|1, resume=0|1, terminal_clear=SECONDS)\n", s.c_str());
+      std::fprintf(stderr, "bad setting %s (spread=S, escape=0|1, standing_safe=SECONDS, backup_ahead=0|1, retreat=0|1, elastic=0|1, resume=0|1, terminal_clear=SECONDS, stops=0|1)\n", s.c_str());
       std::exit(2);
     }
     given.emplace_back(found->set, value);
@@ -139,7 +140,7 @@ int main(int argc, char** argv) {
   campaign->add_option("runs", runs, "runs")->capture_default_str()->check(CLI::Range(0, 10000000));
   campaign->add_option("first_seed", first, "first seed")->capture_default_str();
   campaign->add_option("room", room, "room side, m")->capture_default_str()->check(CLI::Range(0.0, 1000.0));
-  campaign->add_option("settings", settings, "controller settings: spread=S, escape=0|1, standing_safe=SECONDS, backup_ahead=0|1, retreat=0|1, elastic=0|1, resume=0|1, terminal_clear=SECONDS");
+  campaign->add_option("settings", settings, "controller settings: spread=S, escape=0|1, standing_safe=SECONDS, backup_ahead=0|1, retreat=0|1, elastic=0|1, resume=0|1, terminal_clear=SECONDS, stops=0|1");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

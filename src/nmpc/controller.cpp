@@ -470,8 +470,15 @@ bool NmpcController::BackupMayRun(const std::vector<FormationState>& states,
               : KeepsClearOf(model_, states[At(k)], o.Predicted(t, model_.d_safe_dyn, options_.prediction_spread),
                              kActiveRowSlack);
       if (!clear) return false;
+      if (k <= ne && !o.reach_guarded && !StopsClear(states[At(k)], o, t)) return false;
     }
   return true;
+}
+
+bool NmpcController::StopsClear(const FormationState& s, const PredictedObstacle& o, double t) const {
+  if (!options_.escape_backup_keeps_clear_of_stops) return true;
+  const std::vector<ObstacleDisc> way = o.OnItsWay(t, model_.d_safe_dyn);
+  return std::all_of(way.begin(), way.end(), [&](const ObstacleDisc& d) { return KeepsClearOf(model_, s, d, kActiveRowSlack); });
 }
 
 bool NmpcController::StandsClear(const FormationState& s, const std::vector<PredictedObstacle>& obstacles) const {

@@ -8,13 +8,27 @@
 
 namespace coopmmr::nmpc {
 
-std::vector<ObstacleDisc> PredictedObstacle::AlongItsLine(double seconds, double margin) const {
-  const double disc = radius + margin, reach = velocity.norm() * seconds;
-  if (!(reach > 0)) return {};
-  const int samples = std::min(64, static_cast<int>(std::ceil(2 * reach / (0.5 * disc))));
+namespace {
+
+// Discs of radius r + margin at most half that radius apart covering the
+// obstacle's positions from t = from to t = to; none if it stands.
+std::vector<ObstacleDisc> DiscsAlong(const PredictedObstacle& o, double from, double to, double margin) {
+  const double disc = o.radius + margin, length = o.velocity.norm() * (to - from);
+  if (!(length > 0)) return {};
+  const int samples = std::min(64, static_cast<int>(std::ceil(length / (0.5 * disc))));
   std::vector<ObstacleDisc> discs;
-  for (int j = 0; j <= samples; ++j) discs.push_back({At(seconds * (2.0 * j / samples - 1.0)), disc});
+  for (int j = 0; j <= samples; ++j) discs.push_back({o.At(from + (to - from) * j / samples), disc});
   return discs;
+}
+
+}  // namespace
+
+std::vector<ObstacleDisc> PredictedObstacle::AlongItsLine(double seconds, double margin) const {
+  return DiscsAlong(*this, -seconds, seconds, margin);
+}
+
+std::vector<ObstacleDisc> PredictedObstacle::OnItsWay(double t, double margin) const {
+  return DiscsAlong(*this, 0.0, t, margin);
 }
 
 std::vector<ObstacleDisc> AlongTheirLines(const std::vector<PredictedObstacle>& obstacles, double seconds, double margin) {

@@ -503,12 +503,24 @@ TEST(FailurePaths, WhereNoBackupCouldRunTheFallbacksShareThePeriodsCap) {
 // escape runs the last plan's next part instead of stopping in its path.
 // The obstacle is searched for on a grid, each condition checked with the
 // controller's own clearance test.
-std::vector<nmpc::PredictedObstacle> StrikingTheTeamStandingButNotTheBackup(const AfterOnePlan& t) {
+// Whether each of the backup's executed steps keeps clear of o's way to its
+// prediction at that step's time (OnItsWay), to `tolerance`.
+bool ExecutedPartClearOfWay(const AfterOnePlan& t, const nmpc::PredictedObstacle& o, double tolerance) {
+  for (int k = 1; k <= t.ne; ++k)
+    for (const nmpc::ObstacleDisc& d : o.OnItsWay(k * t.dt, t.margin))
+      if (!nmpc::KeepsClearOf(t.team.model, t.State(k), d, tolerance)) return false;
+  return true;
+}
+
+// The first such obstacle (see above) whose way to its prediction the
+// backup's executed part keeps clear of (`clear_of_its_way`) or meets.
+std::vector<nmpc::PredictedObstacle> StrikingTheTeamStandingButNotTheBackup(const AfterOnePlan& t, bool clear_of_its_way = true) {
   return FirstRoundTheTeam(t, 1.2, 0.2, [&](const nmpc::PredictedObstacle& o) {
     bool predicted_clear = true;
     for (int k = 1; k <= t.ne; ++k)
       predicted_clear = predicted_clear && nmpc::KeepsClearOf(t.team.model, t.State(k), o.Predicted(k * t.dt, t.margin), -1e-3);
-    return predicted_clear && !ExecutedPartClearOfReach(t, o, 0.0) && !StandingClearOfPrediction(t, o);
+    const bool way = clear_of_its_way ? ExecutedPartClearOfWay(t, o, -1e-3) : !ExecutedPartClearOfWay(t, o, 1e-3);
+    return predicted_clear && way && !ExecutedPartClearOfReach(t, o, 0.0) && !StandingClearOfPrediction(t, o);
   });
 }
 
@@ -527,6 +539,24 @@ TEST(FailurePaths, WhereStandingIsStruckAndEverySolveFailsTheLastPlanRunsOnIfItK
   EXPECT_FALSE(with.solve.converged());
   for (int k = 0; k + t.ne <= t.n; ++k)
     EXPECT_NEAR((with.states[static_cast<std::size_t>(k)].object.xy() - t.State(k).object.xy()).norm(), 0.0, 1e-12) << k;
+}
+
+// Such an obstacle whose way to its prediction the backup's executed part
+// meets: had it stopped on the way, the team would drive into it (campaign
+// seed 500054). With escape_backup_keeps_clear_of_stops (the default) the
+// backup does not run; without it, it runs as the escape.
+TEST(FailurePaths, AnEscapesBackupDoesNotDriveWhereTheStrikerWouldBeHadItStopped) {
+  const AfterOnePlan t;
+  ASSERT_TRUE(t.first.executable);
+  ASSERT_TRUE(t.defaults.escape_backup_keeps_clear_of_stops);
+  const std::vector<nmpc::PredictedObstacle> found = StrikingTheTeamStandingButNotTheBackup(t, false);
+  ASSERT_EQ(found.size(), 1u) << "no obstacle on the grid meets the test's premise";
+  auto stops = [](bool kept) { return [kept](nmpc::ControllerOptions& o) { o.escape_backup_keeps_clear_of_stops = kept; }; };
+  const nmpc::HorizonPlan without = t.Second(stops(false), found);
+  ASSERT_TRUE(without.executable) << "the backup did not run even without the check: the premise is wrong";
+  EXPECT_TRUE(without.backup && without.escape);
+  const nmpc::HorizonPlan with = t.Second(stops(true), found);
+  EXPECT_FALSE(with.executable && with.backup);
 }
 
 // Where the backup may run as the escape (the obstacle above), it needs no

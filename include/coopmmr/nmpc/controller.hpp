@@ -172,6 +172,14 @@ struct ControllerOptions {
   /// (docs/algorithms.md section 13): paper_sim at T_e = T_c with
   /// --reproducible arrived where without it the team was struck standing.
   bool backup_checks_planned_steps = true;
+  /// An escape's backup, which keeps its executed T_e clear of the strikers'
+  /// predictions instead of their reach, runs only if that part also keeps
+  /// clear of each striker's way to its prediction
+  /// (PredictedObstacle::OnItsWay): where it would be had it stopped. Default
+  /// true since stop 41: on the depot map (campaign seed 500054) a crossing
+  /// mover parked 0.2 s after such a backup began, and the object met it
+  /// 1.8 s later where the prediction had it gone.
+  bool escape_backup_keeps_clear_of_stops = true;
   /// When no program (nor the backup) gives a plan that may run, and the
   /// formation standing still would meet an obstacle's prediction within the
   /// horizon, try the escapes before stopping: the last plan's next T_e if
@@ -398,7 +406,8 @@ class NmpcController {
   /// Whether the shifted last plan `states` (step 0 at x0) may run as the
   /// backup: its next T_e are planned steps, each of their states keeps
   /// clear of every obstacle's reach r + d_safe_dyn + |v| t at its time (of
-  /// its prediction where the obstacle is not reach_guarded: an escape),
+  /// its prediction where the obstacle is not reach_guarded: an escape; then
+  /// also of its way there, StopsClear),
   /// and (with ControllerOptions::backup_checks_planned_steps, unless
   /// `executed_part_only`) its later planned steps keep clear of the
   /// predictions.
@@ -428,6 +437,10 @@ class NmpcController {
   /// until T_e + standing_safe_seconds (the plans' rows at step T_e): where
   /// a backup ends the team stands if the next plan fails too.
   bool StandsClear(const FormationState& s, const std::vector<PredictedObstacle>& obstacles) const;
+  /// Whether `s`, t s on, keeps clear of o's way to its prediction
+  /// (OnItsWay), to the rows' tolerance; true without
+  /// ControllerOptions::escape_backup_keeps_clear_of_stops.
+  bool StopsClear(const FormationState& s, const PredictedObstacle& o, double t) const;
   /// Whether obstacle `o`'s constant-velocity prediction (as the NLP's rows
   /// widen it) meets the formation held still at x0 at a step of the horizon.
   bool StrikesStanding(const FormationState& x0, const PredictedObstacle& o) const;

@@ -54,6 +54,13 @@ struct PredictedObstacle {
   /// a standing obstacle, whose disc the step's own rows hold). What a
   /// formation standing still must keep clear of for that long.
   std::vector<ObstacleDisc> AlongItsLine(double seconds, double margin) const;
+  /// Everywhere it can be t s on if it goes on at its measured velocity or
+  /// stops on the way: the segment position .. At(t) covered as AlongItsLine
+  /// covers its line (none for a standing obstacle). Where an escape gives
+  /// up an obstacle's reach, what its executed part still keeps clear of: a
+  /// mover that parks is where the prediction had it leave (campaign seed
+  /// 500054, struck by the object at the end of an escape's backup).
+  std::vector<ObstacleDisc> OnItsWay(double t, double margin) const;
 };
 
 /// Every obstacle's AlongItsLine(seconds, margin), one list: what standing
