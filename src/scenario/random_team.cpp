@@ -13,12 +13,6 @@ using geometry::Vec2;
 using geometry::VertexList;
 constexpr double kPi = std::numbers::pi;
 
-std::string Points(const VertexList& v) {
-  std::string out = "[";
-  for (std::size_t i = 0; i < v.size(); ++i) out += fmt::format("{}[{:.4f}, {:.4f}]", i ? ", " : "", v[i].x(), v[i].y());
-  return out + "]";
-}
-
 VertexList ObjectShape(Rng& rng, int robots) {
   const int kind = robots == 2 ? rng.Int(0, 2) : rng.Int(1, 3);
   if (kind == 0) {  // a bar, as in the paper's experiments
@@ -65,6 +59,13 @@ constexpr const char* kArm = R"(  arm:
 
 }  // namespace
 
+std::string PointsYaml(const VertexList& v) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) out += fmt::format("{}[{:.4f}, {:.4f}]", i ? ", " : "", v[i].x(), v[i].y());
+  return out + "]";
+}
+
+
 double RandomTeam::FormationReach() const {
   double r = 0.0;
   for (const Vec2& p : object) r = std::max(r, p.norm());
@@ -96,7 +97,7 @@ std::string TeamYaml(const RandomTeam& team, const Vec2& start, double start_yaw
                      double grasp_offset, double max_time) {
   std::string y = fmt::format(
       "object:\n  footprint: {}\n  start: [{:.4f}, {:.4f}, 0.20, {:.4f}]\n  goal: [{:.4f}, {:.4f}, 0.20, {:.4f}]\n",
-      Points(team.object), start.x(), start.y(), start_yaw, goal.x(), goal.y(), goal_yaw);
+      PointsYaml(team.object), start.x(), start.y(), start_yaw, goal.x(), goal.y(), goal_yaw);
   y += fmt::format("robot:\n  base: {{model: {}, length: 0.28, width: 0.22}}\n",
                    team.holonomic ? "holonomic" : "differential_drive");
   y += kArm;

@@ -33,6 +33,9 @@ inline constexpr double kMoverClearAtStart = 5.0;
 /// first kMoverClearAtStart seconds.
 bool ClearOfStartAtFirst(const DynamicObstacle& mover, const geometry::Vec2& start, double clearance);
 
+/// `v` as a YAML flow list of [x, y] pairs, 4 decimals.
+std::string PointsYaml(const geometry::VertexList& v);
+
 /// One `dynamic_obstacles` entry, named mover<index + 1>.
 std::string MoverYaml(const DynamicObstacle& mover, int index);
 
