@@ -4,7 +4,8 @@
 //   ./build/bench/stress [PLANS] [RUNS] [ROOM_SIDE_M]        (--help for the whole usage)
 //   ./build/bench/stress --yaml SEED [ROOM_SIDE_M]   prints one run case's scenario
 //   --map MAP_YAML (with --yaml or campaign): scenarios on a ROS map instead
-//       (RandomMapScenarioYaml), e.g. scenarios/maps/depot.yaml
+//       (RandomMapScenarioYaml), e.g. scenarios/maps/depot.yaml;
+//       --min-trip M: the least start-goal distance (default 4 m)
 //   ./build/bench/stress campaign [RUNS] [FIRST_SEED] [ROOM_SIDE_M] [spread=S] [escape=0|1] [standing_safe=SECONDS] [backup_ahead=0|1] [retreat=0|1] [elastic=0|1] [resume=0|1] [terminal_clear=SECONDS] [stops=0|1] [--keep DIR] [--map MAP_YAML]
 //       the closed-loop campaign (issue 14): default 200 runs from seed
 //       200001, each run alone on the machine with the scenario's real-time
@@ -89,7 +90,7 @@ Adjust ParseSettings(const std::vector<std::string>& settings) {
 
 // The campaign's scenarios: random rooms, or random trips on a map (read
 // once; an unreadable map stops the bench with the loader's message).
-coopmmr::testing::ScenarioSource Source(const std::string& map_yaml, double room) {
+coopmmr::testing::ScenarioSource Source(const std::string& map_yaml, double room, double min_trip) {
   using namespace coopmmr;
   if (map_yaml.empty()) {
     const scenario::RandomScenarioOptions o = RunOptions(room);
@@ -97,7 +98,10 @@ coopmmr::testing::ScenarioSource Source(const std::string& map_yaml, double room
   }
   try {
     auto map = std::make_shared<const scenario::OccupancyMap>(scenario::LoadOccupancyMap(map_yaml));
-    return [map](std::uint64_t seed) { return scenario::RandomMapScenarioYaml(seed, *map); };
+    scenario::RandomMapScenarioOptions o;
+    o.min_trip = min_trip;
+    o.max_trip = std::max(o.max_trip, min_trip);
+    return [map, o](std::uint64_t seed) { return scenario::RandomMapScenarioYaml(seed, *map, o); };
   } catch (const scenario::ScenarioError& e) {
     std::fprintf(stderr, "%s\n", e.what());
     std::exit(2);
@@ -126,6 +130,9 @@ int main(int argc, char** argv) {
   const char* map_help = "a ROS map_server map (e.g. scenarios/maps/depot.yaml): scenarios on it "
                          "(RandomMapScenarioYaml: 4-12 m trips, movers crossing them) instead of random rooms";
   app.add_option("--map", map_yaml, map_help)->check(CLI::ExistingFile);
+  double min_trip = scenario::RandomMapScenarioOptions{}.min_trip;
+  const char* trip_help = "with --map: the least start-goal distance, m (smaller for small maps)";
+  app.add_option("--min-trip", min_trip, trip_help)->capture_default_str()->check(CLI::Range(0.5, 1000.0));
   CLI::App* campaign = app.add_subcommand(
       "campaign", "the closed-loop campaign (issue 14): each run alone with the scenario's real-time solve caps, "
                   "reported by verdict, team size, base model and movers, with every miss's seed and cause");
@@ -137,6 +144,7 @@ int main(int argc, char** argv) {
                        "write every miss's scenario.yaml, trajectory.csv and summary.json to DIR/seed_<seed>/ "
                        "(then: coopmmr verify DIR/seed_N/scenario.yaml DIR/seed_N)");
   campaign->add_option("--map", map_yaml, map_help)->check(CLI::ExistingFile);
+  campaign->add_option("--min-trip", min_trip, trip_help)->capture_default_str()->check(CLI::Range(0.5, 1000.0));
   campaign->add_option("runs", runs, "runs")->capture_default_str()->check(CLI::Range(0, 10000000));
   campaign->add_option("first_seed", first, "first seed")->capture_default_str();
   campaign->add_option("room", room, "room side, m")->capture_default_str()->check(CLI::Range(0.0, 1000.0));
@@ -146,11 +154,16 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
-  const testing::ScenarioSource source = Source(map_yaml, room);
+  const testing::ScenarioSource source = Source(map_yaml, room, min_trip);
   if (!yaml.empty()) {
     const auto seed = static_cast<unsigned long long>(yaml[0]);
     const double side = yaml.size() > 1 ? yaml[1] : 5.5;
-    std::printf("%s", (map_yaml.empty() ? scenario::RandomScenarioYaml(seed, RunOptions(side)) : source(seed)).c_str());
+    try {
+      std::printf("%s", (map_yaml.empty() ? scenario::RandomScenarioYaml(seed, RunOptions(side)) : source(seed)).c_str());
+    } catch (const scenario::ScenarioError& e) {  // a map with no room for such a trip
+      std::fprintf(stderr, "%s\n", e.what());
+      return 2;
+    }
     return 0;
   }
   if (campaign->parsed()) {
