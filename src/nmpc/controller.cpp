@@ -477,15 +477,14 @@ bool NmpcController::BackupMayRun(const std::vector<FormationState>& states,
 
 bool NmpcController::StopsClear(const FormationState& s, const PredictedObstacle& o, double t) const {
   if (!options_.escape_backup_keeps_clear_of_stops) return true;
-  const std::vector<ObstacleDisc> way = o.OnItsWay(t, model_.d_safe_dyn);
-  return std::all_of(way.begin(), way.end(), [&](const ObstacleDisc& d) { return KeepsClearOf(model_, s, d, kActiveRowSlack); });
+  return KeepsClearOfAll(model_, s, o.OnItsWay(t, model_.d_safe_dyn), kActiveRowSlack);
 }
 
 bool NmpcController::StandsClear(const FormationState& s, const std::vector<PredictedObstacle>& obstacles) const {
   if (!(options_.standing_safe_seconds > 0)) return true;
-  const std::vector<ObstacleDisc> discs = AlongTheirLines(
-      obstacles, options_.execute_steps * model_.dt + options_.standing_safe_seconds, model_.d_safe_dyn);
-  return std::all_of(discs.begin(), discs.end(), [&](const ObstacleDisc& d) { return KeepsClearOf(model_, s, d); });
+  return KeepsClearOfAll(
+      model_, s,
+      AlongTheirLines(obstacles, options_.execute_steps * model_.dt + options_.standing_safe_seconds, model_.d_safe_dyn));
 }
 
 bool NmpcController::StrikesStanding(const FormationState& x0, const PredictedObstacle& o) const {

@@ -65,7 +65,6 @@ std::string PointsYaml(const VertexList& v) {
   return out + "]";
 }
 
-
 double RandomTeam::FormationReach() const {
   double r = 0.0;
   for (const Vec2& p : object) r = std::max(r, p.norm());

@@ -342,12 +342,19 @@ struct AfterOnePlan {
   }
 };
 
+// Whether each of the backup's executed steps k keeps clear of every disc
+// `discs_at(k dt)` gives, to `tolerance`.
+template <class DiscsAt>
+bool ExecutedPartClearOf(const AfterOnePlan& t, DiscsAt discs_at, double tolerance) {
+  for (int k = 1; k <= t.ne; ++k)
+    if (!nmpc::KeepsClearOfAll(t.team.model, t.State(k), discs_at(k * t.dt), tolerance)) return false;
+  return true;
+}
+
 // Whether each of the backup's executed steps keeps clear of o's reach (to
 // `tolerance`, negative: by that much at least).
 bool ExecutedPartClearOfReach(const AfterOnePlan& t, const nmpc::PredictedObstacle& o, double tolerance) {
-  for (int k = 1; k <= t.ne; ++k)
-    if (!nmpc::KeepsClearOf(t.team.model, t.State(k), o.Reach(k * t.dt, t.margin), tolerance)) return false;
-  return true;
+  return ExecutedPartClearOf(t, [&](double s) { return std::vector{o.Reach(s, t.margin)}; }, tolerance);
 }
 
 // Whether the team standing where the backup starts keeps clear of o's
@@ -506,19 +513,15 @@ TEST(FailurePaths, WhereNoBackupCouldRunTheFallbacksShareThePeriodsCap) {
 // Whether each of the backup's executed steps keeps clear of o's way to its
 // prediction at that step's time (OnItsWay), to `tolerance`.
 bool ExecutedPartClearOfWay(const AfterOnePlan& t, const nmpc::PredictedObstacle& o, double tolerance) {
-  for (int k = 1; k <= t.ne; ++k)
-    for (const nmpc::ObstacleDisc& d : o.OnItsWay(k * t.dt, t.margin))
-      if (!nmpc::KeepsClearOf(t.team.model, t.State(k), d, tolerance)) return false;
-  return true;
+  return ExecutedPartClearOf(t, [&](double s) { return o.OnItsWay(s, t.margin); }, tolerance);
 }
 
 // The first such obstacle (see above) whose way to its prediction the
 // backup's executed part keeps clear of (`clear_of_its_way`) or meets.
 std::vector<nmpc::PredictedObstacle> StrikingTheTeamStandingButNotTheBackup(const AfterOnePlan& t, bool clear_of_its_way = true) {
   return FirstRoundTheTeam(t, 1.2, 0.2, [&](const nmpc::PredictedObstacle& o) {
-    bool predicted_clear = true;
-    for (int k = 1; k <= t.ne; ++k)
-      predicted_clear = predicted_clear && nmpc::KeepsClearOf(t.team.model, t.State(k), o.Predicted(k * t.dt, t.margin), -1e-3);
+    const bool predicted_clear =
+        ExecutedPartClearOf(t, [&](double s) { return std::vector{o.Predicted(s, t.margin)}; }, -1e-3);
     const bool way = clear_of_its_way ? ExecutedPartClearOfWay(t, o, -1e-3) : !ExecutedPartClearOfWay(t, o, 1e-3);
     return predicted_clear && way && !ExecutedPartClearOfReach(t, o, 0.0) && !StandingClearOfPrediction(t, o);
   });

@@ -1,6 +1,9 @@
 #pragma once
 // How much room a formation leaves a dynamic obstacle where it stands.
 
+#include <algorithm>
+#include <vector>
+
 #include "coopmmr/nmpc/formation_model.hpp"
 #include "coopmmr/nmpc/stage_functions.hpp"
 
@@ -21,6 +24,12 @@ inline bool KeepsClearOf(const FormationModel& model, const FormationState& s, c
                          double tolerance = 0.0) {
   const double radius = disc.radius - tolerance;
   return radius <= 0.0 || ClearObstacleRadius(model, s, disc.centre, radius) >= radius;
+}
+
+/// KeepsClearOf every disc of `discs` (true for none).
+inline bool KeepsClearOfAll(const FormationModel& model, const FormationState& s, const std::vector<ObstacleDisc>& discs,
+                            double tolerance = 0.0) {
+  return std::all_of(discs.begin(), discs.end(), [&](const ObstacleDisc& d) { return KeepsClearOf(model, s, d, tolerance); });
 }
 
 }  // namespace coopmmr::nmpc
