@@ -19,6 +19,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <functional>
 #include <string>
 #include <vector>
@@ -108,6 +109,38 @@ coopmmr::testing::ScenarioSource Source(const std::string& map_yaml, double room
   }
 }
 
+// `stress after-end`: one line per kept miss that has a trajectory, its
+// last row short of the goal.
+int AfterEnd(const std::vector<std::string>& dirs) {
+  using namespace coopmmr;
+  int misses = 0, struck = 0;
+  for (const std::string& dir : dirs) {
+    std::vector<std::filesystem::path> seeds;
+    for (const auto& e : std::filesystem::directory_iterator(dir))
+      if (std::filesystem::exists(e.path() / "trajectory.csv")) seeds.push_back(e.path());
+    std::sort(seeds.begin(), seeds.end());
+    for (const auto& d : seeds) {
+      try {
+        const scenario::Scenario s = scenario::LoadScenario((d / "scenario.yaml").string());
+        const verify::TrajectoryTable t = verify::ReadTrajectoryCsv((d / "trajectory.csv").string());
+        const verify::VerifyReport r = verify::VerifyRun(s, t);
+        const bool struck_in_run = r.min_dynamic_margin <= 0.0;
+        const auto after = testing::StruckAfterTheEnd(s, t, s.planner.horizon, s.planner.dt);
+        ++misses;
+        struck += !struck_in_run && after.has_value();
+        std::printf("%s: %s\n", d.filename().string().c_str(),
+                    struck_in_run ? "struck in the run"
+                    : after       ? fmt::format("a mover runs into the standing team {:.2f} s after the end", *after).c_str()
+                                  : "clear for T_h after the end");
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "%s: %s\n", d.string().c_str(), e.what());
+      }
+    }
+  }
+  std::printf("%d kept runs; %d not struck in the run but within T_h after its end\n", misses, struck);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -149,6 +182,11 @@ int main(int argc, char** argv) {
   campaign->add_option("first_seed", first, "first seed")->capture_default_str();
   campaign->add_option("room", room, "room side, m")->capture_default_str()->check(CLI::Range(0.0, 1000.0));
   campaign->add_option("settings", settings, "controller settings: spread=S, escape=0|1, standing_safe=SECONDS, backup_ahead=0|1, retreat=0|1, elastic=0|1, resume=0|1, terminal_clear=SECONDS, stops=0|1");
+  CLI::App* after_end = app.add_subcommand(
+      "after-end", "for every kept miss (campaign --keep DIR: DIR/seed_N/) that did not reach its goal: whether a mover "
+                   "runs into the team standing where the run ended, within the scenario's T_h");
+  std::vector<std::string> kept;
+  after_end->add_option("dirs", kept, "campaign --keep directories")->required()->check(CLI::ExistingDirectory);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -166,16 +204,19 @@ int main(int argc, char** argv) {
     }
     return 0;
   }
+  if (after_end->parsed()) return AfterEnd(kept);
   if (campaign->parsed()) {
     const Adjust adjust = ParseSettings(settings);  // the controller's defaults unless given
     std::vector<testing::StressCase> ran;
     for (unsigned long long seed = first; seed < first + static_cast<unsigned long long>(runs); ++seed) {
       ran.push_back(testing::StressRun(seed, source, 0.0, adjust, keep));
       const auto& c = ran.back();
-      std::fprintf(stderr, "[%zu/%d] seed %llu: %d robots (%s), %d movers: %s (%s) in %.1f s%s%s\n", ran.size(), runs, seed,
+      const std::string after =
+          c.struck_after_end_s >= 0.0 ? fmt::format(" (a mover runs into the standing team {:.2f} s after the end)", c.struck_after_end_s) : "";
+      std::fprintf(stderr, "[%zu/%d] seed %llu: %d robots (%s), %d movers: %s (%s) in %.1f s%s%s%s\n", ran.size(), runs, seed,
                    c.robots, c.holonomic ? "holonomic" : "diff. drive", c.dynamic_obstacles, testing::Verdict(c).c_str(),
                    c.outcome.c_str(), c.seconds, testing::Verdict(c) == "reached" ? "" : ": ",
-                   testing::Verdict(c) == "reached" ? "" : c.detail.c_str());
+                   testing::Verdict(c) == "reached" ? "" : c.detail.c_str(), after.c_str());
     }
     std::string given;
     for (const std::string& s : settings) given += " " + s;

@@ -14,8 +14,12 @@
 #include <iostream>
 #include <set>
 
+#include "coopmmr/io/run_outputs.hpp"
 #include "coopmmr/scenario/load.hpp"
+#include "coopmmr/sim/from_scenario.hpp"
+#include "coopmmr/sim/pipeline.hpp"
 
+#include "support/source_path.hpp"
 #include "support/stress.hpp"
 
 namespace coopmmr::testing {
@@ -95,6 +99,7 @@ TEST(StressCampaign, VerdictsTakeTheWorstAndEveryMissIsListedWithItsCause) {
   stopped.outcome = "not reached: failed";
   stopped.detail = "20 plans failed";
   StressCase struck = stopped;
+  stopped.struck_after_end_s = 1.25;
   struck.seed = 3;
   struck.struck_while_standing = true;
   StressCase unsafe = struck;
@@ -111,6 +116,42 @@ TEST(StressCampaign, VerdictsTakeTheWorstAndEveryMissIsListedWithItsCause) {
   for (const char* miss : {"| 2 | 3 | holonomic | 1 | failed safely |", "| 3 |", "| 4 |"})
     EXPECT_NE(report.find(miss), std::string::npos) << miss << "\n" << report;
   EXPECT_EQ(report.find("| 1 | 2 |"), std::string::npos) << "a reached run listed as a miss";
+  EXPECT_NE(report.find("Of the 1 failed safely, 1 end with the team standing where a mover runs into it within T_h of "
+                        "the last row: 2 (1.25 s)"),
+            std::string::npos)
+      << report;
+  EXPECT_NE(report.find("; a mover runs into the standing team 1.25 s after the end |"), std::string::npos) << report;
+}
+
+// short_hop with its walker replaced by one on `waypoints` (YAML flow list).
+scenario::Scenario ShortHopWithWalker(const std::string& waypoints) {
+  std::string text = scenario::ReadScenarioText(SourcePath({"tests/data/short_hop.yaml"}));
+  const std::size_t at = text.find("    waypoints:");
+  text.replace(at, text.find('\n', at) - at, "    waypoints: " + waypoints);
+  return scenario::ParseScenario(text, "short_hop_walker.yaml");
+}
+
+// A run that ended at t = 0: one row, the team standing at its start.
+verify::TrajectoryTable StandingAtTheStart(const scenario::Scenario& s) {
+  sim::RunResult run;
+  sim::TrajectoryRow row;
+  row.state = sim::StartState(s, sim::PlanScenario(s).formation.robots);
+  for (const auto& r : s.robots) row.inputs.push_back(Eigen::VectorXd::Zero(r.type.num_inputs()));
+  run.rows.push_back(row);
+  return io::TrajectoryTableOf(s, run);
+}
+
+TEST(StruckAfterTheEnd, AMoverWalkingAtTheStandingTeamRunsIntoItInsideTheWindowOnlyAndOneWalkingAwayNever) {
+  // The object's centre is at (0.9, 1.5); the walker starts 2 m to its right at 0.3 m/s.
+  const scenario::Scenario towards = ShortHopWithWalker("[[0.0, 2.9, 1.5], [8.0, 0.5, 1.5]]");
+  const verify::TrajectoryTable table = StandingAtTheStart(towards);
+  const std::optional<double> struck = StruckAfterTheEnd(towards, table, 6.0, towards.planner.dt);
+  ASSERT_TRUE(struck.has_value());
+  EXPECT_GT(*struck, 1.0);  // it has 2 m less the team's and its own size to cover
+  EXPECT_LT(*struck, 6.0);
+  EXPECT_FALSE(StruckAfterTheEnd(towards, table, *struck - 0.5, towards.planner.dt).has_value());
+  const scenario::Scenario away = ShortHopWithWalker("[[0.0, 2.9, 1.5], [8.0, 3.8, 2.8]]");
+  EXPECT_FALSE(StruckAfterTheEnd(away, StandingAtTheStart(away), 6.0, away.planner.dt).has_value());
 }
 
 TEST(RandomScenario, ValidFilesWithTeamsObjectsAndObstaclesSlowerThanTheRobots) {

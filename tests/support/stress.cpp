@@ -90,7 +90,35 @@ ScenarioSource RandomRooms(const scenario::RandomScenarioOptions& options) {
   return [options](std::uint64_t seed) { return scenario::RandomScenarioYaml(seed, options); };
 }
 
+// Zeroes every robot's input columns of `row` (the verifier's layout: t,
+// the object's four, then per robot 3 + joints of state, then its inputs).
+void HoldStill(const scenario::Scenario& s, std::vector<double>& row) {
+  std::size_t c = 5;
+  for (const auto& r : s.robots) {
+    c += 3 + static_cast<std::size_t>(r.type.num_joints());
+    for (int i = 0; i < r.type.num_inputs(); ++i) row.at(c++) = 0.0;
+  }
+}
+
 }  // namespace
+
+std::optional<double> StruckAfterTheEnd(const scenario::Scenario& s, const verify::TrajectoryTable& table, double seconds,
+                                        double dt) {
+  if (table.rows.empty()) throw std::runtime_error("StruckAfterTheEnd: trajectory has no rows");
+  verify::TrajectoryTable held = table;
+  const std::size_t last = held.rows.size() - 1;
+  HoldStill(s, held.rows[last]);
+  const double t_end = held.rows[last][0];
+  for (int k = 1; k * dt <= seconds + 1e-9; ++k) {
+    held.rows.push_back(held.rows[last]);
+    held.rows.back()[0] = t_end + k * dt;
+  }
+  const verify::VerifyReport report = verify::VerifyRun(s, held);
+  // Row `last` covers its step to the first held row: the first one after the end.
+  for (std::size_t k = last; k < report.rows.size(); ++k)
+    if (report.rows[k].dynamic_margin <= 0.0) return held.rows[k][0] - t_end;
+  return std::nullopt;
+}
 
 StressCase StressPlan(std::uint64_t seed, const scenario::RandomScenarioOptions& options) {
   const auto t0 = Clock::now();
@@ -147,6 +175,8 @@ StressCase StressRun(std::uint64_t seed, const ScenarioSource& source, double so
         c.detail = what;
       }
     }
+    if (Verdict(c) == "failed safely")
+      c.struck_after_end_s = StruckAfterTheEnd(s, m.table, s.planner.horizon, s.planner.dt).value_or(-1.0);
     if (!keep_misses_in.empty() && Verdict(c) != "reached") KeepMiss(keep_misses_in, text, m, c);
   }
   c.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -213,15 +243,27 @@ std::string CampaignReport(const std::vector<StressCase>& cases) {
                                 cases.size(), seconds);
   for (const char* v : {"reached", "failed safely", "struck while standing", "unsafe while moving"})
     out += fmt::format("| {} | {} | {:.1f} % |\n", v, verdicts[v], 100.0 * verdicts[v] / n);
-  out += "\n";
+  std::string soon;
+  int struck_after_end = 0;
+  for (const auto& c : cases)
+    if (c.struck_after_end_s >= 0.0) {
+      ++struck_after_end;
+      soon += fmt::format("{}{} ({:.2f} s)", soon.empty() ? "" : ", ", c.seed, c.struck_after_end_s);
+    }
+  out += fmt::format("\nOf the {} failed safely, {} end with the team standing where a mover runs into it within T_h "
+                     "of the last row{}{}\n\n",
+                     verdicts["failed safely"], struck_after_end, struck_after_end ? ": " : "", soon);
   out += ReachedBy(cases, "robots", [](const StressCase& c) { return std::to_string(c.robots); });
   out += ReachedBy(cases, "base", [](const StressCase& c) { return std::string(c.holonomic ? "holonomic" : "differential drive"); });
   out += ReachedBy(cases, "movers", [](const StressCase& c) { return std::to_string(c.dynamic_obstacles); });
   out += "| seed | robots | base | movers | verdict | outcome | why |\n|---|---|---|---|---|---|---|\n";
   for (const auto& c : cases)
     if (Verdict(c) != "reached")
-      out += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", c.seed, c.robots, c.holonomic ? "holonomic" : "diff. drive",
-                         c.dynamic_obstacles, Verdict(c), c.outcome, c.detail.empty() ? "(no reason given)" : c.detail);
+      out += fmt::format("| {} | {} | {} | {} | {} | {} | {}{} |\n", c.seed, c.robots, c.holonomic ? "holonomic" : "diff. drive",
+                         c.dynamic_obstacles, Verdict(c), c.outcome, c.detail.empty() ? "(no reason given)" : c.detail,
+                         c.struck_after_end_s >= 0.0
+                             ? fmt::format("; a mover runs into the standing team {:.2f} s after the end", c.struck_after_end_s)
+                             : "");
   return out;
 }
 

@@ -6,11 +6,14 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "coopmmr/nmpc/controller.hpp"
 #include "coopmmr/scenario/random_scenario.hpp"
+#include "coopmmr/scenario/scenario.hpp"
+#include "coopmmr/verify/verify.hpp"
 
 namespace coopmmr::testing {
 
@@ -28,6 +31,13 @@ struct StressCase {
   /// failed plans (the paper's stop policy; the obstacles do not yield).
   /// The verifier flags such a trajectory too; counted apart from `unsafe`.
   bool struck_while_standing = false;
+  /// A run that ended short of its goal leaves the team standing where it
+  /// stopped, and the movers do not yield: seconds after the last row at
+  /// which one would run into it (StruckAfterTheEnd over the scenario's
+  /// T_h), or a negative number when none does. Not a verdict: the written
+  /// trajectory ends safe; it says whether "failed safely" only ran out of
+  /// trajectory before a strike.
+  double struck_after_end_s = -1.0;
   std::string detail;      ///< what broke, or the reason of a failure
   double seconds = 0.0;    ///< wall time of the case
   int horizons = 0, failed_horizons = 0;
@@ -57,6 +67,15 @@ using ScenarioSource = std::function<std::string(std::uint64_t seed)>;
 StressCase StressRun(std::uint64_t seed, const ScenarioSource& source, double solve_time_cap = 0.0,
                      const std::function<void(nmpc::ControllerOptions&)>& adjust_controller = {},
                      const std::string& keep_misses_in = {});
+
+/// The team held still at `table`'s last row (every input zero from that
+/// row on) for `seconds` more, in rows `dt` apart, with the scenario's
+/// movers going on along their waypoints: the first time after the last
+/// row at which the verifier finds a dynamic margin <= 0, or nullopt.
+/// @pre `table` has `s`'s columns (verify::ExpectedColumns) and a row.
+/// @throws std::runtime_error from verify::VerifyRun when it has not.
+std::optional<double> StruckAfterTheEnd(const scenario::Scenario& s, const verify::TrajectoryTable& table, double seconds,
+                                        double dt);
 
 /// Counts per outcome, unsafe cases listed with their seeds (Markdown).
 std::string StressReport(const std::vector<StressCase>& cases);
