@@ -337,6 +337,10 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
   data.terminal_yaw_weight = options_.terminal_yaw_weight;
   data.obstacles = obstacles;
   data.reachable_set_steps = options_.guard_executed_part && kind.guard_executed_part ? options_.execute_steps : 0;
+  // The escapes: some obstacle kept at its prediction over T_e, not its reach.
+  const bool escape = !kind.guard_executed_part ||
+                      std::any_of(obstacles.begin(), obstacles.end(), [](const PredictedObstacle& o) { return !o.reach_guarded; });
+  data.way_steps = options_.escape_keeps_clear_of_stops && escape ? options_.execute_steps : 0;
   data.prediction_spread = options_.prediction_spread;
   data.standing_safe_seconds = options_.standing_safe_seconds;
   data.standing_safe_step = options_.execute_steps;

@@ -375,6 +375,36 @@ TEST(HorizonNlp, TerminalClearanceSeesAnObstacleArriveAfterTheHorizon) {
   EXPECT_EQ(program(3.0, parked, x)->num_constraints(), program(0.0, parked, x)->num_constraints());
 }
 
+// HorizonData::way_steps: an obstacle planned at its prediction over the
+// first steps (an escape's) also gets, at each of them, the discs of its way
+// there (OnItsWay); one kept at its reach gets none, nor do later steps.
+TEST(HorizonNlp, AnEscapesFirstStepsKeepClearOfTheWayToThePrediction) {
+  const Fixture f = Make("compare");
+  auto program = [&](int way_steps, bool reach_guarded) {
+    HorizonData d;
+    d.steps = 4;
+    d.initial = sim::StartState(f.s, f.formation.robots);
+    for (int k = 0; k <= d.steps; ++k) {
+      d.reference.push_back(d.initial.object.xy());
+      d.faces.push_back({});
+    }
+    PredictedObstacle o{d.initial.object.xy() + Vec2(3.0, 0.0), Vec2(-0.5, 0.0), 0.2};
+    o.reach_guarded = reach_guarded;
+    d.obstacles = {o};
+    d.reachable_set_steps = 2;
+    d.way_steps = way_steps;
+    return std::make_unique<HorizonNlp>(f.model, d);
+  };
+  int per_disc = static_cast<int>(f.model.object_discs.size());
+  for (const auto& r : f.model.robots) per_disc += 1 + static_cast<int>(r.collision.link_discs.size());
+  const PredictedObstacle o{Vec2::Zero(), Vec2(-0.5, 0.0), 0.2};
+  const double dt = f.model.dt;
+  const int discs = static_cast<int>(o.OnItsWay(dt, f.model.d_safe_dyn).size() + o.OnItsWay(2 * dt, f.model.d_safe_dyn).size());
+  const int plain = program(0, false)->num_constraints();
+  EXPECT_EQ(program(2, false)->num_constraints() - plain, per_disc * discs);
+  EXPECT_EQ(program(2, true)->num_constraints(), program(0, true)->num_constraints()) << "its reach covers its way";
+}
+
 // The discs along an obstacle's line cover the segment p +- v t (every point
 // of it within a quarter radius of some centre, so their union holds a band
 // 0.97 radius wide either side), reach both ends and nothing beyond; a standing

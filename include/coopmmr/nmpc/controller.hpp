@@ -180,6 +180,12 @@ struct ControllerOptions {
   /// mover parked 0.2 s after such a backup began, and the object met it
   /// 1.8 s later where the prediction had it gone.
   bool escape_backup_keeps_clear_of_stops = true;
+  /// The same for the escape programs' executed T_e (HorizonData::way_steps).
+  /// Default true since stop 43: on the depot map (seed 500054, solves
+  /// uncapped) a crossing mover parked at its end 0.2 s into an escape
+  /// program's plan, and base 3 met it 1.8 s later (-0.015 m) where the
+  /// prediction had it gone.
+  bool escape_keeps_clear_of_stops = true;
   /// When no program (nor the backup) gives a plan that may run, and the
   /// formation standing still would meet an obstacle's prediction within the
   /// horizon, try the escapes before stopping: the last plan's next T_e if

@@ -96,6 +96,11 @@ struct HorizonData {
   /// reach_guarded false: their prediction). Later steps take the paper's
   /// constant-velocity prediction. Default 0 (the paper throughout).
   int reachable_set_steps = 0;
+  /// Steps 1..way_steps also keep clear, for each obstacle planned against
+  /// at its prediction there rather than its reach (an escape's), of its way
+  /// to that prediction (OnItsWay): where it would be had it stopped since.
+  /// Default 0.
+  int way_steps = 0;
   /// The constant-velocity prediction's margin grows along the horizon:
   /// at step k its disc has radius r + d_safe_dyn + prediction_spread |v| k dt.
   /// The true obstacle stays inside that disc if it turns by at most
