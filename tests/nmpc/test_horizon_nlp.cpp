@@ -339,19 +339,24 @@ TEST(HorizonNlp, StandingSafetyAddsTheObstaclesLineAtItsStepOnly) {
   EXPECT_TRUE(std::includes(safe_values.begin(), safe_values.end(), plain_values.begin(), plain_values.end()));
 }
 
+// A team standing at its start: `steps` steps, its start as every
+// reference, no faces.
+HorizonData StandingAtTheStart(const Fixture& f, int steps) {
+  HorizonData d;
+  d.steps = steps;
+  d.initial = sim::StartState(f.s, f.formation.robots);
+  d.reference.assign(static_cast<std::size_t>(steps + 1), d.initial.object.xy());
+  d.faces.assign(static_cast<std::size_t>(steps + 1), {});
+  return d;
+}
+
 // A team standing at its start, an obstacle 3 m off coming at it at 1 m/s:
 // clear of it over a 1 s horizon, run into 2-3 s later. The terminal rows
 // see that and only they do; a standing obstacle adds none.
 TEST(HorizonNlp, TerminalClearanceSeesAnObstacleArriveAfterTheHorizon) {
   const Fixture f = Make("compare");
   auto program = [&](double seconds, const std::vector<PredictedObstacle>& obstacles, std::vector<double>& x) {
-    HorizonData d;
-    d.steps = 4;
-    d.initial = sim::StartState(f.s, f.formation.robots);
-    for (int k = 0; k <= d.steps; ++k) {
-      d.reference.push_back(d.initial.object.xy());
-      d.faces.push_back({});
-    }
+    HorizonData d = StandingAtTheStart(f, 4);
     d.obstacles = obstacles;
     d.terminal_clear_seconds = seconds;
     std::vector<FormationState> states(5, d.initial);
@@ -381,13 +386,7 @@ TEST(HorizonNlp, TerminalClearanceSeesAnObstacleArriveAfterTheHorizon) {
 TEST(HorizonNlp, AnEscapesFirstStepsKeepClearOfTheWayToThePrediction) {
   const Fixture f = Make("compare");
   auto program = [&](int way_steps, bool reach_guarded) {
-    HorizonData d;
-    d.steps = 4;
-    d.initial = sim::StartState(f.s, f.formation.robots);
-    for (int k = 0; k <= d.steps; ++k) {
-      d.reference.push_back(d.initial.object.xy());
-      d.faces.push_back({});
-    }
+    HorizonData d = StandingAtTheStart(f, 4);
     PredictedObstacle o{d.initial.object.xy() + Vec2(3.0, 0.0), Vec2(-0.5, 0.0), 0.2};
     o.reach_guarded = reach_guarded;
     d.obstacles = {o};
