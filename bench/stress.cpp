@@ -33,6 +33,8 @@
 #include "coopmmr/scenario/load.hpp"
 #include "coopmmr/scenario/random_map_scenario.hpp"
 #include "coopmmr/solver/retained_memory.hpp"
+#include "coopmmr/sim/pipeline.hpp"
+#include "support/route_timing.hpp"
 #include "support/stress.hpp"
 
 namespace {
@@ -110,35 +112,68 @@ coopmmr::testing::ScenarioSource Source(const std::string& map_yaml, double room
   }
 }
 
+// The seed directories of campaign --keep DIRs, in order.
+std::vector<std::filesystem::path> KeptSeeds(const std::vector<std::string>& dirs, const char* holding) {
+  std::vector<std::filesystem::path> seeds;
+  for (const std::string& dir : dirs)
+    for (const auto& e : std::filesystem::directory_iterator(dir))
+      if (std::filesystem::exists(e.path() / holding)) seeds.push_back(e.path());
+  std::sort(seeds.begin(), seeds.end());
+  return seeds;
+}
+
 // `stress after-end`: one line per kept miss that has a trajectory, its
 // last row short of the goal.
 int AfterEnd(const std::vector<std::string>& dirs) {
   using namespace coopmmr;
   int misses = 0, struck = 0;
-  for (const std::string& dir : dirs) {
-    std::vector<std::filesystem::path> seeds;
-    for (const auto& e : std::filesystem::directory_iterator(dir))
-      if (std::filesystem::exists(e.path() / "trajectory.csv")) seeds.push_back(e.path());
-    std::sort(seeds.begin(), seeds.end());
-    for (const auto& d : seeds) {
-      try {
-        const scenario::Scenario s = scenario::LoadScenario((d / "scenario.yaml").string());
-        const verify::TrajectoryTable t = verify::ReadTrajectoryCsv((d / "trajectory.csv").string());
-        const verify::VerifyReport r = verify::VerifyRun(s, t);
-        const bool struck_in_run = r.min_dynamic_margin <= 0.0;
-        const auto after = testing::StruckAfterTheEnd(s, t, s.planner.horizon, s.planner.dt);
-        ++misses;
-        struck += !struck_in_run && after.has_value();
-        std::printf("%s: %s\n", d.filename().string().c_str(),
-                    struck_in_run ? "struck in the run"
-                    : after       ? fmt::format("a mover runs into the standing team {:.2f} s after the end", *after).c_str()
-                                  : "clear for T_h after the end");
-      } catch (const std::exception& e) {
-        std::fprintf(stderr, "%s: %s\n", d.string().c_str(), e.what());
-      }
+  for (const auto& d : KeptSeeds(dirs, "trajectory.csv")) {
+    try {
+      const scenario::Scenario s = scenario::LoadScenario((d / "scenario.yaml").string());
+      const verify::TrajectoryTable t = verify::ReadTrajectoryCsv((d / "trajectory.csv").string());
+      const verify::VerifyReport r = verify::VerifyRun(s, t);
+      const bool struck_in_run = r.min_dynamic_margin <= 0.0;
+      const auto after = testing::StruckAfterTheEnd(s, t, s.planner.horizon, s.planner.dt);
+      ++misses;
+      struck += !struck_in_run && after.has_value();
+      std::printf("%s: %s\n", d.filename().string().c_str(),
+                  struck_in_run ? "struck in the run"
+                  : after       ? fmt::format("a mover runs into the standing team {:.2f} s after the end", *after).c_str()
+                                : "clear for T_h after the end");
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "%s: %s\n", d.string().c_str(), e.what());
     }
   }
   std::printf("%d kept runs; %d not struck in the run but within T_h after its end\n", misses, struck);
+  return 0;
+}
+
+// `stress route-timing`: per kept miss with movers, whether any timing
+// along its route clears the true movers by d_safe_dyn, at the reference's
+// pace and at the bases' top speed.
+int RouteTiming(const std::vector<std::string>& dirs) {
+  using namespace coopmmr;
+  int runs = 0, none = 0, none_fast = 0;
+  for (const auto& d : KeptSeeds(dirs, "scenario.yaml")) {
+    try {
+      const scenario::Scenario s = scenario::LoadScenario((d / "scenario.yaml").string());
+      if (s.dynamic_obstacles.empty()) continue;
+      const sim::PlannedScenario planned = sim::PlanScenario(s);
+      if (!planned.plan.ok()) continue;
+      const auto paced = testing::EarliestClearRouteTiming(s, planned, s.planner.d_safe_dyn, s.planner.v_op);
+      const auto fast = testing::EarliestClearRouteTiming(s, planned, s.planner.d_safe_dyn, testing::TopBaseSpeed(s));
+      ++runs;
+      none += !paced;
+      none_fast += !fast;
+      auto said = [](const std::optional<double>& t) { return t ? fmt::format("arrives at {:.2f} s", *t) : std::string("none"); };
+      std::printf("%s: at v_op %s; at top speed %s (reference %.2f s, max_time %.1f s)\n", d.filename().string().c_str(),
+                  said(paced).c_str(), said(fast).c_str(), planned.plan.reference.duration(), s.planner.max_time);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "%s: %s\n", d.string().c_str(), e.what());
+    }
+  }
+  std::printf("%d kept runs with movers and a plan; no timing along the route clears the movers by d_safe_dyn in %d at "
+              "v_op, in %d at top speed\n", runs, none, none_fast);
   return 0;
 }
 
@@ -188,6 +223,12 @@ int main(int argc, char** argv) {
                    "runs into the team standing where the run ended, within the scenario's T_h");
   std::vector<std::string> kept;
   after_end->add_option("dirs", kept, "campaign --keep directories")->required()->check(CLI::ExistingDirectory);
+  CLI::App* route_timing = app.add_subcommand(
+      "route-timing", "for every kept miss with movers: the earliest arrival of the formation, rigid, along its offline "
+                      "route with the movers' futures known (waiting, hurrying, backing up), at the reference's pace v_op and at the bases' top speed; "
+                      "'none' when no timing clears them (EarliestClearRouteTiming)");
+  std::vector<std::string> timed;
+  route_timing->add_option("dirs", timed, "campaign --keep directories")->required()->check(CLI::ExistingDirectory);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -206,6 +247,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (after_end->parsed()) return AfterEnd(kept);
+  if (route_timing->parsed()) return RouteTiming(timed);
   if (campaign->parsed()) {
     const Adjust adjust = ParseSettings(settings);  // the controller's defaults unless given
     std::vector<testing::StressCase> ran;

@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # Checks and the stress harness without GoogleTest, for tests and bench/.
-add_library(coopmmr_checks STATIC support/plan_checks.cpp support/stress.cpp support/process.cpp support/scratch.cpp)
+add_library(coopmmr_checks STATIC support/plan_checks.cpp support/stress.cpp support/route_timing.cpp support/process.cpp support/scratch.cpp)
 target_include_directories(coopmmr_checks PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(coopmmr_checks PUBLIC coopmmr fmt::fmt)
 coopmmr_warnings(coopmmr_checks)

@@ -10,15 +10,19 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cstdlib>
 #include <iostream>
 #include <set>
+
+#include <fmt/format.h>
 
 #include "coopmmr/io/run_outputs.hpp"
 #include "coopmmr/scenario/load.hpp"
 #include "coopmmr/sim/from_scenario.hpp"
 #include "coopmmr/sim/pipeline.hpp"
 
+#include "support/route_timing.hpp"
 #include "support/source_path.hpp"
 #include "support/stress.hpp"
 
@@ -102,6 +106,8 @@ TEST(StressCampaign, VerdictsTakeTheWorstAndEveryMissIsListedWithItsCause) {
   stopped.struck_after_end_s = 1.25;
   struck.seed = 3;
   struck.struck_while_standing = true;
+  struck.route_timing_checked = true;  // none at the reference's pace, one at top speed
+  struck.route_timing_top_speed_s = 12.5;
   StressCase unsafe = struck;
   unsafe.seed = 4;
   unsafe.unsafe = true;
@@ -121,6 +127,13 @@ TEST(StressCampaign, VerdictsTakeTheWorstAndEveryMissIsListedWithItsCause) {
             std::string::npos)
       << report;
   EXPECT_NE(report.find("; a mover runs into the standing team 1.25 s after the end |"), std::string::npos) << report;
+  EXPECT_NE(report.find("Of the 2 misses with movers, 2 have no timing along their route at the reference's pace"),
+            std::string::npos)
+      << report;
+  EXPECT_NE(report.find("clear of them: 3, 4; 0 have none even at the bases' top speed\n"), std::string::npos) << report;
+  EXPECT_NE(report.find("; a timing along the route with foresight: at v_op none, at top speed arrives at 12.50 s |"),
+            std::string::npos)
+      << report;
 }
 
 // short_hop with its walker replaced by one on `waypoints` (YAML flow list).
@@ -152,6 +165,40 @@ TEST(StruckAfterTheEnd, AMoverWalkingAtTheStandingTeamRunsIntoItInsideTheWindowO
   EXPECT_FALSE(StruckAfterTheEnd(towards, table, *struck - 0.5, towards.planner.dt).has_value());
   const scenario::Scenario away = ShortHopWithWalker("[[0.0, 2.9, 1.5], [8.0, 3.8, 2.8]]");
   EXPECT_FALSE(StruckAfterTheEnd(away, StandingAtTheStart(away), 6.0, away.planner.dt).has_value());
+}
+
+// compare.yaml (a 5 m trip) with its walker replaced by one mover on `waypoints` (t, x, y).
+scenario::Scenario CompareWithMover(const std::vector<std::array<double, 3>>& waypoints) {
+  scenario::Scenario s = scenario::LoadScenario(ScenarioPath("compare"));
+  scenario::DynamicObstacle mover;
+  mover.name = "mover";
+  mover.radius = 0.2;
+  for (const auto& [t, x, y] : waypoints) mover.waypoints.push_back({t, Eigen::Vector2d(x, y)});
+  s.dynamic_obstacles = {mover};
+  return s;
+}
+
+TEST(EarliestClearRouteTiming, WaitsForAMoverThatLeavesTheRouteAndFindsNoneForOneParkedOnIt) {
+  const scenario::Scenario free = CompareWithMover({{0.0, 6.8, 4.8}, {80.0, 6.8, 4.8}});
+  const sim::PlannedScenario planned = sim::PlanScenario(free);
+  ASSERT_TRUE(planned.plan.ok());
+  const std::vector<Eigen::Vector2d> samples = sim::MakeRoute(planned.plan).samples;
+  const int steps = static_cast<int>(samples.size()) - 1;  // v_op dt apart
+  const double dt = free.planner.dt, v_op = free.planner.v_op, top = TopBaseSpeed(free), margin = free.planner.d_safe_dyn;
+  ASSERT_DOUBLE_EQ(top, 2 * v_op);  // two samples a step
+  EXPECT_DOUBLE_EQ(*EarliestClearRouteTiming(free, planned, margin, v_op), steps * dt);
+  EXPECT_DOUBLE_EQ(*EarliestClearRouteTiming(free, planned, margin, top), ((steps + 1) / 2) * dt);
+
+  const Eigen::Vector2d mid = samples[samples.size() / 2];
+  const scenario::Scenario parked = CompareWithMover({{0.0, mid.x(), mid.y()}, {80.0, mid.x(), mid.y()}});
+  EXPECT_FALSE(EarliestClearRouteTiming(parked, planned, margin, top).has_value());
+  // Parked there until t = 20 s, then gone to the far corner by 30 s.
+  const scenario::Scenario leaving =
+      CompareWithMover({{0.0, mid.x(), mid.y()}, {20.0, mid.x(), mid.y()}, {30.0, 6.8, 4.8}});
+  const std::optional<double> waited = EarliestClearRouteTiming(leaving, planned, margin, v_op);
+  ASSERT_TRUE(waited.has_value());
+  EXPECT_GT(*waited, 20.0);
+  EXPECT_LE(*waited, 30.0 + steps * dt);  // waiting at the start, then crossing, is one such timing
 }
 
 TEST(RandomScenario, ValidFilesWithTeamsObjectsAndObstaclesSlowerThanTheRobots) {

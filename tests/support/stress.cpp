@@ -14,6 +14,7 @@
 #include "coopmmr/scenario/load.hpp"
 #include "coopmmr/sim/pipeline.hpp"
 #include "support/plan_checks.hpp"
+#include "support/route_timing.hpp"
 
 namespace coopmmr::testing {
 
@@ -177,6 +178,11 @@ StressCase StressRun(std::uint64_t seed, const ScenarioSource& source, double so
     }
     if (Verdict(c) == "failed safely")
       c.struck_after_end_s = StruckAfterTheEnd(s, m.table, s.planner.horizon, s.planner.dt).value_or(-1.0);
+    if (Verdict(c) != "reached" && !s.dynamic_obstacles.empty()) {
+      c.route_timing_checked = true;
+      c.route_timing_s = EarliestClearRouteTiming(s, planned, s.planner.d_safe_dyn, s.planner.v_op);
+      c.route_timing_top_speed_s = EarliestClearRouteTiming(s, planned, s.planner.d_safe_dyn, TopBaseSpeed(s));
+    }
     if (!keep_misses_in.empty() && Verdict(c) != "reached") KeepMiss(keep_misses_in, text, m, c);
   }
   c.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -229,6 +235,13 @@ std::string ReachedBy(const std::vector<StressCase>& cases, const std::string& t
   return out + "\n";
 }
 
+std::string RouteTimingNote(const StressCase& c) {
+  if (!c.route_timing_checked) return "";
+  auto said = [](const std::optional<double>& t) { return t ? fmt::format("arrives at {:.2f} s", *t) : std::string("none"); };
+  return fmt::format("; a timing along the route with foresight: at v_op {}, at top speed {}", said(c.route_timing_s),
+                     said(c.route_timing_top_speed_s));
+}
+
 }  // namespace
 
 std::string CampaignReport(const std::vector<StressCase>& cases) {
@@ -253,17 +266,30 @@ std::string CampaignReport(const std::vector<StressCase>& cases) {
   out += fmt::format("\nOf the {} failed safely, {} end with the team standing where a mover runs into it within T_h "
                      "of the last row{}{}\n\n",
                      verdicts["failed safely"], struck_after_end, struck_after_end ? ": " : "", soon);
+  std::string paced, fast;
+  int checked = 0, without = 0, without_fast = 0;
+  for (const auto& c : cases)
+    if (c.route_timing_checked) {
+      ++checked;
+      if (!c.route_timing_s) paced += fmt::format("{}{}", without++ ? ", " : "", c.seed);
+      if (!c.route_timing_top_speed_s) fast += fmt::format("{}{}", without_fast++ ? ", " : "", c.seed);
+    }
+  out += fmt::format("Of the {} misses with movers, {} have no timing along their route at the reference's pace (waiting "
+                     "or backing up, the movers' futures known) that keeps the formation's NMPC discs d_safe_dyn clear of "
+                     "them{}{}; {} have none even at the bases' top speed{}{}\n\n",
+                     checked, without, without ? ": " : "", paced, without_fast, without_fast ? ": " : "", fast);
   out += ReachedBy(cases, "robots", [](const StressCase& c) { return std::to_string(c.robots); });
   out += ReachedBy(cases, "base", [](const StressCase& c) { return std::string(c.holonomic ? "holonomic" : "differential drive"); });
   out += ReachedBy(cases, "movers", [](const StressCase& c) { return std::to_string(c.dynamic_obstacles); });
   out += "| seed | robots | base | movers | verdict | outcome | why |\n|---|---|---|---|---|---|---|\n";
   for (const auto& c : cases)
     if (Verdict(c) != "reached")
-      out += fmt::format("| {} | {} | {} | {} | {} | {} | {}{} |\n", c.seed, c.robots, c.holonomic ? "holonomic" : "diff. drive",
+      out += fmt::format("| {} | {} | {} | {} | {} | {} | {}{}{} |\n", c.seed, c.robots, c.holonomic ? "holonomic" : "diff. drive",
                          c.dynamic_obstacles, Verdict(c), c.outcome, c.detail.empty() ? "(no reason given)" : c.detail,
                          c.struck_after_end_s >= 0.0
                              ? fmt::format("; a mover runs into the standing team {:.2f} s after the end", c.struck_after_end_s)
-                             : "");
+                             : "",
+                         RouteTimingNote(c));
   return out;
 }
 

@@ -38,6 +38,13 @@ struct StressCase {
   /// trajectory ends safe; it says whether "failed safely" only ran out of
   /// trajectory before a strike.
   double struck_after_end_s = -1.0;
+  /// For a miss with movers, EarliestClearRouteTiming at d_safe_dyn: when
+  /// some timing along the route (with the movers' futures known) would
+  /// have arrived, or nullopt when none would; at the reference's pace v_op
+  /// and at the bases' top speed. Not computed otherwise
+  /// (route_timing_checked false).
+  bool route_timing_checked = false;
+  std::optional<double> route_timing_s, route_timing_top_speed_s;
   std::string detail;      ///< what broke, or the reason of a failure
   double seconds = 0.0;    ///< wall time of the case
   int horizons = 0, failed_horizons = 0;
