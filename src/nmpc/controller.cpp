@@ -33,6 +33,10 @@ constexpr double kMovedLittle = 1e-3;
 // difference): the closed loop hands back the plan's step T_e integrated by
 // its own RK4.
 constexpr double kSameState = 1e-3;
+// How much longer than at the lane-crossing pace the team is allowed for
+// getting through a lane (ControllerOptions::lane_gate): it lags the
+// reference, and more where it must turn its bases first.
+constexpr double kCrossingTimeFactor = 1.5;
 
 // What a plan's programs took of the horizon's cap: solves and set-ups.
 double Spent(const HorizonPlan& plan) { return plan.solve.timing.total + plan.setup_seconds; }
@@ -56,6 +60,7 @@ bool ControllerOptions::IsValid(std::string* error) const {
   if (!(feasibility_tolerance > 0)) return fail("feasibility_tolerance must be > 0");
   if (reference_search_window < 1) return fail("reference_search_window must be >= 1");
   if (!(reference_lead >= 0 && reference_lead <= 1)) return fail("reference_lead must be in [0, 1]");
+  if (lane_crossing_pace < 1) return fail("lane_crossing_pace must be >= 1");
   if (!(cold_start_max_cpu_time > 0)) return fail("cold_start_max_cpu_time must be > 0");
   if (!(face_prune_distance > 0)) return fail("face_prune_distance must be > 0");
   if (cold_start_max_iterations < 1) return fail("cold_start_max_iterations must be >= 1");
@@ -154,6 +159,44 @@ void NmpcController::UpdateReferenceIndex(const Vec2& p) {
   planned_ = true;
 }
 
+void NmpcController::CrossLanes(const Vec2& p, const std::vector<PredictedObstacle>& obstacles) {
+  const int last = static_cast<int>(route_.samples.size()) - 1;
+  pace_ = 1;
+  gate_ = last;
+  const int fast = options_.lane_crossing_pace;
+  if (fast <= 1 && !options_.lane_gate) return;
+  const int horizon_end = std::min(last, Lambda() + fast * options_.horizon_steps);
+  for (const auto& o : obstacles) {
+    const double speed = o.velocity.norm();
+    if (speed <= options_.parked_speed) continue;
+    const Vec2 along = o.velocity / speed;
+    const double half_width = formation_reach_ + o.radius + model_.d_safe_dyn;
+    auto in_lane = [&](const Vec2& q) {
+      const Vec2 off = q - o.position;
+      return std::abs(off.x() * along.y() - off.y() * along.x()) < half_width;
+    };
+    if (in_lane(p)) {  // standing or dawdling here is where it runs into the team
+      pace_ = fast;
+      continue;
+    }
+    int in = nearest_;
+    while (in <= horizon_end && !in_lane(route_.samples[At(in)])) ++in;
+    if (in > horizon_end) continue;
+    pace_ = fast;
+    if (!options_.lane_gate) continue;
+    int out = in;
+    while (out < last && in_lane(route_.samples[At(out)])) ++out;
+    // Enter only if the team, at the fast pace with room to spare, is out
+    // of the lane before the mover going on can reach the crossing.
+    // A mover going away still blocks the crossing until it is half a lane
+    // width past it.
+    const double coming = (route_.samples[At((in + out) / 2)] - o.position).dot(along);
+    const double mover_s = coming > -half_width ? std::max(0.0, coming - half_width) / speed : solver::kInfinity;
+    const double team_s = kCrossingTimeFactor * (out - nearest_) * model_.dt / std::max(1, fast);
+    if (mover_s <= team_s) gate_ = std::min(gate_, std::max(nearest_, in - 1));
+  }
+}
+
 double NmpcController::RemainingReference(int lambda) const {
   double d = 0.0;
   for (std::size_t j = At(lambda) + 1; j < route_.samples.size(); ++j)
@@ -166,11 +209,11 @@ std::vector<FormationState> NmpcController::GuessFromRest(const FormationState& 
 }
 
 std::vector<int> NmpcController::RegionsByReference(const std::vector<FormationState>& guess) const {
-  const int n = options_.horizon_steps, last = static_cast<int>(route_.samples.size()) - 1, lambda = Lambda();
+  const int n = options_.horizon_steps;
   const int regions = static_cast<int>(route_.regions.size());
   std::vector<int> chosen(At(n + 1), 0);
   for (int k = 1; k <= n; ++k) {
-    const int preferred = route_.sample_region[At(std::min(lambda + k, last))];
+    const int preferred = route_.sample_region[At(ReferenceSample(k))];
     // The reference's region where the guess fits it, else a route
     // neighbour the guess fits, else the reference's region all the same.
     chosen[At(k)] = preferred;
@@ -305,12 +348,13 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
                                   const ProgramKind& kind) {
   const auto start = std::chrono::steady_clock::now();
   const int n = options_.horizon_steps, robots = static_cast<int>(model_.robots.size());
-  const int last = static_cast<int>(route_.samples.size()) - 1;
   HorizonPlan plan;
   if (!(max_cpu_time > 0)) return plan;  // no time left for it: not tried
   const int lambda = Lambda();
   plan.reference_index = lambda;
   plan.nearest_index = nearest_;
+  plan.reference_pace = pace_;
+  plan.lane_gate = gate_ < static_cast<int>(route_.samples.size()) - 1 ? gate_ : -1;
   HorizonData data;
   data.steps = n;
   // Each dynamics row of a plan that runs may be off by the tolerance, and
@@ -319,7 +363,7 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
   data.joint_limit_margin = n * options_.feasibility_tolerance;
   data.initial = x0;
   for (int k = 0; k <= n; ++k) {
-    data.reference.push_back(route_.samples[At(std::min(lambda + k, last))]);
+    data.reference.push_back(route_.samples[At(ReferenceSample(k))]);
     data.faces.push_back(FacesOf(route_.regions[At(region_of_step[At(k)])]));
   }
   // Pull the plan's end into the next region when the reference is already
@@ -328,7 +372,7 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
   // door: 0.56 m outside the next region, for ever).
   const int pull_region = region_of_step[At(n)] + 1;
   if (options_.pull_weight > 0 && pull_region < static_cast<int>(route_.regions.size()) &&
-      route_.sample_region[At(std::min(lambda + n, last))] >= pull_region) {
+      route_.sample_region[At(ReferenceSample(n))] >= pull_region) {
     data.pull_faces = FacesOf(route_.regions[At(pull_region)]);
     data.pull_weight = options_.pull_weight;
   }
@@ -616,6 +660,13 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
   const std::vector<PredictedObstacle> obstacles = WithinReach(x0, measured);
   const int n = options_.horizon_steps, ne = options_.execute_steps;
   UpdateReferenceIndex(x0.object.xy());
+  if (formation_reach_ < 0) {
+    const RigidFormation rigid = MakeRigidFormation(model_, x0);
+    formation_reach_ = 0.0;
+    for (std::size_t i = 0; i < rigid.centres.size(); ++i)
+      formation_reach_ = std::max(formation_reach_, rigid.centres[i].norm() + rigid.radii[i]);
+  }
+  CrossLanes(x0.object.xy(), measured);  // a far mover's lane is still ahead
   if (route_.sample_yaw.empty() && (options_.yaw_weight > 0 || options_.terminal_yaw_weight > 0))
     route_.sample_yaw = FittingYaws(MakeRigidFormation(model_, x0), route_.samples, route_.regions, route_.sample_region,
                                     x0.object.yaw, model_.dt, options_.yaw_reference);

@@ -1,7 +1,8 @@
 // The horizon's reference runs ahead of a team that lags it
 // (ControllerOptions::reference_lead), so that a plan that stands now and
 // moves later cannot keep the team standing for ever, and it falls back to
-// the paper's lambda (the nearest sample) once the team keeps pace.
+// the paper's lambda (the nearest sample) once the team keeps pace. Where a
+// mover's lane lies ahead it may run faster (lane_crossing_pace).
 
 #include <gtest/gtest.h>
 
@@ -101,6 +102,57 @@ TEST(ReferenceLead, ATeamThatKeepsPaceGetsTheNearestSampleBack) {
   const nmpc::HorizonPlan kept_pace = controller.Plan(moved, {});
   EXPECT_EQ(kept_pace.nearest_index, static_cast<int>(ahead));
   EXPECT_EQ(kept_pace.reference_index, kept_pace.nearest_index);
+}
+
+// compare's route runs along y = 2.5 from x = 1 to x = 6; its formation
+// reaches about 0.85 m from the object's centre.
+nmpc::HorizonPlan PlanWith(const Team& team, int lane_crossing_pace, bool gate, const nmpc::PredictedObstacle& mover) {
+  nmpc::ControllerOptions options = sim::MakeControllerOptions(team.s);
+  options.lane_crossing_pace = lane_crossing_pace;
+  options.lane_gate = gate;
+  nmpc::NmpcController controller(team.model, sim::MakeRoute(team.plan), options, std::make_unique<GuessAsPlan>());
+  return controller.Plan(team.start, {mover});
+}
+
+int PaceWith(const Team& team, int lane_crossing_pace, const nmpc::PredictedObstacle& mover) {
+  return PlanWith(team, lane_crossing_pace, false, mover).reference_pace;
+}
+
+nmpc::PredictedObstacle Mover(double x, double y, double vx, double vy) {
+  nmpc::PredictedObstacle o;
+  o.position = {x, y};
+  o.velocity = {vx, vy};
+  o.radius = 0.2;
+  return o;
+}
+
+TEST(LaneCrossingPace, TheReferenceHurriesOnlyWhereAMoversLaneLiesAhead) {
+  const Team team;
+  ASSERT_TRUE(team.plan.ok());
+  const nmpc::PredictedObstacle crossing = Mover(3.0, 4.5, 0.0, -0.2);  // its lane x = 3 crosses the route ahead
+  EXPECT_EQ(PaceWith(team, 2, crossing), 2);
+  EXPECT_EQ(PaceWith(team, 1, crossing), 1);                          // the default: the reference's own pace
+  EXPECT_EQ(PaceWith(team, 2, Mover(3.0, 4.5, 0.0, 0.0)), 1);         // parked: no lane
+  EXPECT_EQ(PaceWith(team, 2, Mover(3.0, 4.6, 0.2, 0.0)), 1);         // its lane y = 4.6 runs beside the route
+  EXPECT_EQ(PaceWith(team, 2, Mover(6.5, 4.5, 0.0, -0.2)), 1);        // its lane is beyond the horizon's reach
+  EXPECT_EQ(PaceWith(team, 2, Mover(1.5, 4.5, 0.0, -0.2)), 2);        // the team stands in its lane
+}
+
+TEST(LaneGate, TheReferenceWaitsShortOfALaneAMoverReachesFirstAndNotOfOneItLeaves) {
+  const Team team;
+  ASSERT_TRUE(team.plan.ok());
+  const auto& samples = sim::MakeRoute(team.plan).samples;
+  // 1.3 m from the crossing at 0.2 m/s: there in a few seconds, before the team is through.
+  const nmpc::HorizonPlan coming = PlanWith(team, 2, true, Mover(3.0, 3.8, 0.0, -0.2));
+  ASSERT_GE(coming.lane_gate, 0);
+  // Short of the lane by the mover's radius and margin and at least the
+  // 0.5 m the formation reaches from its centre, but ahead of the team.
+  const double gate_x = samples[static_cast<std::size_t>(coming.lane_gate)].x();
+  EXPECT_LT(gate_x, 3.0 - 0.2 - team.s.planner.d_safe_dyn - 0.5);
+  EXPECT_GT(gate_x, samples[0].x());
+  EXPECT_EQ(PlanWith(team, 2, true, Mover(3.0, 3.8, 0.0, 0.2)).lane_gate, -1);   // going away: the gate opens
+  EXPECT_EQ(PlanWith(team, 2, true, Mover(3.0, 40.0, 0.0, -0.2)).lane_gate, -1);  // far off: time to cross first
+  EXPECT_EQ(PlanWith(team, 2, false, Mover(3.0, 3.8, 0.0, -0.2)).lane_gate, -1);  // the default: no gate
 }
 
 }  // namespace

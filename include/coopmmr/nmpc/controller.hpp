@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <deque>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -100,6 +101,29 @@ struct ControllerOptions {
   /// 12 with it, bench/README.md "Stop 34"). Default 0.25 (9 steps on a
   /// 36-step horizon); 0 is the paper's lambda, with neither.
   double reference_lead = 0.25;
+  /// Reference samples per step while the formation is in a mover's lane
+  /// or its reference enters one within the horizon: the band about the
+  /// line a mover (faster than parked_speed) walks along, as wide as the
+  /// formation's reach plus the mover's radius and d_safe_dyn. A team that
+  /// stands or dawdles in a lane is where a patrol runs into it; with the
+  /// movers' futures known, 6 of the 8 strikes of a 100-run campaign have no
+  /// timing along their route at v_op that clears them, and 4 of those have
+  /// one at the bases' top speed (stress route-timing). 2 asks for twice
+  /// v_op there. Measured at 2 on 100 campaign seeds: as many strikes as
+  /// with 1, in other runs (a team hurrying into a lane as a patrol comes
+  /// back; bench/README.md "Stop 44"). Default 1 (the reference's pace
+  /// everywhere). Must be >= 1.
+  int lane_crossing_pace = 1;
+  /// Holds the reference short of a mover's lane (as lane_crossing_pace
+  /// defines it) that the team, at lane_crossing_pace and 1.5 times the
+  /// time that takes, would not be out of before the mover, going on at
+  /// its measured velocity, reaches the crossing. A mover going away opens
+  /// the gate (a patrol turning back at once is not foreseen). The team
+  /// waits outside the lane instead of being caught in it. Measured with
+  /// pace 2 on 122 campaign seeds: 7 strikes against 10, but 6 runs stood
+  /// at the gate until max_time (three patrols leave no opening). Default
+  /// false.
+  bool lane_gate = false;
   /// When a plan may not run and dynamic obstacles are about, the evasive
   /// program is tried before the robots stop: the dynamic rows beyond the
   /// executed T_e are softened by a slack with this weight per m^2 of
@@ -286,6 +310,12 @@ struct HorizonPlan {
   std::vector<std::vector<Eigen::VectorXd>> inputs;  ///< [k][robot], k < N
   int reference_index = 0;             ///< lambda: the horizon's reference is p_r(lambda + k)
   int nearest_index = 0;               ///< the reference sample nearest the object at the horizon's start
+  /// Reference samples per step: ControllerOptions::lane_crossing_pace
+  /// where a mover's lane lies ahead, else 1.
+  int reference_pace = 1;
+  /// The sample the reference is held at short of a lane it may not enter
+  /// yet (ControllerOptions::lane_gate), or -1.
+  int lane_gate = -1;
   int num_variables = 0, num_constraints = 0;
   double setup_seconds = 0.0;          ///< building the NLP and its patterns
   double full_region_violation = 0.0;  ///< of the plan against every row, pruned ones included
@@ -372,6 +402,15 @@ class NmpcController {
   void UpdateReferenceIndex(const Vec2& p);
   /// lambda: the horizon's first reference sample, the nearest one plus the lead.
   int Lambda() const { return std::min(static_cast<int>(route_.samples.size()) - 1, nearest_ + lead_ + standing_lead_); }
+  /// The reference sample of the horizon's step k: lambda + pace k, held at the goal.
+  int ReferenceSample(int k) const {
+    return std::min({static_cast<int>(route_.samples.size()) - 1, gate_, Lambda() + pace_ * k});
+  }
+  /// Sets pace_ and gate_ for a horizon starting with the object at p:
+  /// ControllerOptions::lane_crossing_pace when the object or the
+  /// reference within the horizon is in a lane of `obstacles`, else 1; and
+  /// with lane_gate, the last sample before a lane the team may not enter.
+  void CrossLanes(const Vec2& p, const std::vector<PredictedObstacle>& obstacles);
   /// The sample nearest p among the reference_search_window samples from
   /// `from` on (a forward search keeps indices monotone on routes that pass
   /// near themselves).
@@ -478,6 +517,9 @@ class NmpcController {
   ControllerOptions options_;
   std::unique_ptr<solver::NlpSolver> solver_;
   int nearest_ = 0;  ///< the sample nearest the object, searched forward (monotone)
+  int pace_ = 1;     ///< reference samples per step this horizon (CrossLanes)
+  int gate_ = std::numeric_limits<int>::max();  ///< the last reference sample this horizon (CrossLanes)
+  double formation_reach_ = -1.0;  ///< the rigid formation's radius about its object, m (< 0: not yet known)
   int lead_ = 0;     ///< ControllerOptions::reference_lead, in samples
   int standing_lead_ = 0;  ///< the lead beyond its cap while plans run and the team stands
   Vec2 planned_from_ = Vec2::Zero();  ///< the object where the last horizon started
