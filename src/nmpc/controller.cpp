@@ -187,9 +187,8 @@ void NmpcController::CrossLanes(const Vec2& p, const std::vector<PredictedObstac
     int out = in;
     while (out < last && in_lane(route_.samples[At(out)])) ++out;
     // Enter only if the team, at the fast pace with room to spare, is out
-    // of the lane before the mover going on can reach the crossing.
-    // A mover going away still blocks the crossing until it is half a lane
-    // width past it.
+    // of the lane before the mover going on can reach the crossing; one
+    // going away still blocks it until it is half a lane width past.
     const double coming = (route_.samples[At((in + out) / 2)] - o.position).dot(along);
     const double mover_s = coming > -half_width ? std::max(0.0, coming - half_width) / speed : solver::kInfinity;
     const double team_s = kCrossingTimeFactor * (out - nearest_) * model_.dt / std::max(1, fast);
