@@ -162,8 +162,9 @@ int RouteTiming(const std::vector<std::string>& dirs) {
       if (s.dynamic_obstacles.empty()) continue;
       const sim::PlannedScenario planned = sim::PlanScenario(s);
       if (!planned.plan.ok()) continue;
-      const auto paced = testing::EarliestClearRouteTiming(s, planned, s.planner.d_safe_dyn, s.planner.v_op);
-      const auto fast = testing::EarliestClearRouteTiming(s, planned, s.planner.d_safe_dyn, testing::TopBaseSpeed(s));
+      const testing::RouteTimingSearch search(s, planned);
+      const auto paced = search.Earliest(s.planner.d_safe_dyn, s.planner.v_op);
+      const auto fast = search.Earliest(s.planner.d_safe_dyn, testing::TopBaseSpeed(s));
       ++runs;
       none += !paced;
       none_fast += !fast;

@@ -659,12 +659,8 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
   const std::vector<PredictedObstacle> obstacles = WithinReach(x0, measured);
   const int n = options_.horizon_steps, ne = options_.execute_steps;
   UpdateReferenceIndex(x0.object.xy());
-  if (formation_reach_ < 0) {
-    const RigidFormation rigid = MakeRigidFormation(model_, x0);
-    formation_reach_ = 0.0;
-    for (std::size_t i = 0; i < rigid.centres.size(); ++i)
-      formation_reach_ = std::max(formation_reach_, rigid.centres[i].norm() + rigid.radii[i]);
-  }
+  const bool lane_rules = options_.lane_crossing_pace > 1 || options_.lane_gate;
+  if (lane_rules && formation_reach_ < 0) formation_reach_ = MakeRigidFormation(model_, x0).Radius();
   CrossLanes(x0.object.xy(), measured);  // a far mover's lane is still ahead
   if (route_.sample_yaw.empty() && (options_.yaw_weight > 0 || options_.terminal_yaw_weight > 0))
     route_.sample_yaw = FittingYaws(MakeRigidFormation(model_, x0), route_.samples, route_.regions, route_.sample_region,

@@ -42,6 +42,12 @@ double RigidFormation::Violation(const geometry::HPolygon& region, const Vec2& p
   return worst;
 }
 
+double RigidFormation::Radius() const {
+  double r = 0.0;
+  for (std::size_t i = 0; i < centres.size(); ++i) r = std::max(r, centres[i].norm() + radii[i]);
+  return r;
+}
+
 RigidFormation MakeRigidFormation(const FormationModel& model, const FormationState& nominal) {
   RigidFormation f;
   f.d_safe = model.d_safe;

@@ -20,54 +20,57 @@ double TopBaseSpeed(const scenario::Scenario& s) {
   return v;
 }
 
-std::optional<double> EarliestClearRouteTiming(const scenario::Scenario& s, const sim::PlannedScenario& planned,
-                                               double margin, double speed) {
-  if (!planned.plan.ok()) throw std::invalid_argument("EarliestClearRouteTiming: the scenario has no global plan");
-  if (!(speed > 0.0)) throw std::invalid_argument("EarliestClearRouteTiming: speed must be > 0");
-  const nmpc::FormationModel model = sim::MakeFormationModel(s, planned.formation.robots);
+RouteTimingSearch::RouteTimingSearch(const scenario::Scenario& s, const sim::PlannedScenario& planned) : s_(s) {
+  if (!planned.plan.ok()) throw std::invalid_argument("RouteTimingSearch: the scenario has no global plan");
+  model_ = sim::MakeFormationModel(s, planned.formation.robots);
   const nmpc::FormationState start = sim::StartState(s, planned.formation.robots);
   const nmpc::Route route = sim::MakeRoute(planned.plan);
   const std::vector<double> yaws =
-      nmpc::FittingYaws(nmpc::MakeRigidFormation(model, start), route.samples, route.regions, route.sample_region,
-                        start.object.yaw, model.dt, sim::MakeControllerOptions(s).yaw_reference);
-  std::vector<nmpc::FormationState> at;
-  at.reserve(route.samples.size());
-  for (std::size_t j = 0; j < route.samples.size(); ++j) at.push_back(nmpc::MovedRigidly(start, route.samples[j], yaws[j]));
+      nmpc::FittingYaws(nmpc::MakeRigidFormation(model_, start), route.samples, route.regions, route.sample_region,
+                        start.object.yaw, model_.dt, sim::MakeControllerOptions(s).yaw_reference);
+  at_.reserve(route.samples.size());
+  for (std::size_t j = 0; j < route.samples.size(); ++j) at_.push_back(nmpc::MovedRigidly(start, route.samples[j], yaws[j]));
+}
 
-  const double dt = s.planner.dt;
-  const int reach = std::max(1, static_cast<int>(std::ceil(speed / s.planner.v_op - 1e-9)));
-  const int last = static_cast<int>(at.size()) - 1;
+std::optional<double> RouteTimingSearch::Earliest(double margin, double speed) const {
+  if (!(speed > 0.0)) throw std::invalid_argument("RouteTimingSearch: speed must be > 0");
+  const double dt = s_.planner.dt;
+  const int reach = std::max(1, static_cast<int>(std::ceil(speed / s_.planner.v_op - 1e-9)));
+  const int last = static_cast<int>(at_.size()) - 1;
   std::vector<nmpc::ObstacleDisc> discs;
-  auto movers_at = [&](double t) {
+  auto clear_at = [&](int j, double t) {
     discs.clear();
-    for (const auto& o : s.dynamic_obstacles) discs.push_back({o.PositionAt(t), o.radius + margin});
+    for (const auto& o : s_.dynamic_obstacles) discs.push_back({o.PositionAt(t), o.radius + margin});
+    return nmpc::KeepsClearOfAll(model_, at_[static_cast<std::size_t>(j)], discs);
   };
-  auto clear = [&](int j) { return nmpc::KeepsClearOfAll(model, at[static_cast<std::size_t>(j)], discs); };
-  // Per sample: reachable at the current step, and at the next.
-  std::vector<char> now(at.size(), 0), next(at.size(), 0);
-  movers_at(0.0);
-  now[0] = clear(0);
-  if (last == 0 && now[0]) return 0.0;
-  const int steps = static_cast<int>(std::floor(s.planner.max_time / dt + 1e-9));
+  // Per sample and step: not looked at, reachable, or blocked.
+  enum Cell : char { kUnknown, kReachable, kBlocked };
+  std::vector<Cell> now(at_.size(), kUnknown), next(at_.size(), kUnknown);
+  now[0] = clear_at(0, 0.0) ? kReachable : kBlocked;
+  if (last == 0 && now[0] == kReachable) return 0.0;
+  const int steps = static_cast<int>(std::floor(s_.planner.max_time / dt + 1e-9));
   for (int k = 1; k <= steps; ++k) {
-    std::fill(next.begin(), next.end(), 0);
-    movers_at(k * dt);
+    std::fill(next.begin(), next.end(), kUnknown);
     bool any = false;
-    std::vector<char> blocked(at.size(), 0);
     for (int j = 0; j <= last; ++j) {
-      if (!now[static_cast<std::size_t>(j)]) continue;
+      if (now[static_cast<std::size_t>(j)] != kReachable) continue;
       for (int i = std::max(0, j - reach); i <= std::min(last, j + reach); ++i) {
-        const auto u = static_cast<std::size_t>(i);
-        if (next[u] || blocked[u]) continue;
-        if (clear(i)) next[u] = any = 1;
-        else blocked[u] = 1;
+        Cell& c = next[static_cast<std::size_t>(i)];
+        if (c != kUnknown) continue;
+        c = clear_at(i, k * dt) ? kReachable : kBlocked;
+        any = any || c == kReachable;
       }
     }
-    if (next[static_cast<std::size_t>(last)]) return k * dt;
+    if (next[static_cast<std::size_t>(last)] == kReachable) return k * dt;
     if (!any) return std::nullopt;
     now.swap(next);
   }
   return std::nullopt;
+}
+
+std::optional<double> EarliestClearRouteTiming(const scenario::Scenario& s, const sim::PlannedScenario& planned,
+                                               double margin, double speed) {
+  return RouteTimingSearch(s, planned).Earliest(margin, speed);
 }
 
 }  // namespace coopmmr::testing

@@ -20,18 +20,36 @@
 // route sideways or bending the arms could still escape it.
 
 #include <optional>
+#include <vector>
 
+#include "coopmmr/nmpc/formation_model.hpp"
 #include "coopmmr/scenario/scenario.hpp"
 #include "coopmmr/sim/pipeline.hpp"
 
 namespace coopmmr::testing {
 
-/// The earliest t <= s.planner.max_time at which the rigid formation,
-/// never faster than `speed` (m/s) along the route, can stand at its last
-/// sample with every cell on its way clear by `margin` (m) of the true
-/// movers, or nullopt when no timing does.
-/// @pre planned.plan.ok(), speed > 0.
-/// @throws std::invalid_argument when not.
+/// The rigid formation at every route sample of a planned scenario, made
+/// once for several searches (margins, speeds).
+class RouteTimingSearch {
+ public:
+  /// @pre planned.plan.ok(); `s` outlives the search.
+  /// @throws std::invalid_argument when the scenario has no plan.
+  RouteTimingSearch(const scenario::Scenario& s, const sim::PlannedScenario& planned);
+
+  /// The earliest t <= s.planner.max_time at which the rigid formation,
+  /// never faster than `speed` (m/s) along the route, can stand at its last
+  /// sample with every cell on its way clear by `margin` (m) of the true
+  /// movers, or nullopt when no timing does.
+  /// @pre speed > 0. @throws std::invalid_argument when not.
+  std::optional<double> Earliest(double margin, double speed) const;
+
+ private:
+  const scenario::Scenario& s_;
+  nmpc::FormationModel model_;
+  std::vector<nmpc::FormationState> at_;  ///< per route sample
+};
+
+/// RouteTimingSearch(s, planned).Earliest(margin, speed).
 std::optional<double> EarliestClearRouteTiming(const scenario::Scenario& s, const sim::PlannedScenario& planned,
                                                double margin, double speed);
 

@@ -180,8 +180,9 @@ StressCase StressRun(std::uint64_t seed, const ScenarioSource& source, double so
       c.struck_after_end_s = StruckAfterTheEnd(s, m.table, s.planner.horizon, s.planner.dt).value_or(-1.0);
     if (Verdict(c) != "reached" && !s.dynamic_obstacles.empty()) {
       c.route_timing_checked = true;
-      c.route_timing_s = EarliestClearRouteTiming(s, planned, s.planner.d_safe_dyn, s.planner.v_op);
-      c.route_timing_top_speed_s = EarliestClearRouteTiming(s, planned, s.planner.d_safe_dyn, TopBaseSpeed(s));
+      const RouteTimingSearch search(s, planned);
+      c.route_timing_s = search.Earliest(s.planner.d_safe_dyn, s.planner.v_op);
+      c.route_timing_top_speed_s = search.Earliest(s.planner.d_safe_dyn, TopBaseSpeed(s));
     }
     if (!keep_misses_in.empty() && Verdict(c) != "reached") KeepMiss(keep_misses_in, text, m, c);
   }

@@ -37,6 +37,9 @@ struct RigidFormation {
   /// max over discs and faces of a . c + r + d_safe - b for the formation at
   /// object position p and yaw: <= 0 when it fits `region`.
   double Violation(const geometry::HPolygon& region, const Vec2& p, double yaw) const;
+  /// max over discs of |c| + r: how far the formation reaches from its
+  /// object's centre, m (0 for none).
+  double Radius() const;
 };
 
 /// The formation `nominal` (any state of the team) made rigid about its object.
