@@ -536,7 +536,8 @@ double InteriorPointRun::Start(const VectorXd& x0, double mu_floor) {
   EvaluateAll(full_x_, true);
 
   // Gradient-based scaling at the starting point (Ipopt's default).
-  scale_f_ = std::min(1.0, kScaleMax / std::max(1e-300, grad_.lpNorm<Eigen::Infinity>()));
+  scale_f_ = options_.objective_scale > 0 ? options_.objective_scale
+                                          : std::min(1.0, kScaleMax / std::max(1e-300, grad_.lpNorm<Eigen::Infinity>()));
   scale_g_ = VectorXd::Ones(m_);
   {
     VectorXd row_max = VectorXd::Zero(m_);
@@ -580,6 +581,7 @@ bool InteriorPointRun::Restore(double mu) {
   options.max_cpu_time = std::max(1e-3, options_.max_cpu_time - Seconds(start_));
   options.max_iterations = std::max(1, options_.max_iterations - result_.iterations);
   options.initial_barrier = std::max(mu, options_.initial_barrier);
+  options.objective_scale = 0.0;  // another objective
   const SolveResult r = InteriorPointRun(restoration, options, nullptr, 0).Run();
   restoration_converged_ = r.converged();
   result_.timing += r.timing;
@@ -714,6 +716,7 @@ SolveResult InteriorPointRun::Run() {
   }
   result_.x.assign(full_x_.data(), full_x_.data() + n_);
   result_.barrier = mu;
+  result_.objective_scale = scale_f_;
   ReportMultipliers();
   result_.cost = f_;
   result_.max_violation = MaxViolation(nlp_, result_.x);

@@ -1,6 +1,7 @@
 // What every backend shares: statuses, option checks, the fallback chain
 // and the choice by name.
 
+#include <cmath>
 #include "coopmmr/solver/nlp_solver.hpp"
 
 #include <algorithm>
@@ -70,6 +71,7 @@ bool SolverOptions::IsValid(std::string* error) const {
   if (!(constraint_tolerance > 0)) return fail("constraint_tolerance must be > 0");
   if (!(max_cpu_time > 0)) return fail("max_cpu_time must be > 0");
   if (!(initial_barrier > 0)) return fail("initial_barrier must be > 0");
+  if (!(objective_scale >= 0) || !std::isfinite(objective_scale)) return fail("objective_scale must be finite and >= 0");
   if (!(bound_push > 0 && bound_push < 0.5)) return fail("bound_push must be in (0, 0.5)");
   if (!(barrier_decrease_factor > 0 && barrier_decrease_factor < 1)) return fail("barrier_decrease_factor must be in (0, 1)");
   if (!(barrier_decrease_power > 1)) return fail("barrier_decrease_power must be > 1");

@@ -77,6 +77,14 @@ struct SolverOptions {
   /// paper_sim 242 -> 211 ms, eight_robots 868 -> 774 ms, compare 94 -> 85 ms.
   /// Default true.
   bool condense_inequalities = true;
+  /// Our interior-point solver's objective scale: 0 takes Ipopt's rule,
+  /// min(1, 100 / |grad f(x0)|_inf) at the starting point; > 0 uses this one
+  /// (SolveResult::objective_scale of a solve to go on from: the same
+  /// program started at its solution then meets its tolerance at once,
+  /// where a scale taken from the solution's smaller gradient is up to
+  /// 100 times larger and puts the warm duals off the central path).
+  /// Default 0.
+  double objective_scale = 0.0;
   bool IsValid(std::string* error) const;
 };
 
@@ -117,6 +125,8 @@ struct SolveResult {
   /// mu (SolverOptions::initial_barrier) rather than redoing its barrier
   /// sequence from the top.
   double barrier = 0.0;
+  /// The objective scale it solved with (own solver; 0 from Ipopt).
+  double objective_scale = 0.0;
   SolveTiming timing;
   bool fell_back = false;  ///< the fallback backend produced this result
   int restorations = 0;    ///< feasibility restoration phases (own solver only)
