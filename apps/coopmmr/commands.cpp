@@ -152,8 +152,10 @@ int RunCommand(const std::string& scenario_arg, const std::string& out_dir, cons
   // Reproducible: only iteration limits end a solve, so the machine's speed
   // cannot change the trajectory.
   options.solve_time_cap = flags.reproducible ? kUnlimitedSeconds : flags.solve_time_cap;
-  if (flags.standing_safe_seconds > 0)
-    options.adjust_controller = [&](nmpc::ControllerOptions& o) { o.standing_safe_seconds = flags.standing_safe_seconds; };
+  options.adjust_controller = [&](nmpc::ControllerOptions& o) {
+    if (flags.standing_safe_seconds > 0) o.standing_safe_seconds = flags.standing_safe_seconds;
+    o.prepare_next_plan = !flags.no_preparation;
+  };
   options.on_horizon = [&](const sim::HorizonRecord& h, double t, int k) {
     if (!v.quiet) progress.Update(k, t, h.solve_time, h.iterations, h.status());
   };

@@ -28,6 +28,8 @@ struct RunFlags {
   /// > 0: nmpc::ControllerOptions::standing_safe_seconds (`--standing-safe`).
   /// Default 0 (off).
   double standing_safe_seconds = 0.0;
+  /// nmpc::ControllerOptions::prepare_next_plan off (`--no-preparation`).
+  bool no_preparation = false;
   /// Times (s) of PNG top views to write (`--snapshots 0,32.5`). Default none.
   std::vector<double> snapshots;
   /// No CPU-time caps (iteration limits only) and plan.json timing_s as

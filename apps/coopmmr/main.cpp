@@ -83,6 +83,12 @@ int main(int argc, char** argv) {
                   "its line for S s more (default off: the paper's constant-velocity prediction only).\n"
                   "Fewer strikes on a stopped team, fewer arrivals: see docs/algorithms.md section 13.")
       ->check(CLI::PositiveNumber);
+  run->add_flag("--no-preparation", run_flags.no_preparation,
+                "Solve each horizon only once it starts, as the paper does. By default the next horizon's\n"
+                "plan is prepared while the current one executes its T_e, for where it ends and the movers\n"
+                "as predicted; a horizon that starts as predicted then only corrects it (advanced-step NMPC).\n"
+                "summary.json gives solve_time_s (the wait once a horizon starts, set-up included) and\n"
+                "preparation_time_s (spent before it, while the last plan ran) apart.");
   run->add_option("--threads", run_flags.threads, threads_help)->check(CLI::Range(1, 1024))->capture_default_str();
 
   std::string verify_scenario, verify_dir;

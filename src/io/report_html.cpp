@@ -126,6 +126,8 @@ json HorizonsJson(const scenario::Scenario& s, const sim::RunResult& run) {
     for (const auto& track : PredictedObstacles(s, h.t0)) predicted.push_back(Points(track));
     out.push_back({{"t0", h.t0},
                    {"solve_time_s", h.solve_time},
+                   {"preparation_time_s", h.preparation_time},
+                   {"prepared", h.prepared},
                    {"iterations", h.iterations},
                    {"status", h.status()},
                    {"executed", h.executed},

@@ -166,11 +166,24 @@ std::string SummaryToJson(const sim::RunResult& run, const verify::VerifyReport&
                         {"region", h.region},
                         {"pulled", h.pulled},
                         {"stalled", is_stalled},
+                        {"prepared", h.prepared},
+                        {"preparation_time_s", h.preparation_time},
+                        {"preparation_iterations", h.preparation_iterations},
                         {"kept_dynamic_margin", h.kept_dynamic_margin < solver::kInfinity ? nlohmann::json(h.kept_dynamic_margin)
                                                                                         : nlohmann::json(nullptr)}});
   }
   const Stats st = Of(solve);
   j["solve_time_s"] = {{"min", st.min}, {"mean", st.mean}, {"sd", st.sd}, {"max", st.max}};
+  // What the horizons cost before they started, beside their latency above.
+  std::vector<double> preparation, both;
+  for (const auto& h : run.horizons) {
+    preparation.push_back(h.preparation_time);
+    both.push_back(h.preparation_time + h.solve_time);
+  }
+  const Stats sp = Of(preparation), sb = Of(both);
+  j["preparation_time_s"] = {{"min", sp.min}, {"mean", sp.mean}, {"sd", sp.sd}, {"max", sp.max}};
+  j["solve_and_preparation_time_s"] = {{"min", sb.min}, {"mean", sb.mean}, {"sd", sb.sd}, {"max", sb.max}};
+  j["prepared_horizons"] = std::count_if(run.horizons.begin(), run.horizons.end(), [](const auto& h) { return h.prepared; });
   j["iterations"] = {{"mean", Of(iterations).mean}, {"max", Of(iterations).max}};
   j["failed_horizons"] = run.failures;
   j["standing_time_s"] = StandingTime(run, 0.0, end);

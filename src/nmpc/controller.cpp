@@ -33,6 +33,9 @@ constexpr double kMovedLittle = 1e-3;
 // difference): the closed loop hands back the plan's step T_e integrated by
 // its own RK4.
 constexpr double kSameState = 1e-3;
+// How far a horizon may start from where Prepare assumed, and its
+// obstacles be from their predictions, for its plan to count as prepared.
+constexpr double kAsPredicted = 1e-6;
 // How much longer than at the lane-crossing pace the team is allowed for
 // getting through a lane (ControllerOptions::lane_gate): it lags the
 // reference, and more where it must turn its bases first.
@@ -335,6 +338,9 @@ double NmpcController::KeptDynamicMargin(const std::vector<PredictedObstacle>& m
 }
 
 const NmpcController::UnfinishedSolve* NmpcController::Resumed() const {
+  // From a prepared guess only its own solve goes on: another one's
+  // multipliers and barrier belong to another start.
+  if (prepared_guess_) return prepared_start_;
   const UnfinishedSolve* u = last_ ? &last_->unfinished : resting_ ? &*resting_ : nullptr;
   const bool resumable = options_.resume_unfinished_solves && u && !u->motion.states.empty() && u->barrier > 0;
   return resumable ? u : nullptr;
@@ -393,6 +399,7 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
   data.dynamic_slack_weight = kind.slack_weight;
   data.hard_dynamic_steps = kind.soft_from_start ? 0 : options_.execute_steps;
   std::vector<double> guess = HorizonLayout(model_, n).Pack(states, inputs);
+  const std::size_t packed = guess.size();
   if (prune_distance < solver::kInfinity) {
     data.prune_at = guess;
     data.prune_distance = prune_distance;
@@ -402,6 +409,11 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
   if (nlp.slack_index() >= 0) guess.push_back(kSlackStart);
   if (nlp.pull_index() >= 0)
     guess.push_back(std::max(0.0, StaticViolation(model_, states[At(n)], route_.regions[At(pull_region)])) + 1e-3);
+  const UnfinishedSolve* resumed = kind.resumes_unfinished ? Resumed() : nullptr;
+  // A prepared solve of this very program: its slacks as it left them.
+  if (resumed && resumed->point.size() == guess.size())
+    std::copy(resumed->point.begin() + static_cast<std::ptrdiff_t>(packed), resumed->point.end(),
+              guess.begin() + static_cast<std::ptrdiff_t>(packed));
   nlp.SetInitialPoint(guess);
   plan.num_variables = nlp.num_variables();
   plan.first_region = region_of_step.front();
@@ -424,7 +436,6 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
   solver_options.max_cpu_time = max_cpu_time - plan.setup_seconds;
   if (!(solver_options.max_cpu_time > 0)) return plan;
   if (kind.soft_from_start) solver_options.barrier = options_.elastic_barrier;
-  const UnfinishedSolve* resumed = kind.resumes_unfinished ? Resumed() : nullptr;
   solver::Multipliers warm;
   if (last_) {
     solver_options.initial_barrier = options_.warm_start_barrier;
@@ -437,12 +448,19 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
   }
   if (resumed) {
     solver_options.initial_barrier = resumed->barrier;
+    solver_options.objective_scale = resumed->objective_scale;
+    // Its active bounds sit mu / z from them: the default push (1e-6) would
+    // move them off the central path it ended on.
+    if (resumed->objective_scale > 0) solver_options.bound_push = std::min(solver_options.bound_push, 1e-9);
     // From rest the team stood still since: the same steps, nothing to shift.
-    warm = ShiftedMultipliers(nlp, resumed->multipliers, resumed->row_keys, last_ ? options_.execute_steps : 0);
+    // A prepared solve is of this horizon already.
+    const int shift = resumed == prepared_start_ || !last_ ? 0 : options_.execute_steps;
+    warm = ShiftedMultipliers(nlp, resumed->multipliers, resumed->row_keys, shift);
   }
   plan.solve = solver_->Solve(nlp, solver_options, warm.empty() ? nullptr : &warm);
   // Only a later warm start reads them.
-  if (options_.warm_start_multipliers || (options_.resume_unfinished_solves && plan.solve.status == solver::SolveStatus::kTimeLimit))
+  if (options_.warm_start_multipliers || preparing_ ||
+      (options_.resume_unfinished_solves && plan.solve.status == solver::SolveStatus::kTimeLimit))
     plan.row_keys = nlp.RowKeys();
   // A broken iterate (wrong size, NaN or infinity) is no plan: the robots stop.
   if (plan.solve.x.size() != At(nlp.num_variables()) ||
@@ -566,6 +584,63 @@ double Distance(const FormationState& a, const FormationState& b) {
 
 }  // namespace
 
+bool NmpcController::PreparedHere(const FormationState& x0) const {
+  // To the dynamics rows' tolerance the team ends where its plan did.
+  return prepared_ && Distance(x0, prepared_->x0) <= kAsPredicted;
+}
+
+bool NmpcController::ObstaclesAsPrepared(const std::vector<PredictedObstacle>& measured) const {
+  if (!prepared_ || measured.size() != prepared_->obstacles.size()) return false;
+  // A mover that kept its velocity is where its prediction had it.
+  for (std::size_t i = 0; i < measured.size(); ++i) {
+    const PredictedObstacle &m = measured[i], &p = prepared_->obstacles[i];
+    if ((m.position - p.position).norm() > kAsPredicted || (m.velocity - p.velocity).norm() > kAsPredicted ||
+        m.radius != p.radius || m.reach_guarded != p.reach_guarded)
+      return false;
+  }
+  return true;
+}
+
+HorizonPlan NmpcController::Prepare(const std::vector<PredictedObstacle>& measured) {
+  prepared_.reset();
+  if (!options_.prepare_next_plan || !last_) return {};
+  const double executed = options_.execute_steps * model_.dt;
+  std::vector<PredictedObstacle> predicted = measured;
+  for (PredictedObstacle& o : predicted) o.position = o.At(executed);
+  const FormationState x_next = last_->states[At(options_.execute_steps)];
+  // The next Plan as this controller would make it there, from `start`
+  // (none: the shifted plan); returns the plan and its copy's regions.
+  auto plan_from = [&](std::optional<Prepared> start, std::vector<int>* regions) {
+    NmpcController copy(*this);
+    copy.preparing_ = true;
+    copy.prepared_ = std::move(start);
+    HorizonPlan plan = copy.Plan(x_next, predicted);
+    if (copy.last_) *regions = copy.last_->regions;
+    return plan;
+  };
+  std::vector<int> regions;
+  HorizonPlan plan = plan_from(std::nullopt, &regions);
+  // The elastic program ran (the shifted plan broke rows): its plan keeps
+  // every row of the hard program, which the next Plan would not solve
+  // from it. Solve that here, from that plan.
+  if (plan.executable && plan.elastic && !regions.empty()) {
+    const UnfinishedSolve guess{{plan.states, plan.inputs}, {}, {}, 0.0, {}, 0.0};
+    HorizonPlan hard = plan_from(Prepared{x_next, predicted, guess, regions}, &regions);
+    hard.solve.timing.total += Spent(plan);
+    plan = std::move(hard);
+  }
+  // Only the hard program's own solution: a fallback's plan is of another
+  // program, and its barrier and multipliers would start the hard one wrong.
+  const bool hard = plan.executable && !plan.backup && !plan.evasive && !plan.elastic && plan.solve.converged() &&
+                    plan.solve.barrier > 0 && !plan.row_keys.empty() && !regions.empty();
+  if (hard)
+    prepared_ = Prepared{x_next, std::move(predicted),
+                         UnfinishedSolve{{plan.states, plan.inputs}, plan.solve.multipliers, plan.row_keys, plan.solve.barrier,
+                                         plan.solve.x, plan.solve.objective_scale},
+                         std::move(regions)};
+  return plan;
+}
+
 bool NmpcController::AtExecutedEnd(const FormationState& x0) const {
   return !executed_.empty() && Distance(x0, executed_end_) <= kSameState;
 }
@@ -671,8 +746,15 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
   // cost. After a backup, the solve that ran out of time goes on from its
   // last iterate rather than from the plan it could not improve in time.
   Motion backup, guess;
-  if (last_) {
-    backup = ShiftedByExecuted(last_->states, last_->inputs, x0);
+  // Where a mover turned or stopped, the prepared plan is still a better
+  // guess than the last one shifted (it plans the last T_e rather than
+  // standing there), but its solve is of another program.
+  const bool prepared_here = PreparedHere(x0), prepared = prepared_here && ObstaclesAsPrepared(measured);
+  if (last_) backup = ShiftedByExecuted(last_->states, last_->inputs, x0);
+  if (prepared_here) {
+    guess = prepared_->solve.motion;
+    guess.states[0] = x0;
+  } else if (last_) {
     const Motion& unfinished = last_->unfinished.motion;
     guess = unfinished.states.empty() ? backup : ShiftedByExecuted(unfinished.states, unfinished.inputs, x0);
   } else if (resting_ && Distance(resting_->motion.states[0], x0) <= kStoodStill) {
@@ -686,7 +768,7 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
   }
   const std::vector<FormationState>& states = guess.states;
   const std::vector<std::vector<Eigen::VectorXd>>& inputs = guess.inputs;
-  std::vector<int> region_of_step = RegionsPerStep(states);
+  std::vector<int> region_of_step = prepared_here ? prepared_->regions : RegionsPerStep(states);
   // A cold start moves far from its guess: keep every face then.
   const double prune = last_ ? options_.face_prune_distance : solver::kInfinity;
   // Every program tried for this horizon shares its cap (the next plan must
@@ -700,7 +782,15 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
   const Fallbacks fallbacks = FallbacksAt(x0, obstacles, backup);
   int fallbacks_left = fallbacks.programs_after_timeout;
   const double share = kFallbackShareOfCap * cap;
+  // A prepared motion without a solve's multipliers (Prepare's from an
+  // elastic plan) is only the guess.
+  prepared_guess_ = prepared_here;
+  prepared_start_ = prepared && prepared_->solve.barrier > 0 ? &prepared_->solve : nullptr;
   HorizonPlan plan = SolveHardOrElastic(x0, obstacles, states, inputs, region_of_step, prune, cap - fallbacks_left * share);
+  prepared_guess_ = false;
+  prepared_start_ = nullptr;
+  prepared_.reset();  // guess and region_of_step are copies
+  plan.prepared = prepared;
   auto remaining = [&] { return cap - Spent(plan); };
   // A later program's budget: what is left less the shares of those after
   // it. Below the floor it is not tried (Solve returns at once): the floor
@@ -722,7 +812,7 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
   // A solve stopped by its cap with a whole iterate to go on from, and that iterate.
   auto out_of_time = [&] { return plan.solve.status == solver::SolveStatus::kTimeLimit && plan.states.size() == At(n + 1); };
   auto unfinished_of = [&] {
-    return UnfinishedSolve{{plan.states, plan.inputs}, plan.solve.multipliers, plan.row_keys, plan.solve.barrier};
+    return UnfinishedSolve{{plan.states, plan.inputs}, plan.solve.multipliers, plan.row_keys, plan.solve.barrier, {}, 0.0};
   };
   // Out of time, a backup refused only for its steps after T_e is the
   // evasive program's own start, its executed part kept clear of every
@@ -822,7 +912,7 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
   if (plan.executable) {
     region_now_ = region_of_step[At(ne)];
     if (options_.retreat_when_standing_is_struck) RecordExecuted(plan, region_of_step);
-    last_ = std::make_unique<LastPlan>(
+    last_ = std::make_shared<const LastPlan>(
         LastPlan{plan.states, plan.inputs, region_of_step, plan.row_keys,
                  options_.warm_start_multipliers && !plan.backup ? plan.solve.multipliers : solver::Multipliers{},
                  planned_steps, plan.ExecutedViolation(), std::move(unfinished)});

@@ -64,6 +64,7 @@ RunResult RunClosedLoop(const scenario::Scenario& s, nmpc::NmpcController& contr
   nmpc::FormationState x = start;
   int step = 0;  // rows executed so far; t = step * dt keeps times exact multiples of dt
   int consecutive_failures = 0;
+  nmpc::HorizonPlan preparation;  // of the coming horizon, made while the last plan executed
   auto t_of = [&](int k) { return k * dt; };
   auto add_row = [&](const nmpc::FormationState& state, std::vector<Eigen::VectorXd> u) {
     run.rows.push_back({t_of(step), state, std::move(u)});
@@ -84,7 +85,8 @@ RunResult RunClosedLoop(const scenario::Scenario& s, nmpc::NmpcController& contr
     const nmpc::HorizonPlan plan = controller.Plan(x, MeasuredObstacles(s, t_of(step)));
     HorizonRecord h;
     h.t0 = t_of(step);
-    h.solve_time = plan.solve.timing.total;
+    // Every program's set-up and solve: what the horizon waited for.
+    h.solve_time = plan.solve.timing.total + plan.setup_seconds;
     h.setup_time = plan.setup_seconds;
     h.eval_time = plan.solve.timing.evaluation;
     h.linear_solver_time = plan.solve.timing.linear_solver;
@@ -105,6 +107,10 @@ RunResult RunClosedLoop(const scenario::Scenario& s, nmpc::NmpcController& contr
     h.region = plan.first_region;
     h.pulled = plan.pulled;
     h.kept_dynamic_margin = plan.kept_dynamic_margin;
+    h.prepared = plan.prepared;
+    h.preparation_time = preparation.solve.timing.total + preparation.setup_seconds;
+    h.preparation_iterations = preparation.solve.iterations;
+    preparation = {};
     run.horizons.push_back(h);
     if (options.on_horizon) options.on_horizon(h, t_of(step), static_cast<int>(run.horizons.size()));
 
@@ -122,6 +128,9 @@ RunResult RunClosedLoop(const scenario::Scenario& s, nmpc::NmpcController& contr
       continue;
     }
     consecutive_failures = 0;
+    // While this plan's T_e executes, the next horizon's plan is prepared
+    // (a robot computer would run it beside the execution).
+    preparation = controller.Prepare(MeasuredObstacles(s, t_of(step)));
     for (int k = 0; k < ne && t_of(step) < s.planner.max_time - 1e-9; ++k) {
       const std::vector<Eigen::VectorXd>& u = plan.inputs[static_cast<std::size_t>(k)];
       add_row(x, u);

@@ -99,7 +99,10 @@ TEST(ClosedLoop, EveryHorizonIsRecordedWithItsSolverStatus) {
   const auto& run = ShortHopRun().result;
   ASSERT_FALSE(run.horizons.empty());
   for (const auto& h : run.horizons) {
-    EXPECT_GT(h.iterations, 0);
+    // A prepared plan can meet the tolerance before its first step.
+    if (!h.prepared) {
+      EXPECT_GT(h.iterations, 0);
+    }
     EXPECT_GT(h.num_variables, 0);
     EXPECT_TRUE(h.executed);
     EXPECT_LE(h.max_violation, 1e-6);
@@ -273,6 +276,65 @@ TEST(Progress, AStallIsLessThanFiveCentimetresAlongTheReferenceInTwelveSeconds) 
   EXPECT_TRUE(io::Stalled(crawling, crawling.horizons[5]));
   const sim::RunResult moving = WithProgress({0.0, 0.45, 0.9, 1.35, 1.8, 2.25});
   for (const auto& h : moving.horizons) EXPECT_FALSE(io::Stalled(moving, h)) << h.t0;
+}
+
+}  // namespace
+}  // namespace coopmmr
+
+namespace coopmmr {
+namespace {
+
+// Advanced-step NMPC: a horizon goes on from the plan prepared during the
+// last T_e only where it starts as that plan assumed and the walker kept the
+// velocity it was measured with; a turn (short_hop's walker starts at 4 s and
+// parks at 14 s) plans afresh. A prepared horizon's solve is a correction.
+TEST(PreparedPlans, OnlyHorizonsWhoseMoverKeptItsVelocityGoOnFromThePreparedPlan) {
+  const scenario::Scenario s = ShortHop();
+  const LoopRun& run = ShortHopRun();
+  ASSERT_TRUE(run.result.reached()) << run.result.reason;
+  ASSERT_EQ(s.dynamic_obstacles.size(), 1u);
+  const auto& walker = s.dynamic_obstacles.front();
+  const double te = s.planner.execute;
+  int as_predicted = 0, prepared = 0, turns = 0;
+  for (std::size_t i = 1; i < run.result.horizons.size(); ++i) {
+    const sim::HorizonRecord &h = run.result.horizons[i], &before = run.result.horizons[i - 1];
+    const bool after_whole_te = before.executed && std::abs(h.t0 - before.t0 - te) < 1e-9;
+    const bool kept = (walker.VelocityAt(h.t0) - walker.VelocityAt(before.t0)).norm() < 1e-9;
+    if (!after_whole_te) {
+      EXPECT_FALSE(h.prepared) << "t0 = " << h.t0;
+      continue;
+    }
+    if (!kept) {
+      ++turns;
+      EXPECT_FALSE(h.prepared) << "a plan prepared for a walker that then turned ran at t0 = " << h.t0;
+      continue;
+    }
+    ++as_predicted;
+    if (!h.prepared) continue;
+    ++prepared;
+    EXPECT_GT(h.preparation_time, 0.0);
+    EXPECT_LE(h.iterations, 5) << "t0 = " << h.t0;
+  }
+  EXPECT_GE(turns, 1);
+  EXPECT_GT(as_predicted, 0);
+  EXPECT_GE(2 * prepared, as_predicted);
+}
+
+TEST(PreparedPlans, WithoutPreparationTheRunIsMadeAsBeforeAndBothVerify) {
+  const scenario::Scenario s = ShortHop();
+  const LoopRun off = RunScenario(s, [](nmpc::ControllerOptions& o) { o.prepare_next_plan = false; });
+  ASSERT_TRUE(off.result.reached()) << off.result.reason;
+  for (const auto& h : off.result.horizons) {
+    EXPECT_FALSE(h.prepared);
+    EXPECT_EQ(h.preparation_time, 0.0);
+  }
+  EXPECT_TRUE(verify::VerifyRun(s, off.table).ok());
+  EXPECT_TRUE(verify::VerifyRun(s, ShortHopRun().table).ok());
+  // Prepared horizons cost a correction where the others solve afresh.
+  int on_iterations = 0, off_iterations = 0;
+  for (const auto& h : ShortHopRun().result.horizons) on_iterations += h.iterations;
+  for (const auto& h : off.result.horizons) off_iterations += h.iterations;
+  EXPECT_LT(on_iterations, off_iterations);
 }
 
 }  // namespace

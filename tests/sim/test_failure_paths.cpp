@@ -90,6 +90,8 @@ Outcome RunLoop(const scenario::Scenario& s, std::unique_ptr<solver::NlpSolver> 
   nmpc::ControllerOptions options = Uncapped(s, cold_cap);
   if (cold_iterations > 0) options.cold_start_max_iterations = cold_iterations;
   options.backup_from_remainder = backup;
+  // The failures are told by solver call: Prepare's solves would take some.
+  options.prepare_next_plan = false;
   nmpc::NmpcController controller(team.model, sim::MakeRoute(team.plan), options,
                                   solver ? std::move(solver) : solver::MakeSolver(s.planner.solver));
   Outcome o;

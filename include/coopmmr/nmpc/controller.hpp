@@ -71,6 +71,14 @@ struct ControllerOptions {
   /// team stands the periods the plan takes. Backends that report no barrier
   /// (Ipopt) start afresh. Default true.
   bool resume_unfinished_solves = true;
+  /// Advanced-step NMPC (Zavala & Biegler 2009): NmpcController::Prepare
+  /// solves the next horizon's program while the plan just made executes
+  /// its T_e, for where that plan ends and the obstacles as predicted then.
+  /// A Plan that starts there and measures every obstacle as predicted (to
+  /// 1e-6) goes on from that solution, its multipliers and its barrier, so
+  /// its latency is the NLP's set-up and a few iterations; any other Plan
+  /// is made as without it. Default true.
+  bool prepare_next_plan = true;
   /// Inequalities (region faces, wedges, dynamic obstacles) with at least
   /// this slack at the warm start are left out of its NLP; the solution is
   /// then checked against all of them and solved again in full if it breaks
@@ -352,6 +360,9 @@ struct HorizonPlan {
   /// Of the NLP solved (HorizonNlp::RowKeys), with warm_start_multipliers
   /// or a solve out of time (resume_unfinished_solves).
   std::vector<std::uint64_t> row_keys;
+  /// The hard program went on from NmpcController::Prepare's solution (the
+  /// horizon started where, and measured the obstacles as, it predicted).
+  bool prepared = false;
 };
 
 /// Which program a horizon's solve builds: the paper's hard one by default.
@@ -385,6 +396,15 @@ class NmpcController {
 
   /// Plans from `x0`, with obstacles as measured at this instant.
   HorizonPlan Plan(const FormationState& x0, const std::vector<PredictedObstacle>& measured);
+
+  /// The preparation of ControllerOptions::prepare_next_plan, called after a
+  /// Plan whose plan executes its whole T_e, with the obstacles that Plan
+  /// measured: the next horizon's plan, made by a copy of this controller
+  /// from where the plan ends against each obstacle moved on by T_e at its
+  /// velocity. Its solution is kept for the next Plan only if it is an
+  /// executable plan of the hard program. Returns that plan (its solve
+  /// timing is the preparation's cost; none when nothing was prepared).
+  HorizonPlan Prepare(const std::vector<PredictedObstacle>& measured);
 
   /// Forget the last plan: the next one starts from rest (Plan does this
   /// itself after a plan that may not be executed).
@@ -515,7 +535,8 @@ class NmpcController {
   const FormationModel& model_;
   Route route_;
   ControllerOptions options_;
-  std::unique_ptr<solver::NlpSolver> solver_;
+  /// Shared with the copy Prepare plans with; the two never solve at once.
+  std::shared_ptr<solver::NlpSolver> solver_;
   int nearest_ = 0;  ///< the sample nearest the object, searched forward (monotone)
   int pace_ = 1;     ///< reference samples per step this horizon (CrossLanes)
   int gate_ = std::numeric_limits<int>::max();  ///< the last reference sample this horizon (CrossLanes)
@@ -532,6 +553,10 @@ class NmpcController {
     solver::Multipliers multipliers;
     std::vector<std::uint64_t> row_keys;
     double barrier = 0.0;
+    /// A prepared solve's: its whole iterate (slacks included) and the
+    /// objective scale it solved with; empty and 0 otherwise.
+    std::vector<double> point;
+    double objective_scale = 0.0;
   };
   struct LastPlan {
     std::vector<FormationState> states;
@@ -545,12 +570,28 @@ class NmpcController {
     /// (its motion empty otherwise).
     UnfinishedSolve unfinished;
   };
-  std::unique_ptr<LastPlan> last_;
+  std::shared_ptr<const LastPlan> last_;  ///< shared with Prepare's copy, never changed in place
   /// A plan from rest that ran out of time, resumed by the next plan from
   /// rest if the team still stands where it started.
   std::optional<UnfinishedSolve> resting_;
-  /// The solve the next one goes on from (resume_unfinished_solves), or
-  /// nullptr.
+  /// Prepare's plan for the next horizon, and what it assumed.
+  struct Prepared {
+    FormationState x0;
+    std::vector<PredictedObstacle> obstacles;
+    UnfinishedSolve solve;
+    std::vector<int> regions;  ///< per step
+  };
+  std::optional<Prepared> prepared_;
+  /// While a Plan's hard program is built: the prepared solve it goes on
+  /// from (unshifted), or nullptr.
+  const UnfinishedSolve* prepared_start_ = nullptr;
+  bool prepared_guess_ = false;  ///< while a Plan's hard program is built from the prepared motion
+  bool preparing_ = false;  ///< a copy Prepare plans with: its programs keep their row keys
+  NmpcController(const NmpcController&) = default;  ///< Prepare's copy
+  bool PreparedHere(const FormationState& x0) const;
+  bool ObstaclesAsPrepared(const std::vector<PredictedObstacle>& measured) const;
+  /// The solve the next one goes on from (from a prepared guess only
+  /// prepared_start_, else resume_unfinished_solves'), or nullptr.
   const UnfinishedSolve* Resumed() const;
   /// The steps executed so far, the latest last (at most N): where each
   /// started, its inputs and the region it was planned in.

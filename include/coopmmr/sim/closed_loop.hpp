@@ -26,7 +26,7 @@ struct TrajectoryRow {
 
 struct HorizonRecord {
   double t0 = 0.0;
-  double solve_time = 0.0;     ///< s, the solver's wall time
+  double solve_time = 0.0;     ///< s, wall time of every program tried, set-ups included
   double setup_time = 0.0;     ///< s, building the NLP
   double eval_time = 0.0;      ///< s, in function and derivative evaluation
   double linear_solver_time = 0.0;  ///< s
@@ -61,6 +61,14 @@ struct HorizonRecord {
   /// A dynamic obstacle was nearer than d_safe_dyn at t0; the plan kept this
   /// margin instead (m; infinity when none was).
   double kept_dynamic_margin = solver::kInfinity;
+  /// Advanced-step NMPC (ControllerOptions::prepare_next_plan): whether the
+  /// plan went on from the one prepared while the last plan executed, and
+  /// what preparing this horizon's plan cost then (s, 0 if none was made).
+  /// solve_time is the latency once the horizon starts, preparation_time
+  /// comes before it, overlapping the last plan's execution.
+  bool prepared = false;
+  double preparation_time = 0.0;
+  int preparation_iterations = 0;
   std::string status() const;  ///< "solved", "feasible" (limit hit, plan safe) or "failed"
 };
 
