@@ -584,6 +584,19 @@ double Distance(const FormationState& a, const FormationState& b) {
 
 }  // namespace
 
+bool NmpcController::MeetsObstacleRows(const std::vector<FormationState>& states,
+                                       const std::vector<PredictedObstacle>& obstacles) const {
+  const int ne = options_.execute_steps;
+  for (int k = 1; k < static_cast<int>(states.size()); ++k)
+    for (const PredictedObstacle& o : obstacles) {
+      const double t = k * model_.dt;
+      const ObstacleDisc disc = k <= ne && o.reach_guarded ? o.Reach(t, model_.d_safe_dyn)
+                                                           : o.Predicted(t, model_.d_safe_dyn, options_.prediction_spread);
+      if (!KeepsClearOf(model_, states[At(k)], disc)) return false;
+    }
+  return true;
+}
+
 bool NmpcController::PreparedHere(const FormationState& x0) const {
   // To the dynamics rows' tolerance the team ends where its plan did.
   return prepared_ && Distance(x0, prepared_->x0) <= kAsPredicted;
@@ -746,10 +759,16 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
   // cost. After a backup, the solve that ran out of time goes on from its
   // last iterate rather than from the plan it could not improve in time.
   Motion backup, guess;
-  // Where a mover turned or stopped, the prepared plan is still a better
-  // guess than the last one shifted (it plans the last T_e rather than
-  // standing there), but its solve is of another program.
-  const bool prepared_here = PreparedHere(x0), prepared = prepared_here && ObstaclesAsPrepared(measured);
+  // Where a mover turned or stopped, the prepared plan is still the guess
+  // if it meets the obstacle rows as measured now: it plans the last T_e
+  // where the shifted plan stands still (reproducible runs of 9 scenarios:
+  // 12.9 s against 29.2 s of solves in such horizons; hairpin_patrol alone
+  // was dearer, 2.9 against 0.4 s). Its solve is of another program. Where
+  // it meets the new prediction (corridor_mouth_parked: the cart parked on
+  // the prepared way) that start cost 4.5 s of fallbacks against 0.45 s.
+  const bool matched = ObstaclesAsPrepared(measured);
+  const bool prepared_here = PreparedHere(x0) && (matched || MeetsObstacleRows(prepared_->solve.motion.states, obstacles));
+  const bool prepared = prepared_here && matched;
   if (last_) backup = ShiftedByExecuted(last_->states, last_->inputs, x0);
   if (prepared_here) {
     guess = prepared_->solve.motion;

@@ -465,6 +465,32 @@ TEST(InteriorPoint, AStoppedSolveResumesFromItsBarrierAndMultipliers) {
   std::printf("iterations over 20 programs: whole %d, resumed %d, restarted %d\n", whole, resumed, restarted);
 }
 
+// Advanced-step NMPC's correction: the same program started at its own
+// solution, with its barrier, multipliers and objective scale, is solved
+// at once; the scale is reported and taken as given.
+TEST(InteriorPoint, ASolvedProgramStartedAtItsSolutionWithItsScaleEndsAtOnce) {
+  int again = 0;
+  for (unsigned seed = 1; seed <= 20; ++seed) {
+    DenseNlp p = RandomConvex(seed);
+    SolverOptions options;
+    const SolveResult first = MakeInteriorPointSolver()->Solve(p, options);
+    ASSERT_TRUE(first.converged()) << seed;
+    ASSERT_GT(first.objective_scale, 0.0) << seed;
+    ASSERT_LE(first.objective_scale, 1.0) << seed;
+    p.x0 = first.x;
+    options.initial_barrier = first.barrier;
+    options.objective_scale = 0.5 * first.objective_scale;
+    EXPECT_EQ(MakeInteriorPointSolver()->Solve(p, options, &first.multipliers).objective_scale, options.objective_scale);
+    options.objective_scale = first.objective_scale;
+    options.bound_push = 1e-9;
+    const SolveResult second = MakeInteriorPointSolver()->Solve(p, options, &first.multipliers);
+    ASSERT_TRUE(second.converged()) << seed;
+    EXPECT_NEAR(second.cost, first.cost, 1e-6 * std::max(1.0, std::abs(first.cost))) << seed;
+    again += second.iterations;
+  }
+  EXPECT_LE(again, 20 * 2);
+}
+
 TEST(InteriorPoint, ReportsTheIterationLimit) {
   const DenseNlp p = Hs071();
   SolverOptions options;

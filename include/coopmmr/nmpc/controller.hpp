@@ -589,6 +589,10 @@ class NmpcController {
   bool preparing_ = false;  ///< a copy Prepare plans with: its programs keep their row keys
   NmpcController(const NmpcController&) = default;  ///< Prepare's copy
   bool PreparedHere(const FormationState& x0) const;
+  /// Whether every step of `states` after the first keeps clear of what the
+  /// hard program's obstacle rows ask there (the reach over T_e where
+  /// guarded, the prediction after).
+  bool MeetsObstacleRows(const std::vector<FormationState>& states, const std::vector<PredictedObstacle>& obstacles) const;
   bool ObstaclesAsPrepared(const std::vector<PredictedObstacle>& measured) const;
   /// The solve the next one goes on from (from a prepared guess only
   /// prepared_start_, else resume_unfinished_solves'), or nullptr.
