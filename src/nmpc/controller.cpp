@@ -623,22 +623,26 @@ HorizonPlan NmpcController::Prepare(const std::vector<PredictedObstacle>& measur
   const FormationState x_next = last_->states[At(options_.execute_steps)];
   // The next Plan as this controller would make it there, from `start`
   // (none: the shifted plan); returns the plan and its copy's regions.
-  auto plan_from = [&](std::optional<Prepared> start, std::vector<int>* regions) {
+  auto plan_from = [&](std::optional<Prepared> start, std::vector<int>* regions, double cap) {
     NmpcController copy(*this);
     copy.preparing_ = true;
     copy.prepared_ = std::move(start);
+    copy.options_.solver.max_cpu_time = cap;
     HorizonPlan plan = copy.Plan(x_next, predicted);
     if (copy.last_) *regions = copy.last_->regions;
     return plan;
   };
   std::vector<int> regions;
-  HorizonPlan plan = plan_from(std::nullopt, &regions);
+  // The whole preparation keeps to one horizon's cap: it must be ready
+  // when the T_e it runs beside ends.
+  const double cap = options_.solver.max_cpu_time;
+  HorizonPlan plan = plan_from(std::nullopt, &regions, cap);
   // The elastic program ran (the shifted plan broke rows): its plan keeps
   // every row of the hard program, which the next Plan would not solve
   // from it. Solve that here, from that plan.
-  if (plan.executable && plan.elastic && !regions.empty()) {
+  if (plan.executable && plan.elastic && !regions.empty() && cap - Spent(plan) > kLeastShareOfCap * cap) {
     const UnfinishedSolve guess{{plan.states, plan.inputs}, {}, {}, 0.0, {}, 0.0};
-    HorizonPlan hard = plan_from(Prepared{x_next, predicted, guess, regions}, &regions);
+    HorizonPlan hard = plan_from(Prepared{x_next, predicted, guess, regions}, &regions, cap - Spent(plan));
     hard.solve.timing.total += Spent(plan);
     plan = std::move(hard);
   }
