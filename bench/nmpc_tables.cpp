@@ -184,16 +184,21 @@ void SolverTable(bool with_paper_sim) {
 // One closed loop at the scenario's T_e or at T_e = T_c, real-time caps as
 // in a run (0.9 T_e per warm horizon). "motion max" leaves out the first
 // plan, made from rest before the team moves; "over 0.25 s" counts every
-// solve slower than one control period.
+// solve slower than one control period. Solve times are each horizon's wait
+// once it starts (set-ups included); "prepared" counts the horizons that went
+// on from the plan prepared during the last T_e, whose cost is the last column.
 void ReplanRow(const std::string& label, scenario::Scenario s, const std::string& solver, bool every_step) {
   s.planner.solver = solver;
   if (every_step) s.planner.execute = s.planner.dt;
   const sim::RunResult r = Run(s);
   std::vector<double> t, it, motion;
   double eval = 0, lin = 0;
-  int slow = 0;
+  int slow = 0, prepared = 0;
+  std::vector<double> preparation;
   for (std::size_t k = 0; k < r.horizons.size(); ++k) {
     const auto& h = r.horizons[k];
+    preparation.push_back(h.preparation_time);
+    prepared += h.prepared ? 1 : 0;
     t.push_back(h.solve_time);
     it.push_back(h.iterations);
     if (k > 0) motion.push_back(h.solve_time);
@@ -204,16 +209,17 @@ void ReplanRow(const std::string& label, scenario::Scenario s, const std::string
   const Stats all = Of(t), m = Of(motion);
   const double total = all.sum > 0 ? all.sum : 1.0;
   std::cout << fmt::format(
-      "| {} | {:.2f} s | {} | {} | {} ({}) | {:.3f} | {:.3f} ± {:.3f} | {:.3f} | {:.3f} | {} | {:.1f} | {:.0f} % | {:.0f} % | {:.0f} % |\n",
+      "| {} | {:.2f} s | {} | {} | {} ({}) | {:.3f} | {:.3f} ± {:.3f} | {:.3f} | {:.3f} | {} | {:.1f} | {:.0f} % | {:.0f} % | {:.0f} % | {} | {:.3f} / {:.3f} |\n",
       label, s.planner.execute, solver, r.reached() ? fmt::format("yes, {:.2f} s", r.rows.back().t) : "no: " + r.reason,
       t.size(), r.failures, all.min, all.mean, all.sd, all.max, m.max, slow, Of(it).mean, 100 * eval / total,
-      100 * lin / total, 100 * (1 - (eval + lin) / total));
+      100 * lin / total, 100 * (1 - (eval + lin) / total), prepared, Of(preparation).mean, Of(preparation).max);
 }
 
 void ReplanHeader() {
   std::cout << "| scenario | T_e | backend | reached | horizons (not executed) | solve min (s) | solve mean ± sd (s) | "
-               "solve max (s) | motion max (s) | over 0.25 s | iterations mean | evaluation | factorisation + solves | rest |\n"
-               "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+               "solve max (s) | motion max (s) | over 0.25 s | iterations mean | evaluation | factorisation + solves | rest | "
+               "prepared | preparation mean / max (s) |\n"
+               "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
 }
 
 void ReplanTable() {

@@ -649,12 +649,15 @@ HorizonPlan NmpcController::Prepare(const std::vector<PredictedObstacle>& measur
   // Only the hard program's own solution: a fallback's plan is of another
   // program, and its barrier and multipliers would start the hard one wrong.
   const bool hard = plan.executable && !plan.backup && !plan.evasive && !plan.elastic && plan.solve.converged() &&
-                    plan.solve.barrier > 0 && !plan.row_keys.empty() && !regions.empty();
-  if (hard)
-    prepared_ = Prepared{x_next, std::move(predicted),
-                         UnfinishedSolve{{plan.states, plan.inputs}, plan.solve.multipliers, plan.row_keys, plan.solve.barrier,
-                                         plan.solve.x, plan.solve.objective_scale},
-                         std::move(regions)};
+                    !regions.empty();
+  if (!hard) return plan;
+  // A backend that reports no barrier (Ipopt) cannot go on from it: its
+  // motion is then only the guess.
+  UnfinishedSolve solve{{plan.states, plan.inputs}, {}, {}, 0.0, {}, 0.0};
+  if (plan.solve.barrier > 0 && !plan.row_keys.empty())
+    solve = UnfinishedSolve{solve.motion, plan.solve.multipliers, plan.row_keys, plan.solve.barrier, plan.solve.x,
+                            plan.solve.objective_scale};
+  prepared_ = Prepared{x_next, std::move(predicted), std::move(solve), std::move(regions)};
   return plan;
 }
 
