@@ -527,13 +527,10 @@ bool NmpcController::BackupMayRun(const std::vector<FormationState>& states,
   for (int k = 1; k <= checked; ++k)
     for (const PredictedObstacle& o : obstacles) {
       const double t = k * model_.dt;
+      // The plan was made against a prediction, and its active rows hold
+      // to the solver's tolerance, not exactly.
       const bool clear =
-          k <= ne && o.reach_guarded
-              ? KeepsClearOf(model_, states[At(k)], o.Reach(t, model_.d_safe_dyn))
-              // The plan was made against a prediction, and its active rows
-              // hold to the solver's tolerance, not exactly.
-              : KeepsClearOf(model_, states[At(k)], o.Predicted(t, model_.d_safe_dyn, options_.prediction_spread),
-                             kActiveRowSlack);
+          KeepsClearOf(model_, states[At(k)], RowDisc(o, k), k <= ne && o.reach_guarded ? 0.0 : kActiveRowSlack);
       if (!clear) return false;
       if (k <= ne && !o.reach_guarded && !StopsClear(states[At(k)], o, t)) return false;
     }
@@ -586,15 +583,16 @@ double Distance(const FormationState& a, const FormationState& b) {
 
 bool NmpcController::MeetsObstacleRows(const std::vector<FormationState>& states,
                                        const std::vector<PredictedObstacle>& obstacles) const {
-  const int ne = options_.execute_steps;
   for (int k = 1; k < static_cast<int>(states.size()); ++k)
-    for (const PredictedObstacle& o : obstacles) {
-      const double t = k * model_.dt;
-      const ObstacleDisc disc = k <= ne && o.reach_guarded ? o.Reach(t, model_.d_safe_dyn)
-                                                           : o.Predicted(t, model_.d_safe_dyn, options_.prediction_spread);
-      if (!KeepsClearOf(model_, states[At(k)], disc)) return false;
-    }
+    for (const PredictedObstacle& o : obstacles)
+      if (!KeepsClearOf(model_, states[At(k)], RowDisc(o, k))) return false;
   return true;
+}
+
+ObstacleDisc NmpcController::RowDisc(const PredictedObstacle& o, int k) const {
+  const double t = k * model_.dt;
+  return k <= options_.execute_steps && o.reach_guarded ? o.Reach(t, model_.d_safe_dyn)
+                                                        : o.Predicted(t, model_.d_safe_dyn, options_.prediction_spread);
 }
 
 bool NmpcController::PreparedHere(const FormationState& x0) const {

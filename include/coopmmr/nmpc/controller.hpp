@@ -593,6 +593,9 @@ class NmpcController {
   /// hard program's obstacle rows ask there (the reach over T_e where
   /// guarded, the prediction after).
   bool MeetsObstacleRows(const std::vector<FormationState>& states, const std::vector<PredictedObstacle>& obstacles) const;
+  /// What the hard program's rows keep step k clear of for `o`: its reach
+  /// over T_e where guarded, its prediction otherwise.
+  ObstacleDisc RowDisc(const PredictedObstacle& o, int k) const;
   bool ObstaclesAsPrepared(const std::vector<PredictedObstacle>& measured) const;
   /// The solve the next one goes on from (from a prepared guess only
   /// prepared_start_, else resume_unfinished_solves'), or nullptr.
