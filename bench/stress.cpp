@@ -74,6 +74,7 @@ Adjust ParseSettings(const std::vector<std::string>& settings) {
       {"escape_stops", [](Options& o, double v) { o.escape_keeps_clear_of_stops = v != 0; }},
       {"pace", [](Options& o, double v) { o.lane_crossing_pace = static_cast<int>(v); }},
       {"prepare", [](Options& o, double v) { o.prepare_next_plan = v != 0; }},
+      {"first_gn", [](Options& o, double v) { o.first_plan_gauss_newton_iterations = static_cast<int>(v); }},
       {"gate", [](Options& o, double v) { o.lane_gate = v != 0; }},
   };
   std::vector<std::pair<void (*)(Options&, double), double>> given;
@@ -85,7 +86,7 @@ Adjust ParseSettings(const std::vector<std::string>& settings) {
     char* end = nullptr;
     const double value = found ? std::strtod(s.c_str() + eq + 1, &end) : 0.0;
     if (!found || end == s.c_str() + eq + 1 || *end != '\0') {
-      std::fprintf(stderr, "bad setting %s (spread=S, escape=0|1, standing_safe=SECONDS, backup_ahead=0|1, retreat=0|1, elastic=0|1, resume=0|1, terminal_clear=SECONDS, stops=0|1, escape_stops=0|1, pace=N, gate=0|1, prepare=0|1)\n", s.c_str());
+      std::fprintf(stderr, "bad setting %s (spread=S, escape=0|1, standing_safe=SECONDS, backup_ahead=0|1, retreat=0|1, elastic=0|1, resume=0|1, terminal_clear=SECONDS, stops=0|1, escape_stops=0|1, pace=N, gate=0|1, prepare=0|1, first_gn=N)\n", s.c_str());
       std::exit(2);
     }
     given.emplace_back(found->set, value);
@@ -221,7 +222,7 @@ int main(int argc, char** argv) {
   campaign->add_option("runs", runs, "runs")->capture_default_str()->check(CLI::Range(0, 10000000));
   campaign->add_option("first_seed", first, "first seed")->capture_default_str();
   campaign->add_option("room", room, "room side, m")->capture_default_str()->check(CLI::Range(0.0, 1000.0));
-  campaign->add_option("settings", settings, "controller settings: spread=S, escape=0|1, standing_safe=SECONDS, backup_ahead=0|1, retreat=0|1, elastic=0|1, resume=0|1, terminal_clear=SECONDS, stops=0|1, escape_stops=0|1, pace=N, gate=0|1, prepare=0|1");
+  campaign->add_option("settings", settings, "controller settings: spread=S, escape=0|1, standing_safe=SECONDS, backup_ahead=0|1, retreat=0|1, elastic=0|1, resume=0|1, terminal_clear=SECONDS, stops=0|1, escape_stops=0|1, pace=N, gate=0|1, prepare=0|1, first_gn=N");
   CLI::App* after_end = app.add_subcommand(
       "after-end", "for every kept miss (campaign --keep DIR: DIR/seed_N/) that did not reach its goal: whether a mover "
                    "runs into the team standing where the run ended, within the scenario's T_h");

@@ -67,6 +67,7 @@ bool ControllerOptions::IsValid(std::string* error) const {
   if (!(cold_start_max_cpu_time > 0)) return fail("cold_start_max_cpu_time must be > 0");
   if (!(face_prune_distance > 0)) return fail("face_prune_distance must be > 0");
   if (cold_start_max_iterations < 1) return fail("cold_start_max_iterations must be >= 1");
+  if (first_plan_gauss_newton_iterations < 0) return fail("first_plan_gauss_newton_iterations must be >= 0");
   if (!(warm_start_barrier > 0)) return fail("warm_start_barrier must be > 0");
   if (!(yaw_weight >= 0) || !std::isfinite(yaw_weight) || !(terminal_yaw_weight >= 0) || !std::isfinite(terminal_yaw_weight))
     return fail("yaw_weight and terminal_yaw_weight must be >= 0 and finite");
@@ -445,6 +446,7 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
       warm = ShiftedMultipliers(nlp, last_->multipliers, last_->row_keys, options_.execute_steps);
   } else {
     solver_options.max_iterations = options_.cold_start_max_iterations;
+    if (!resumed && !left_start_) solver_options.gauss_newton_iterations = options_.first_plan_gauss_newton_iterations;
   }
   if (resumed) {
     solver_options.initial_barrier = resumed->barrier;
@@ -935,6 +937,7 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
   resting_.reset();
   if (plan.executable) {
     region_now_ = region_of_step[At(ne)];
+    left_start_ = true;
     if (options_.retreat_when_standing_is_struck) RecordExecuted(plan, region_of_step);
     last_ = std::make_shared<const LastPlan>(
         LastPlan{plan.states, plan.inputs, region_of_step, plan.row_keys,

@@ -76,6 +76,7 @@ bool SolverOptions::IsValid(std::string* error) const {
   if (!(barrier_decrease_factor > 0 && barrier_decrease_factor < 1)) return fail("barrier_decrease_factor must be in (0, 1)");
   if (!(barrier_decrease_power > 1)) return fail("barrier_decrease_power must be > 1");
   if (acceptable_iterations < 1) return fail("acceptable_iterations must be >= 1");
+  if (gauss_newton_iterations < 0) return fail("gauss_newton_iterations must be >= 0");
   return true;
 }
 

@@ -3,7 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <memory>
 
 #include "coopmmr/global/from_scenario.hpp"
 #include "coopmmr/nmpc/controller.hpp"
@@ -17,28 +19,42 @@ namespace {
 
 std::size_t At(int i) { return static_cast<std::size_t>(i); }
 
-// The first horizon of a scenario from the formation held still, as the
-// controller builds it.
-void CheckHorizonAgreement(const std::string& name) {
+// The first `steps` of a scenario's route from the formation held still,
+// as the controller builds its first horizon.
+struct FirstHorizon {
+  FormationModel model;
+  HorizonData data;
+  std::unique_ptr<HorizonNlp> nlp;
+};
+
+std::unique_ptr<FirstHorizon> MakeFirstHorizon(const std::string& name, int steps) {
   const auto s = scenario::LoadScenario(coopmmr::testing::ScenarioPath(name));
   const auto formation = robot::NominalFormation(s, s.object.start);
   const auto plan = global::PlanGlobal(global::MakeGlobalProblem(s, formation.radius));
-  ASSERT_TRUE(plan.ok());
-  const FormationModel model = sim::MakeFormationModel(s, formation.robots);
+  if (!plan.ok()) return nullptr;
+  auto h = std::make_unique<FirstHorizon>();
+  h->model = sim::MakeFormationModel(s, formation.robots);
   const Route route = sim::MakeRoute(plan);
-  HorizonData d;
-  d.steps = 12;
+  HorizonData& d = h->data;
+  d.steps = steps;
   d.initial = sim::StartState(s, formation.robots);
   for (int k = 0; k <= d.steps; ++k) {
-    d.reference.push_back(route.samples[At(k)]);
+    d.reference.push_back(route.samples[At(std::min<int>(k, static_cast<int>(route.samples.size()) - 1))]);
     d.faces.push_back(FacesOf(route.regions[At(route.sample_region[0])]));
   }
-  HorizonNlp nlp(model, d);
+  h->nlp = std::make_unique<HorizonNlp>(h->model, d);
   std::vector<FormationState> states(At(d.steps + 1), d.initial);
   std::vector<std::vector<Eigen::VectorXd>> inputs(At(d.steps));
   for (auto& u : inputs)
-    for (const auto& r : model.robots) u.push_back(Eigen::VectorXd::Zero(r.num_inputs()));
-  nlp.SetInitialPoint(nlp.Pack(states, inputs));
+    for (const auto& r : h->model.robots) u.push_back(Eigen::VectorXd::Zero(r.num_inputs()));
+  h->nlp->SetInitialPoint(h->nlp->Pack(states, inputs));
+  return h;
+}
+
+void CheckHorizonAgreement(const std::string& name) {
+  const auto h = MakeFirstHorizon(name, 12);
+  ASSERT_TRUE(h) << name;
+  const HorizonNlp& nlp = *h->nlp;
   solver::SolverOptions options;
   options.max_cpu_time = 1000.0;
   options.max_iterations = 500;
@@ -61,6 +77,30 @@ void CheckHorizonAgreement(const std::string& name) {
 TEST(InteriorPoint, AgreesWithIpoptOnAHorizonDifferentialDrive) { CheckHorizonAgreement("compare"); }
 TEST(InteriorPoint, AgreesWithIpoptOnAHorizonHolonomic) { CheckHorizonAgreement("concave_clutter"); }
 TEST(InteriorPoint, AgreesWithIpoptOnAHorizonFiveRobots) { CheckHorizonAgreement("paper_sim"); }
+
+// A whole horizon from rest (the controller's first plan): the exact
+// Hessian is indefinite there and the terminal weight (1e5) steep, so
+// Newton steps are cut short; a few iterations with the objective's
+// Hessian alone reach the same optimum in fewer iterations.
+TEST(InteriorPoint, AGaussNewtonStartReachesTheSameOptimumFromRestInFewerIterations) {
+  for (const std::string name : {"paper_sim", "warehouse_beam"}) {
+    const auto h = MakeFirstHorizon(name, 36);
+    ASSERT_TRUE(h) << name;
+    solver::SolverOptions exact;
+    exact.max_cpu_time = 1000.0;
+    exact.max_iterations = 500;
+    solver::SolverOptions gauss_newton = exact;
+    gauss_newton.gauss_newton_iterations = ControllerOptions{}.first_plan_gauss_newton_iterations;
+    ASSERT_GT(gauss_newton.gauss_newton_iterations, 0);
+    const solver::SolveResult a = solver::MakeInteriorPointSolver()->Solve(*h->nlp, exact);
+    const solver::SolveResult b = solver::MakeInteriorPointSolver()->Solve(*h->nlp, gauss_newton);
+    ASSERT_TRUE(a.converged()) << name << ": " << ToString(a.status);
+    ASSERT_TRUE(b.converged()) << name << ": " << ToString(b.status);
+    EXPECT_NEAR(b.cost, a.cost, 1e-5 * std::abs(a.cost)) << name << ": another local optimum";
+    EXPECT_LT(b.iterations, a.iterations) << name;
+    EXPECT_LE(h->nlp->FullViolation(b.x), 1e-8) << name;
+  }
+}
 
 }  // namespace
 }  // namespace coopmmr::nmpc

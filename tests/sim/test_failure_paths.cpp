@@ -1014,6 +1014,11 @@ AfterAMoverAppears PlanAfterAMoverAppears(const scenario::Scenario& s, const Tea
   out.ne = static_cast<int>(std::lround(s.planner.execute / s.planner.dt));
   nmpc::ControllerOptions options = Uncapped(s);
   options.elastic_when_start_breaks_rows = elastic;
+  // The premises below were drawn from the first plan as exact Hessians end
+  // it. The Gauss-Newton start ends at the same optimum (compare: cost
+  // 6.08606444 either way) but a tolerance apart, and the crossing mover
+  // then sends the next horizon to the evasive program instead.
+  options.first_plan_gauss_newton_iterations = 0;
   if (adjust) adjust(options);
   nmpc::NmpcController controller(team.model, sim::MakeRoute(team.plan), options,
                                   solver ? std::move(solver) : solver::MakeSolver(s.planner.solver));

@@ -281,6 +281,33 @@ TEST(InteriorPoint, SolvesHs071WithEveryBarrierUpdateAndPerturbationOrder) {
   }
 }
 
+// The first gauss_newton_iterations Hessians are the objective's alone:
+// the solver passes no constraint multipliers for them, and passes them
+// again after; HS071 still ends at its optimum.
+TEST(InteriorPoint, TheFirstGaussNewtonIterationsLeaveOutTheConstraintsCurvature) {
+  DenseNlp p = Hs071();
+  std::vector<bool> with_multipliers;
+  const auto exact = p.hess;
+  p.hess = [&](const double* x, double s, const double* l, double* h) {
+    with_multipliers.push_back(l[0] != 0.0 || l[1] != 0.0);
+    exact(x, s, l, h);
+  };
+  SolverOptions options;
+  options.bound_push = 1e-2;
+  options.gauss_newton_iterations = 3;
+  ASSERT_TRUE(options.IsValid(nullptr));
+  const SolveResult r = MakeInteriorPointSolver()->Solve(p, options);
+  ASSERT_TRUE(r.converged()) << ToString(r.status);
+  EXPECT_NEAR(r.cost, 17.0140173, 1e-6);
+  ASSERT_GT(with_multipliers.size(), 4u);
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_FALSE(with_multipliers[i]) << "Hessian " << i;
+  EXPECT_TRUE(std::all_of(with_multipliers.begin() + 3, with_multipliers.end(), [](bool b) { return b; }));
+  std::string error;
+  options.gauss_newton_iterations = -1;
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_NE(error.find("gauss_newton_iterations"), std::string::npos);
+}
+
 // min -|x - c|^2 on the box [-1, 1]^3 with sum x <= 2: the Hessian is
 // negative definite everywhere, so every Newton matrix needs delta_w > 0.
 // Its local minimisers are the box's corners.

@@ -34,6 +34,18 @@ struct ControllerOptions {
   double cold_start_max_cpu_time = 30.0;
   /// Iteration cap for such a plan. Default 500.
   int cold_start_max_iterations = 500;
+  /// The run's first plan (nothing executed yet) takes its first
+  /// iterations with the objective's Hessian alone
+  /// (SolverOptions::gauss_newton_iterations; not where it goes on from a
+  /// first plan out of time). From the standing start the exact Hessian is
+  /// indefinite and the terminal weight steep: paper_sim's first plan took
+  /// 95 iterations (0.49 s), 38 (0.17 s) with 10 such, to the same cost; on
+  /// 95 random rooms 44.5 against 33.9 iterations on average (80 fewer, 10
+  /// more). Plans from rest after a failure keep exact Hessians: a mover is
+  /// close then and its rows' curvature matters (with it dropped there too,
+  /// 12 of 100 rooms were struck against 9 and 10; bench/README.md "Stop 46").
+  /// Default 10.
+  int first_plan_gauss_newton_iterations = 10;
   /// Starting barrier parameter of a warm-started solve (the cold start
   /// keeps solver.initial_barrier); our solver raises it to the start's
   /// constraint violation (at most 0.1). Ipopt's adaptive rule ignores it.
@@ -545,6 +557,7 @@ class NmpcController {
   int standing_lead_ = 0;  ///< the lead beyond its cap while plans run and the team stands
   Vec2 planned_from_ = Vec2::Zero();  ///< the object where the last horizon started
   bool planned_ = false;
+  bool left_start_ = false;  ///< some plan of this run was executable (the team left its start)
   int region_now_ = 0;  ///< the region the state being planned from was planned in
   /// A solve's last iterate as motion, its multipliers, their rows and its
   /// barrier parameter (ControllerOptions::resume_unfinished_solves).

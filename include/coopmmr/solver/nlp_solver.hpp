@@ -85,6 +85,15 @@ struct SolverOptions {
   /// 100 times larger and puts the warm duals off the central path).
   /// Default 0.
   double objective_scale = 0.0;
+  /// Our interior-point solver's first this many iterations take the
+  /// Hessian of the objective alone, the constraints' curvature dropped
+  /// (a Gauss-Newton Hessian where the objective is least squares): convex,
+  /// no inertia correction, nearly full steps far from a solution; exact
+  /// Hessians after, for the fast local convergence. Far from a solution of
+  /// a nonconvex program the exact Hessian needs a large perturbation
+  /// delta_w, and a steep objective (a terminal weight 1e5) then takes
+  /// short gradient-like steps. The Ipopt backend ignores it. Default 0.
+  int gauss_newton_iterations = 0;
   bool IsValid(std::string* error) const;
 };
 
