@@ -51,32 +51,43 @@ coopmmr::scenario::RandomScenarioOptions RunOptions(double room) {
   return o;
 }
 
-using Adjust = std::function<void(coopmmr::nmpc::ControllerOptions&)>;
+using Options = coopmmr::nmpc::ControllerOptions;
 
-// The campaign's key=value controller settings, read once before any run:
-// an unknown key or a value that is not wholly a number stops the bench.
+// The campaign's key=value controller settings.
+struct Setting {
+  const char* key;
+  const char* value;  ///< what the value is, for the help
+  void (*set)(Options&, double);
+};
+constexpr Setting kSettings[] = {
+    {"spread", "S", [](Options& o, double v) { o.prediction_spread = v; }},
+    {"escape", "0|1", [](Options& o, double v) { o.escape_when_standing_is_struck = v != 0; }},
+    {"standing_safe", "SECONDS", [](Options& o, double v) { o.standing_safe_seconds = v; }},
+    {"backup_ahead", "0|1", [](Options& o, double v) { o.backup_checks_planned_steps = v != 0; }},
+    {"retreat", "0|1", [](Options& o, double v) { o.retreat_when_standing_is_struck = v != 0; }},
+    {"elastic", "0|1", [](Options& o, double v) { o.elastic_when_start_breaks_rows = v != 0; }},
+    {"resume", "0|1", [](Options& o, double v) { o.resume_unfinished_solves = v != 0; }},
+    {"terminal_clear", "SECONDS", [](Options& o, double v) { o.terminal_clear_seconds = v; }},
+    {"stops", "0|1", [](Options& o, double v) { o.escape_backup_keeps_clear_of_stops = v != 0; }},
+    {"escape_stops", "0|1", [](Options& o, double v) { o.escape_keeps_clear_of_stops = v != 0; }},
+    {"pace", "N", [](Options& o, double v) { o.lane_crossing_pace = static_cast<int>(v); }},
+    {"gate", "0|1", [](Options& o, double v) { o.lane_gate = v != 0; }},
+    {"prepare", "0|1", [](Options& o, double v) { o.prepare_next_plan = v != 0; }},
+    {"first_gn", "N", [](Options& o, double v) { o.first_plan_gauss_newton_iterations = static_cast<int>(v); }},
+};
+
+// "spread=S, escape=0|1, ...": every setting, for the help and the error.
+std::string SettingsList() {
+  std::string list;
+  for (const Setting& k : kSettings) list += std::string(list.empty() ? "" : ", ") + k.key + "=" + k.value;
+  return list;
+}
+
+using Adjust = std::function<void(Options&)>;
+
+// The settings given, read once before any run: an unknown key or a value
+// that is not wholly a number stops the bench.
 Adjust ParseSettings(const std::vector<std::string>& settings) {
-  using Options = coopmmr::nmpc::ControllerOptions;
-  struct Setting {
-    const char* key;
-    void (*set)(Options&, double);
-  };
-  static constexpr Setting kSettings[] = {
-      {"spread", [](Options& o, double v) { o.prediction_spread = v; }},
-      {"escape", [](Options& o, double v) { o.escape_when_standing_is_struck = v != 0; }},
-      {"standing_safe", [](Options& o, double v) { o.standing_safe_seconds = v; }},
-      {"backup_ahead", [](Options& o, double v) { o.backup_checks_planned_steps = v != 0; }},
-      {"retreat", [](Options& o, double v) { o.retreat_when_standing_is_struck = v != 0; }},
-      {"elastic", [](Options& o, double v) { o.elastic_when_start_breaks_rows = v != 0; }},
-      {"resume", [](Options& o, double v) { o.resume_unfinished_solves = v != 0; }},
-      {"terminal_clear", [](Options& o, double v) { o.terminal_clear_seconds = v; }},
-      {"stops", [](Options& o, double v) { o.escape_backup_keeps_clear_of_stops = v != 0; }},
-      {"escape_stops", [](Options& o, double v) { o.escape_keeps_clear_of_stops = v != 0; }},
-      {"pace", [](Options& o, double v) { o.lane_crossing_pace = static_cast<int>(v); }},
-      {"prepare", [](Options& o, double v) { o.prepare_next_plan = v != 0; }},
-      {"first_gn", [](Options& o, double v) { o.first_plan_gauss_newton_iterations = static_cast<int>(v); }},
-      {"gate", [](Options& o, double v) { o.lane_gate = v != 0; }},
-  };
   std::vector<std::pair<void (*)(Options&, double), double>> given;
   for (const std::string& s : settings) {
     const std::size_t eq = s.find('=');
@@ -86,7 +97,7 @@ Adjust ParseSettings(const std::vector<std::string>& settings) {
     char* end = nullptr;
     const double value = found ? std::strtod(s.c_str() + eq + 1, &end) : 0.0;
     if (!found || end == s.c_str() + eq + 1 || *end != '\0') {
-      std::fprintf(stderr, "bad setting %s (spread=S, escape=0|1, standing_safe=SECONDS, backup_ahead=0|1, retreat=0|1, elastic=0|1, resume=0|1, terminal_clear=SECONDS, stops=0|1, escape_stops=0|1, pace=N, gate=0|1, prepare=0|1, first_gn=N)\n", s.c_str());
+      std::fprintf(stderr, "bad setting %s (%s)\n", s.c_str(), SettingsList().c_str());
       std::exit(2);
     }
     given.emplace_back(found->set, value);
@@ -222,7 +233,7 @@ int main(int argc, char** argv) {
   campaign->add_option("runs", runs, "runs")->capture_default_str()->check(CLI::Range(0, 10000000));
   campaign->add_option("first_seed", first, "first seed")->capture_default_str();
   campaign->add_option("room", room, "room side, m")->capture_default_str()->check(CLI::Range(0.0, 1000.0));
-  campaign->add_option("settings", settings, "controller settings: spread=S, escape=0|1, standing_safe=SECONDS, backup_ahead=0|1, retreat=0|1, elastic=0|1, resume=0|1, terminal_clear=SECONDS, stops=0|1, escape_stops=0|1, pace=N, gate=0|1, prepare=0|1, first_gn=N");
+  campaign->add_option("settings", settings, "controller settings: " + SettingsList());
   CLI::App* after_end = app.add_subcommand(
       "after-end", "for every kept miss (campaign --keep DIR: DIR/seed_N/) that did not reach its goal: whether a mover "
                    "runs into the team standing where the run ended, within the scenario's T_h");

@@ -532,7 +532,7 @@ bool NmpcController::BackupMayRun(const std::vector<FormationState>& states,
       // The plan was made against a prediction, and its active rows hold
       // to the solver's tolerance, not exactly.
       const bool clear =
-          KeepsClearOf(model_, states[At(k)], RowDisc(o, k), k <= ne && o.reach_guarded ? 0.0 : kActiveRowSlack);
+          KeepsClearOf(model_, states[At(k)], RowDisc(o, k), o.ReachGuardsStep(k, ne) ? 0.0 : kActiveRowSlack);
       if (!clear) return false;
       if (k <= ne && !o.reach_guarded && !StopsClear(states[At(k)], o, t)) return false;
     }
@@ -592,9 +592,7 @@ bool NmpcController::MeetsObstacleRows(const std::vector<FormationState>& states
 }
 
 ObstacleDisc NmpcController::RowDisc(const PredictedObstacle& o, int k) const {
-  const double t = k * model_.dt;
-  return k <= options_.execute_steps && o.reach_guarded ? o.Reach(t, model_.d_safe_dyn)
-                                                        : o.Predicted(t, model_.d_safe_dyn, options_.prediction_spread);
+  return o.StepDisc(k, model_.dt, options_.execute_steps, model_.d_safe_dyn, options_.prediction_spread);
 }
 
 bool NmpcController::PreparedHere(const FormationState& x0) const {

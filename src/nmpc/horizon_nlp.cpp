@@ -217,11 +217,10 @@ void HorizonNlp::BuildBlocks() {
     const std::vector<Face>& faces = data_.faces[At(k)];
     std::vector<ObstacleDisc> obstacles;
     for (const PredictedObstacle& o : data_.obstacles)
-      obstacles.push_back(k <= data_.reachable_set_steps && o.reach_guarded ? o.Reach(k * dt, model_.d_safe_dyn)
-                                                         : o.Predicted(k * dt, model_.d_safe_dyn, data_.prediction_spread));
+      obstacles.push_back(o.StepDisc(k, dt, data_.reachable_set_steps, model_.d_safe_dyn, data_.prediction_spread));
     if (k <= data_.way_steps)
       for (const PredictedObstacle& o : data_.obstacles)
-        if (!(k <= data_.reachable_set_steps && o.reach_guarded))
+        if (!o.ReachGuardsStep(k, data_.reachable_set_steps))
           for (const ObstacleDisc& d : o.OnItsWay(k * dt, model_.d_safe_dyn)) obstacles.push_back(d);
     if (k == data_.standing_safe_step && data_.standing_safe_seconds > 0)
       for (const ObstacleDisc& d : AlongTheirLines(data_.obstacles, k * dt + data_.standing_safe_seconds, model_.d_safe_dyn))

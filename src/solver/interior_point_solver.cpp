@@ -682,9 +682,8 @@ SolveResult InteriorPointRun::Run() {
     }
     {
       const auto t = Clock::now();
-      VectorXd weights(m_);
-      for (int r = 0; r < m_; ++r) weights[r] = scale_g_[r] * y_[r];
-      if (it < options_.gauss_newton_iterations) weights.setZero();  // the objective's curvature alone
+      // A Gauss-Newton iteration takes the objective's curvature alone.
+      const VectorXd weights = it < options_.gauss_newton_iterations ? VectorXd::Zero(m_) : VectorXd(scale_g_.cwiseProduct(y_));
       nlp_.HessianValues(full_x_.data(), scale_f_, weights.data(), hess_.data());
       result_.timing.evaluation += Seconds(t);
     }

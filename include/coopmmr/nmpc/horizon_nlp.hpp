@@ -47,6 +47,14 @@ struct PredictedObstacle {
   ObstacleDisc Predicted(double t, double margin, double spread = 0.0) const {
     return {At(t), radius + margin + spread * velocity.norm() * t};
   }
+  /// Whether step k's rows keep clear of its Reach: k within the first
+  /// `reach_steps` (HorizonData::reachable_set_steps) and reach_guarded.
+  bool ReachGuardsStep(int k, int reach_steps) const { return k <= reach_steps && reach_guarded; }
+  /// What step k (at t = k dt) keeps clear of: its Reach where
+  /// ReachGuardsStep, its widened prediction otherwise.
+  ObstacleDisc StepDisc(int k, double dt, int reach_steps, double margin, double spread) const {
+    return ReachGuardsStep(k, reach_steps) ? Reach(k * dt, margin) : Predicted(k * dt, margin, spread);
+  }
   /// Everywhere along its line of motion it can be within `seconds` at its
   /// measured speed, going on, stopping or turning back (a patrol's
   /// reversal): the segment position +- v seconds covered by discs of
