@@ -69,6 +69,7 @@ bool ControllerOptions::IsValid(std::string* error) const {
   if (cold_start_max_iterations < 1) return fail("cold_start_max_iterations must be >= 1");
   if (first_plan_gauss_newton_iterations < 0) return fail("first_plan_gauss_newton_iterations must be >= 0");
   if (!(warm_start_barrier > 0)) return fail("warm_start_barrier must be > 0");
+  if (!(prepared_guess_barrier > 0)) return fail("prepared_guess_barrier must be > 0");
   if (!(yaw_weight >= 0) || !std::isfinite(yaw_weight) || !(terminal_yaw_weight >= 0) || !std::isfinite(terminal_yaw_weight))
     return fail("yaw_weight and terminal_yaw_weight must be >= 0 and finite");
   if (!yaw_reference.IsValid(error)) return false;
@@ -439,7 +440,9 @@ HorizonPlan NmpcController::Solve(const FormationState& x0, const std::vector<Pr
   if (kind.soft_from_start) solver_options.barrier = options_.elastic_barrier;
   solver::Multipliers warm;
   if (last_) {
-    solver_options.initial_barrier = options_.warm_start_barrier;
+    // A prepared solve of this very program goes on at its own barrier (below).
+    solver_options.initial_barrier =
+        prepared_moved_ ? options_.prepared_guess_barrier : options_.warm_start_barrier;
     solver_options.perturb_after_perturbed =
         solver_options.perturb_after_perturbed || options_.warm_start_perturb_after_perturbed;
     if (options_.warm_start_multipliers)
@@ -809,9 +812,10 @@ HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<Pre
   // A prepared motion without a solve's multipliers (Prepare's from an
   // elastic plan) is only the guess.
   prepared_guess_ = prepared_here;
+  prepared_moved_ = prepared_here && !matched;
   prepared_start_ = prepared && prepared_->solve.barrier > 0 ? &prepared_->solve : nullptr;
   HorizonPlan plan = SolveHardOrElastic(x0, obstacles, states, inputs, region_of_step, prune, cap - fallbacks_left * share);
-  prepared_guess_ = false;
+  prepared_guess_ = prepared_moved_ = false;
   prepared_start_ = nullptr;
   prepared_.reset();  // guess and region_of_step are copies
   plan.prepared = prepared;

@@ -1190,3 +1190,76 @@ TEST(FailurePaths, AnElasticPlanOutOfTimeThatStillIntrudesNeverRuns) {
 
 }  // namespace
 }  // namespace coopmmr
+
+namespace coopmmr {
+namespace {
+
+// The default backend; records each solve's starting barrier (in *barriers,
+// which must outlive the controller and its copies).
+class InitialBarrierRecordingSolver : public solver::NlpSolver {
+ public:
+  explicit InitialBarrierRecordingSolver(std::vector<double>* barriers) : barriers_(barriers) {}
+  solver::SolveResult Solve(const solver::Nlp& nlp, const solver::SolverOptions& options, const solver::Multipliers* warm) override {
+    barriers_->push_back(options.initial_barrier);
+    return inner_->Solve(nlp, options, warm);
+  }
+  std::string name() const override { return "initial barrier recording"; }
+
+ private:
+  std::vector<double>* barriers_;
+  std::unique_ptr<solver::NlpSolver> inner_ = solver::MakeSolver("");
+};
+
+// compare's team with a walker 4 m ahead beside its route: the first plan,
+// the next one prepared for the walker going on, then that next horizon
+// with the walker measured as predicted or turned (still far away, so the
+// prepared motion meets its rows). Returns the starting barrier of the
+// next horizon's first solve, and its plan.
+std::pair<double, nmpc::HorizonPlan> NextHorizonBarrier(bool turned, bool prepare) {
+  const CompareAtStart c;
+  nmpc::ControllerOptions options = Uncapped(c.s);
+  options.prepare_next_plan = prepare;
+  std::vector<double> barriers;
+  nmpc::NmpcController controller(c.team.model, sim::MakeRoute(c.team.plan), options,
+                                  std::make_unique<InitialBarrierRecordingSolver>(&barriers));
+  const nmpc::PredictedObstacle walker{c.x0.object.xy() + Eigen::Vector2d(4.0, 2.0), Eigen::Vector2d(0.0, 0.1), 0.2};
+  const nmpc::HorizonPlan first = controller.Plan(c.x0, {walker});
+  EXPECT_TRUE(first.executable);
+  controller.Prepare({walker});
+  const int ne = static_cast<int>(std::lround(c.s.planner.execute / c.s.planner.dt));
+  nmpc::PredictedObstacle measured = walker;
+  measured.position = walker.At(c.s.planner.execute);
+  if (turned) measured.velocity = Eigen::Vector2d(0.1, 0.0);
+  barriers.clear();
+  nmpc::HorizonPlan next = controller.Plan(first.states[static_cast<std::size_t>(ne)], {measured});
+  EXPECT_FALSE(barriers.empty());
+  return {barriers.empty() ? -1.0 : barriers.front(), std::move(next)};
+}
+
+// A horizon whose walker turned since its plan was prepared starts from the
+// prepared motion at ControllerOptions::prepared_guess_barrier; without a
+// preparation it starts from the shifted plan at warm_start_barrier. One
+// whose walker went on as predicted goes on from the prepared solve at that
+// solve's own barrier.
+TEST(PreparedPlans, AHorizonWhoseMoverTurnedStartsFromThePreparedMotionAtItsOwnBarrier) {
+  const nmpc::ControllerOptions defaults;
+  ASSERT_NE(defaults.prepared_guess_barrier, defaults.warm_start_barrier);
+  const auto [turned_barrier, turned] = NextHorizonBarrier(true, true);
+  EXPECT_FALSE(turned.prepared);
+  EXPECT_TRUE(turned.executable);
+  EXPECT_DOUBLE_EQ(turned_barrier, defaults.prepared_guess_barrier);
+  const auto [kept_barrier, kept] = NextHorizonBarrier(false, true);
+  EXPECT_TRUE(kept.prepared);
+  EXPECT_NE(kept_barrier, defaults.prepared_guess_barrier);
+  const auto [unprepared_barrier, unprepared] = NextHorizonBarrier(true, false);
+  EXPECT_FALSE(unprepared.prepared);
+  EXPECT_DOUBLE_EQ(unprepared_barrier, defaults.warm_start_barrier);
+  nmpc::ControllerOptions invalid;
+  invalid.prepared_guess_barrier = 0.0;
+  std::string error;
+  EXPECT_FALSE(invalid.IsValid(&error));
+  EXPECT_NE(error.find("prepared_guess_barrier"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace coopmmr

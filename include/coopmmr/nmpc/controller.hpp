@@ -55,6 +55,17 @@ struct ControllerOptions {
   /// for good (a standing plan, shifted, is a local optimum a low barrier
   /// never leaves).
   double warm_start_barrier = 1e-2;
+  /// The same where the guess is the prepared motion but the obstacles are
+  /// not as prepared (a mover turned or stopped; the motion still meets
+  /// their rows, see Plan): that motion is an optimum of a neighbouring
+  /// program, not a shifted plan, so the standing optimum above is not its
+  /// risk. Measured (one run each, bench/README.md "Stop 47"): paper_sim's
+  /// t = 21 s horizon took 79 / 68 / 71 / 66 / 35 iterations at 1e-2 / 3e-3 /
+  /// 1e-3 / 3e-4 / 1e-4, 0.270 -> 0.230 s at 3e-4, and corridor_mouth_parked's
+  /// t = 36 s one 94 -> 72 (0.326 -> 0.247 s); at 1e-4 paper_sim arrived 24 s
+  /// later (another plan at t = 21 s). Default 3e-4; warm_start_barrier
+  /// gives the old rule.
+  double prepared_guess_barrier = 3e-4;
   /// Warm-started solves take SolverOptions::perturb_after_perturbed (after
   /// an iteration that needed a Hessian perturbation, the next starts from
   /// it instead of first factorising unperturbed); plans from rest keep
@@ -599,6 +610,8 @@ class NmpcController {
   /// from (unshifted), or nullptr.
   const UnfinishedSolve* prepared_start_ = nullptr;
   bool prepared_guess_ = false;  ///< while a Plan's hard program is built from the prepared motion
+  /// ... and the obstacles are not as prepared (ControllerOptions::prepared_guess_barrier).
+  bool prepared_moved_ = false;
   bool preparing_ = false;  ///< a copy Prepare plans with: its programs keep their row keys
   NmpcController(const NmpcController&) = default;  ///< Prepare's copy
   bool PreparedHere(const FormationState& x0) const;
