@@ -1066,19 +1066,21 @@ bool IsElasticProgram(const solver::Nlp& nlp) {
   return horizon && horizon->slack_index() >= 0 && horizon->data().hard_dynamic_steps == 0;
 }
 
-// The default backend; records each solve's barrier rule and whether its
-// program is the elastic one (in *calls, which must outlive the controller).
+// The default backend; records each solve's barrier rule, its starting
+// barrier and whether its program is the elastic one (in *calls, which must
+// outlive the controller and its copies).
 class BarrierRecordingSolver : public solver::NlpSolver {
  public:
   struct Call {
     solver::BarrierStrategy barrier;
     bool elastic;
     int pruned_rows;
+    double initial_barrier;
   };
   explicit BarrierRecordingSolver(std::vector<Call>* calls) : calls_(calls) {}
   solver::SolveResult Solve(const solver::Nlp& nlp, const solver::SolverOptions& options, const solver::Multipliers* warm) override {
     const auto* horizon = dynamic_cast<const nmpc::HorizonNlp*>(&nlp);
-    calls_->push_back({options.barrier, IsElasticProgram(nlp), horizon ? horizon->num_pruned_rows() : 0});
+    calls_->push_back({options.barrier, IsElasticProgram(nlp), horizon ? horizon->num_pruned_rows() : 0, options.initial_barrier});
     return inner_->Solve(nlp, options, warm);
   }
   std::string name() const override { return "barrier recording"; }
@@ -1194,22 +1196,6 @@ TEST(FailurePaths, AnElasticPlanOutOfTimeThatStillIntrudesNeverRuns) {
 namespace coopmmr {
 namespace {
 
-// The default backend; records each solve's starting barrier (in *barriers,
-// which must outlive the controller and its copies).
-class InitialBarrierRecordingSolver : public solver::NlpSolver {
- public:
-  explicit InitialBarrierRecordingSolver(std::vector<double>* barriers) : barriers_(barriers) {}
-  solver::SolveResult Solve(const solver::Nlp& nlp, const solver::SolverOptions& options, const solver::Multipliers* warm) override {
-    barriers_->push_back(options.initial_barrier);
-    return inner_->Solve(nlp, options, warm);
-  }
-  std::string name() const override { return "initial barrier recording"; }
-
- private:
-  std::vector<double>* barriers_;
-  std::unique_ptr<solver::NlpSolver> inner_ = solver::MakeSolver("");
-};
-
 // compare's team with a walker 4 m ahead beside its route: the first plan,
 // the next one prepared for the walker going on, then that next horizon
 // with the walker measured as predicted or turned (still far away, so the
@@ -1219,21 +1205,20 @@ std::pair<double, nmpc::HorizonPlan> NextHorizonBarrier(bool turned, bool prepar
   const CompareAtStart c;
   nmpc::ControllerOptions options = Uncapped(c.s);
   options.prepare_next_plan = prepare;
-  std::vector<double> barriers;
+  std::vector<BarrierRecordingSolver::Call> calls;
   nmpc::NmpcController controller(c.team.model, sim::MakeRoute(c.team.plan), options,
-                                  std::make_unique<InitialBarrierRecordingSolver>(&barriers));
+                                  std::make_unique<BarrierRecordingSolver>(&calls));
   const nmpc::PredictedObstacle walker{c.x0.object.xy() + Eigen::Vector2d(4.0, 2.0), Eigen::Vector2d(0.0, 0.1), 0.2};
   const nmpc::HorizonPlan first = controller.Plan(c.x0, {walker});
   EXPECT_TRUE(first.executable);
   controller.Prepare({walker});
-  const int ne = static_cast<int>(std::lround(c.s.planner.execute / c.s.planner.dt));
   nmpc::PredictedObstacle measured = walker;
-  measured.position = walker.At(c.s.planner.execute);
+  measured.position = walker.At(options.execute_steps * c.s.planner.dt);
   if (turned) measured.velocity = Eigen::Vector2d(0.1, 0.0);
-  barriers.clear();
-  nmpc::HorizonPlan next = controller.Plan(first.states[static_cast<std::size_t>(ne)], {measured});
-  EXPECT_FALSE(barriers.empty());
-  return {barriers.empty() ? -1.0 : barriers.front(), std::move(next)};
+  calls.clear();
+  nmpc::HorizonPlan next = controller.Plan(first.states[static_cast<std::size_t>(options.execute_steps)], {measured});
+  EXPECT_FALSE(calls.empty());
+  return {calls.empty() ? -1.0 : calls.front().initial_barrier, std::move(next)};
 }
 
 // A horizon whose walker turned since its plan was prepared starts from the
