@@ -73,6 +73,7 @@ constexpr Setting kSettings[] = {
     {"pace", "N", [](Options& o, double v) { o.lane_crossing_pace = static_cast<int>(v); }},
     {"gate", "0|1", [](Options& o, double v) { o.lane_gate = v != 0; }},
     {"prepared_mu", "MU", [](Options& o, double v) { o.prepared_guess_barrier = v; }},
+    {"patrols", "0|1", [](Options& o, double v) { o.learn_patrols = v != 0; }},
     {"prepare", "0|1", [](Options& o, double v) { o.prepare_next_plan = v != 0; }},
     {"first_gn", "N", [](Options& o, double v) { o.first_plan_gauss_newton_iterations = static_cast<int>(v); }},
 };

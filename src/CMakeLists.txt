@@ -47,6 +47,7 @@ set(COOPMMR_RUN_SOURCES
   nmpc/static_discs.cpp
   nmpc/obstacle_clearance.cpp
   nmpc/yaw_reference.cpp
+  nmpc/patrol_memory.cpp
   nmpc/controller.cpp
   sim/from_scenario.cpp
   sim/closed_loop.cpp

@@ -132,6 +132,7 @@ NmpcController::NmpcController(const FormationModel& model, Route route, Control
   if (route_.samples.empty() || route_.regions.empty() || route_.sample_region.size() != route_.samples.size())
     throw std::invalid_argument("NmpcController: empty route");
   if (!solver_) throw std::invalid_argument("NmpcController: no solver");
+  patrols_ = PatrolMemory(PatrolMemory::Options{.parked_speed = options_.parked_speed});
 }
 
 int NmpcController::NearestSampleFrom(int from, const Vec2& p) const {
@@ -164,6 +165,29 @@ void NmpcController::UpdateReferenceIndex(const Vec2& p) {
   planned_ = true;
 }
 
+namespace {
+
+// When the moving obstacle `o` as predicted (At: on, or back and forth
+// between its turning points) first comes within half_width of the point
+// `centre` m along its measured velocity from where it is, if by `until`
+// s; else infinity. Its motion is walked leg by leg.
+double TimeToBand(const PredictedObstacle& o, double centre, double half_width, double until) {
+  const double speed = o.velocity.norm();
+  double t = 0.0;
+  for (int leg = 0; leg < 1000 && t <= until; ++leg) {
+    const double x = o.Along(t) * speed;
+    if (std::abs(centre - x) < half_width) return t;
+    const double ahead = (o.VelocityAt(t).dot(o.velocity) > 0 ? 1.0 : -1.0) * (centre - x);
+    const double turn = o.After(t).turn_in;
+    if (ahead > 0 && t + (ahead - half_width) / speed <= std::min(until, t + turn)) return t + (ahead - half_width) / speed;
+    if (!std::isfinite(turn)) break;
+    t += turn;
+  }
+  return solver::kInfinity;
+}
+
+}  // namespace
+
 void NmpcController::CrossLanes(const Vec2& p, const std::vector<PredictedObstacle>& obstacles) {
   const int last = static_cast<int>(route_.samples.size()) - 1;
   pace_ = 1;
@@ -192,12 +216,11 @@ void NmpcController::CrossLanes(const Vec2& p, const std::vector<PredictedObstac
     int out = in;
     while (out < last && in_lane(route_.samples[At(out)])) ++out;
     // Enter only if the team, at the fast pace with room to spare, is out
-    // of the lane before the mover going on can reach the crossing; one
+    // of the lane before the mover as predicted can reach the crossing; one
     // going away still blocks it until it is half a lane width past.
     const double coming = (route_.samples[At((in + out) / 2)] - o.position).dot(along);
-    const double mover_s = coming > -half_width ? std::max(0.0, coming - half_width) / speed : solver::kInfinity;
     const double team_s = kCrossingTimeFactor * (out - nearest_) * model_.dt / std::max(1, fast);
-    if (mover_s <= team_s) gate_ = std::min(gate_, std::max(nearest_, in - 1));
+    if (TimeToBand(o, coming, half_width, team_s) <= team_s) gate_ = std::min(gate_, std::max(nearest_, in - 1));
   }
 }
 
@@ -619,8 +642,8 @@ HorizonPlan NmpcController::Prepare(const std::vector<PredictedObstacle>& measur
   prepared_.reset();
   if (!options_.prepare_next_plan || !last_) return {};
   const double executed = options_.execute_steps * model_.dt;
-  std::vector<PredictedObstacle> predicted = measured;
-  for (PredictedObstacle& o : predicted) o.position = o.At(executed);
+  std::vector<PredictedObstacle> predicted = Foreseen(measured);
+  for (PredictedObstacle& o : predicted) o = o.After(executed);
   const FormationState x_next = last_->states[At(options_.execute_steps)];
   // The next Plan as this controller would make it there, from `start`
   // (none: the shifted plan); returns the plan and its copy's regions.
@@ -751,7 +774,14 @@ NmpcController::Fallbacks NmpcController::FallbacksAt(const FormationState& x0,
   return f;
 }
 
-HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<PredictedObstacle>& measured) {
+std::vector<PredictedObstacle> NmpcController::Foreseen(const std::vector<PredictedObstacle>& measurement) {
+  if (!options_.learn_patrols) return measurement;
+  patrols_.Observe(measurement);
+  return patrols_.Foresee(measurement);
+}
+
+HorizonPlan NmpcController::Plan(const FormationState& x0, const std::vector<PredictedObstacle>& measurement) {
+  const std::vector<PredictedObstacle> measured = Foreseen(measurement);
   const std::vector<PredictedObstacle> obstacles = WithinReach(x0, measured);
   const int n = options_.horizon_steps, ne = options_.execute_steps;
   UpdateReferenceIndex(x0.object.xy());

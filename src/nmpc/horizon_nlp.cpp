@@ -11,24 +11,59 @@ namespace coopmmr::nmpc {
 namespace {
 
 // Discs of radius r + margin at most half that radius apart covering the
-// obstacle's positions from t = from to t = to; none if it stands.
+// obstacle's line position + velocity s for s = from .. to; none if it stands.
 std::vector<ObstacleDisc> DiscsAlong(const PredictedObstacle& o, double from, double to, double margin) {
   const double disc = o.radius + margin, length = o.velocity.norm() * (to - from);
   if (!(length > 0)) return {};
   const int samples = std::min(64, static_cast<int>(std::ceil(length / (0.5 * disc))));
   std::vector<ObstacleDisc> discs;
-  for (int j = 0; j <= samples; ++j) discs.push_back({o.At(from + (to - from) * j / samples), disc});
+  for (int j = 0; j <= samples; ++j) discs.push_back({o.position + o.velocity * (from + (to - from) * j / samples), disc});
   return discs;
 }
 
+// Where in its current leg's back-and-forth a patrol is t s after its first
+// predicted turn: [0, leg) going back, [leg, 2 leg) coming on again.
+double PhaseAfterTurn(const PredictedObstacle& o, double t) { return std::fmod(t - o.turn_in, 2 * o.leg); }
+
 }  // namespace
+
+double PredictedObstacle::Along(double t) const {
+  if (!(t > turn_in)) return t;
+  if (!std::isfinite(leg)) return turn_in - (t - turn_in);
+  const double phase = PhaseAfterTurn(*this, t);
+  return phase < leg ? turn_in - phase : turn_in - 2 * leg + phase;
+}
+
+Vec2 PredictedObstacle::VelocityAt(double t) const {
+  const bool back = t >= turn_in && (!std::isfinite(leg) || PhaseAfterTurn(*this, t) < leg);
+  return back ? Vec2(-velocity) : velocity;
+}
+
+PredictedObstacle PredictedObstacle::After(double t) const {
+  PredictedObstacle o = *this;
+  o.position = At(t);
+  o.velocity = VelocityAt(t);
+  o.time = time + t;
+  if (t < turn_in) {
+    o.turn_in = turn_in - t;
+  } else if (!std::isfinite(leg)) {
+    o.turn_in = std::numeric_limits<double>::infinity();  // back the way it came, its far end not known
+  } else {
+    const double phase = PhaseAfterTurn(*this, t);
+    o.turn_in = phase < leg ? leg - phase : 2 * leg - phase;
+  }
+  return o;
+}
 
 std::vector<ObstacleDisc> PredictedObstacle::AlongItsLine(double seconds, double margin) const {
   return DiscsAlong(*this, -seconds, seconds, margin);
 }
 
 std::vector<ObstacleDisc> PredictedObstacle::OnItsWay(double t, double margin) const {
-  return DiscsAlong(*this, 0.0, t, margin);
+  // Along over 0..t spans [lowest, highest]: on to its turn, back at most a leg.
+  const double highest = std::min(t, turn_in);
+  const double lowest = t <= turn_in ? 0.0 : std::min(0.0, turn_in - std::min(t - turn_in, leg));
+  return DiscsAlong(*this, lowest, highest, margin);
 }
 
 std::vector<ObstacleDisc> AlongTheirLines(const std::vector<PredictedObstacle>& obstacles, double seconds, double margin) {

@@ -10,7 +10,11 @@ namespace coopmmr::sim {
 
 std::vector<nmpc::PredictedObstacle> MeasuredObstacles(const scenario::Scenario& s, double t) {
   std::vector<nmpc::PredictedObstacle> seen;
-  for (const auto& o : s.dynamic_obstacles) seen.push_back({o.PositionAt(t), o.VelocityAt(t), o.radius});
+  for (const auto& o : s.dynamic_obstacles) {
+    nmpc::PredictedObstacle m{o.PositionAt(t), o.VelocityAt(t), o.radius};
+    m.time = t;
+    seen.push_back(m);
+  }
   return seen;
 }
 

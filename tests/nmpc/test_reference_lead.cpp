@@ -155,5 +155,29 @@ TEST(LaneGate, TheReferenceWaitsShortOfALaneAMoverReachesFirstAndNotOfOneItLeave
   EXPECT_EQ(PlanWith(team, 2, false, Mover(3.0, 3.8, 0.0, -0.2)).lane_gate, -1);  // the default: no gate
 }
 
+nmpc::PredictedObstacle MeasuredAt(nmpc::PredictedObstacle o, double t) {
+  o.time = t;
+  return o;
+}
+
+// A patrol going away from the crossing opens the gate under the paper's
+// prediction; one seen to turn back at the top of its lane comes back.
+TEST(LaneGate, APatrolSeenToTurnIsWaitedForWhileItGoesAwayToTurnAgain) {
+  const Team team;
+  ASSERT_TRUE(team.plan.ok());
+  for (bool learn : {false, true}) {
+    nmpc::ControllerOptions options = sim::MakeControllerOptions(team.s);
+    options.lane_crossing_pace = 2;
+    options.lane_gate = true;
+    options.learn_patrols = learn;
+    nmpc::NmpcController controller(team.model, sim::MakeRoute(team.plan), options, std::make_unique<GuessAsPlan>());
+    controller.Plan(team.start, {MeasuredAt(Mover(3.0, 4.6, 0.0, 0.2), 0.0)});
+    controller.Plan(team.start, {MeasuredAt(Mover(3.0, 5.0, 0.0, -0.2), 3.0)});  // it turned at y = 5.1
+    // Much later, going up again 1.7 m past the crossing: back in 10.5 s.
+    const nmpc::HorizonPlan away = controller.Plan(team.start, {MeasuredAt(Mover(3.0, 4.2, 0.0, 0.2), 30.0)});
+    EXPECT_EQ(away.lane_gate >= 0, learn) << learn;
+  }
+}
+
 }  // namespace
 }  // namespace coopmmr

@@ -15,6 +15,7 @@
 #include "coopmmr/geometry/hpolygon.hpp"
 #include "coopmmr/nmpc/formation_model.hpp"
 #include "coopmmr/nmpc/horizon_nlp.hpp"
+#include "coopmmr/nmpc/patrol_memory.hpp"
 #include "coopmmr/solver/nlp_solver.hpp"
 #include "coopmmr/nmpc/static_discs.hpp"
 #include "coopmmr/nmpc/yaw_reference.hpp"
@@ -102,6 +103,20 @@ struct ControllerOptions {
   /// its latency is the NLP's set-up and a few iterations; any other Plan
   /// is made as without it. Default true.
   bool prepare_next_plan = true;
+  /// Predict a mover seen to turn back along its line as a patrol: where it
+  /// heads for a point it turned at before, it turns there again, and
+  /// between two such points it goes back and forth (PatrolMemory, from the
+  /// measurements at horizon starts; PredictedObstacle::turn_in, leg). The
+  /// rows after T_e, the prepared plan's obstacles and the lane gate take
+  /// it; the executed T_e keeps to the obstacles' whole reach either way.
+  /// Measured on campaign seeds 200001..200100 (bench/README.md "Stop 48"):
+  /// 84 reached / 5 failed safely / 11 struck against the default's
+  /// 86 / 5 / 9; with lane_gate and pace 2, 76 / 19 / 5 against 81 / 14 / 5.
+  /// The far end of a patrol is known only once it turned there, and the
+  /// measured velocity shows a turn one T_e after it: the strikes come from
+  /// teams cornered in a lane, not from turns the prediction missed.
+  /// Default false (the paper's constant velocity throughout).
+  bool learn_patrols = false;
   /// Inequalities (region faces, wedges, dynamic obstacles) with at least
   /// this slack at the warm start are left out of its NLP; the solution is
   /// then checked against all of them and solved again in full if it breaks
@@ -454,6 +469,9 @@ class NmpcController {
   /// reference within the horizon is in a lane of `obstacles`, else 1; and
   /// with lane_gate, the last sample before a lane the team may not enter.
   void CrossLanes(const Vec2& p, const std::vector<PredictedObstacle>& obstacles);
+  /// The measurement with what PatrolMemory knows of each mover's turns
+  /// (ControllerOptions::learn_patrols; first taken in), else as measured.
+  std::vector<PredictedObstacle> Foreseen(const std::vector<PredictedObstacle>& measurement);
   /// The sample nearest p among the reference_search_window samples from
   /// `from` on (a forward search keeps indices monotone on routes that pass
   /// near themselves).
@@ -560,6 +578,7 @@ class NmpcController {
   ControllerOptions options_;
   /// Shared with the copy Prepare plans with; the two never solve at once.
   std::shared_ptr<solver::NlpSolver> solver_;
+  PatrolMemory patrols_;  ///< ControllerOptions::learn_patrols
   int nearest_ = 0;  ///< the sample nearest the object, searched forward (monotone)
   int pace_ = 1;     ///< reference samples per step this horizon (CrossLanes)
   int gate_ = std::numeric_limits<int>::max();  ///< the last reference sample this horizon (CrossLanes)

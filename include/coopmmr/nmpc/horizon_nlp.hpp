@@ -17,6 +17,7 @@
 // constant rows of a rank-deficient Jacobian.
 
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -39,7 +40,28 @@ struct PredictedObstacle {
   /// obstacle that would run into the team standing still, which no motion
   /// may keep clear of its whole reach). Default true.
   bool reach_guarded = true;
-  Vec2 At(double t) const { return position + velocity * t; }
+  /// s, when it was measured (the horizon's start): what PatrolMemory
+  /// times its turns by. Default 0.
+  double time = 0.0;
+  /// s until it turns back: a patrol's next turning point, known from an
+  /// earlier turn there (PatrolMemory), or infinity (the paper: on at
+  /// constant velocity). Default infinity.
+  double turn_in = std::numeric_limits<double>::infinity();
+  /// s a leg between its two turning points takes: after turn_in it turns
+  /// back again every `leg` s, or never (infinity: the other end is not
+  /// known). Default infinity.
+  double leg = std::numeric_limits<double>::infinity();
+  /// How far along its measured velocity it is predicted t s on, in s of
+  /// that velocity: t until turn_in, then back and forth between turn_in and
+  /// turn_in - leg (a triangle wave). t < 0 goes back along its line.
+  double Along(double t) const;
+  /// Where it is predicted t s on: position + velocity Along(t).
+  Vec2 At(double t) const { return position + velocity * Along(t); }
+  /// Its predicted velocity t >= 0 s on: +-velocity as Along goes.
+  Vec2 VelocityAt(double t) const;
+  /// The obstacle as predicted t >= 0 s on, measured then: At(t),
+  /// VelocityAt(t), time + t, and its turns counted from then.
+  PredictedObstacle After(double t) const;
   /// Everywhere it can be t s on at its measured speed, whatever it turns
   /// to or stops, widened by `margin`: radius r + margin + |v| t about position.
   ObstacleDisc Reach(double t, double margin) const { return {position, radius + margin + velocity.norm() * t}; }
@@ -62,8 +84,8 @@ struct PredictedObstacle {
   /// a standing obstacle, whose disc the step's own rows hold). What a
   /// formation standing still must keep clear of for that long.
   std::vector<ObstacleDisc> AlongItsLine(double seconds, double margin) const;
-  /// Everywhere it can be t s on if it goes on at its measured velocity or
-  /// stops on the way: the segment position .. At(t) covered as AlongItsLine
+  /// Everywhere it can be t s on if it goes on as predicted (At) or
+  /// stops on the way: the part of its line At covers over 0..t, covered as AlongItsLine
   /// covers its line (none for a standing obstacle). Where an escape gives
   /// up an obstacle's reach, what its executed part still keeps clear of: a
   /// mover that parks is where the prediction had it leave (campaign seed
