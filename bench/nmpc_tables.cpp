@@ -51,7 +51,7 @@ scenario::Scenario Load(const std::string& name) {
 
 // horizon_steps > 0 overrides N_h; uncapped lifts the real-time cap on each
 // solve (for timing the solves themselves rather than the closed loop).
-sim::RunResult Run(const scenario::Scenario& s, int horizon_steps = -1, bool uncapped = false) {
+sim::RunResult Run(const scenario::Scenario& s, int horizon_steps = -1, bool uncapped = false, bool prepare = true) {
   const auto formation = robot::NominalFormation(s, s.object.start);
   if (formation.status != robot::FormationStatus::kOk) throw std::runtime_error(formation.message);
   const auto plan = global::PlanGlobal(global::MakeGlobalProblem(s, formation.radius));
@@ -60,6 +60,7 @@ sim::RunResult Run(const scenario::Scenario& s, int horizon_steps = -1, bool unc
   auto options = sim::MakeControllerOptions(s);
   if (horizon_steps > 0) options.horizon_steps = horizon_steps;
   if (uncapped) options.solver.max_cpu_time = options.cold_start_max_cpu_time = 120.0;
+  options.prepare_next_plan = prepare;
   nmpc::NmpcController controller(model, sim::MakeRoute(plan), options, solver::MakeSolver(s.planner.solver));
   return sim::RunClosedLoop(s, controller, sim::StartState(s, formation.robots));
 }
@@ -124,21 +125,31 @@ scenario::Scenario Team(int n) {
   return s;
 }
 
+// The warm horizons twice: as a run makes them (each prepared during the
+// last T_e, so in this open room mostly the set-up) and without preparation
+// (each solved from the shifted plan: the solver's own scaling). The cold
+// start's time per iteration and its split show where the time goes.
 void ScalingRow(const std::string& label, const scenario::Scenario& s, int steps) {
-  const sim::RunResult r = Run(s, steps, /*uncapped=*/true);
-  std::vector<double> t, it, eval, lin;
-  for (std::size_t k = 1; k < r.horizons.size(); ++k) {  // warm-started horizons
-    const auto& h = r.horizons[k];
-    t.push_back(h.solve_time);
-    it.push_back(h.iterations);
-    eval.push_back(h.eval_time / h.solve_time);
-    lin.push_back(h.linear_solver_time / h.solve_time);
-  }
-  const auto& first = r.horizons.front();
-  std::cout << fmt::format("| {} | {} | {} x {} | {:.3f} s | {:.3f} s | {:.1f} | {:.3f} s / {} | {:.0f} % | {:.0f} % | {:.0f} % |\n",
-                           label, steps, first.num_variables, first.num_constraints, Of(t).mean, Of(t).max, Of(it).mean,
-                           first.solve_time, first.iterations, 100 * Of(eval).mean, 100 * Of(lin).mean,
-                           100 * (1 - Of(eval).mean - Of(lin).mean));
+  const sim::RunResult prepared = Run(s, steps, /*uncapped=*/true);
+  const sim::RunResult shifted = Run(s, steps, /*uncapped=*/true, /*prepare=*/false);
+  auto warm = [](const sim::RunResult& r, std::vector<double>* it) {
+    std::vector<double> t;
+    for (std::size_t k = 1; k < r.horizons.size(); ++k) {
+      t.push_back(r.horizons[k].solve_time);
+      if (it) it->push_back(r.horizons[k].iterations);
+    }
+    return Of(t);
+  };
+  std::vector<double> iterations;
+  const Stats ready = warm(prepared, nullptr), solved = warm(shifted, &iterations);
+  const auto& first = shifted.horizons.front();
+  const double per_iteration = first.iterations > 0 ? 1e3 * first.solve_time / first.iterations : 0.0;
+  std::cout << fmt::format(
+      "| {} | {} | {} x {} | {:.3f} / {:.3f} s | {:.3f} / {:.3f} s, {:.1f} it | {:.3f} s / {} | {:.1f} ms | {:.0f} % | {:.0f} % | {:.0f} % |\n",
+      label, steps, first.num_variables, first.num_constraints, ready.mean, ready.max, solved.mean, solved.max,
+      Of(iterations).mean, first.solve_time, first.iterations, per_iteration, 100 * first.eval_time / first.solve_time,
+      100 * first.linear_solver_time / first.solve_time,
+      100 * (1 - (first.eval_time + first.linear_solver_time) / first.solve_time));
 }
 
 // Both backends on the same closed loop, real-time caps as in a run.
@@ -241,8 +252,8 @@ void ReplanTeamsTable() {
 }
 
 void ScalingHeader() {
-  std::cout << "| robots | N_h | variables x constraints | warm solve mean | warm solve max | iterations mean | "
-               "cold solve / iterations | in evaluation | in linear algebra | rest of Ipopt |\n"
+  std::cout << "| robots | N_h | variables x constraints | warm, prepared: mean / max | warm, not prepared: mean / max, "
+               "iterations | cold solve / iterations | cold: per iteration | in evaluation | in linear algebra | rest |\n"
                "|---|---|---|---|---|---|---|---|---|---|\n";
 }
 
