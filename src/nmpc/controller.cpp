@@ -174,7 +174,7 @@ namespace {
 double TimeToBand(const PredictedObstacle& o, double centre, double half_width, double until) {
   const double speed = o.velocity.norm();
   double t = 0.0;
-  for (int leg = 0; leg < 1000 && t <= until; ++leg) {
+  for (int piece = 0; piece < 1000 && t <= until; ++piece) {  // a piece: from one turn to the next
     const double x = o.Along(t) * speed;
     if (std::abs(centre - x) < half_width) return t;
     const double ahead = (o.VelocityAt(t).dot(o.velocity) > 0 ? 1.0 : -1.0) * (centre - x);
