@@ -167,8 +167,9 @@ struct ControllerOptions {
   /// the gate (a patrol turning back at once is not foreseen). The team
   /// waits outside the lane instead of being caught in it. Measured with
   /// pace 2 on 122 campaign seeds: 7 strikes against 10, but 6 runs stood
-  /// at the gate until max_time (three patrols leave no opening). Default
-  /// false.
+  /// at the gate until max_time (three patrols leave no opening). On 40
+  /// fresh depot-map trips (seeds 600001..600040, pace 2): 6 strikes against
+  /// the default's 4 (bench/README.md "Stop 48"). Default false.
   bool lane_gate = false;
   /// When a plan may not run and dynamic obstacles are about, the evasive
   /// program is tried before the robots stop: the dynamic rows beyond the
