@@ -132,22 +132,23 @@ scenario::Scenario Team(int n) {
 void ScalingRow(const std::string& label, const scenario::Scenario& s, int steps) {
   const sim::RunResult prepared = Run(s, steps, /*uncapped=*/true);
   const sim::RunResult shifted = Run(s, steps, /*uncapped=*/true, /*prepare=*/false);
-  auto warm = [](const sim::RunResult& r, std::vector<double>* it) {
-    std::vector<double> t;
+  // Solve times and iterations of the warm-started horizons (all but the first).
+  auto warm = [](const sim::RunResult& r) {
+    std::vector<double> t, it;
     for (std::size_t k = 1; k < r.horizons.size(); ++k) {
       t.push_back(r.horizons[k].solve_time);
-      if (it) it->push_back(r.horizons[k].iterations);
+      it.push_back(r.horizons[k].iterations);
     }
-    return Of(t);
+    return std::pair{Of(t), Of(it)};
   };
-  std::vector<double> iterations;
-  const Stats ready = warm(prepared, nullptr), solved = warm(shifted, &iterations);
+  const Stats ready = warm(prepared).first;
+  const auto [solved, iterations] = warm(shifted);
   const auto& first = shifted.horizons.front();
   const double per_iteration = first.iterations > 0 ? 1e3 * first.solve_time / first.iterations : 0.0;
   std::cout << fmt::format(
       "| {} | {} | {} x {} | {:.3f} / {:.3f} s | {:.3f} / {:.3f} s, {:.1f} it | {:.3f} s / {} | {:.1f} ms | {:.0f} % | {:.0f} % | {:.0f} % |\n",
       label, steps, first.num_variables, first.num_constraints, ready.mean, ready.max, solved.mean, solved.max,
-      Of(iterations).mean, first.solve_time, first.iterations, per_iteration, 100 * first.eval_time / first.solve_time,
+      iterations.mean, first.solve_time, first.iterations, per_iteration, 100 * first.eval_time / first.solve_time,
       100 * first.linear_solver_time / first.solve_time,
       100 * (1 - (first.eval_time + first.linear_solver_time) / first.solve_time));
 }

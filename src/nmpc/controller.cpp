@@ -132,6 +132,7 @@ NmpcController::NmpcController(const FormationModel& model, Route route, Control
   if (route_.samples.empty() || route_.regions.empty() || route_.sample_region.size() != route_.samples.size())
     throw std::invalid_argument("NmpcController: empty route");
   if (!solver_) throw std::invalid_argument("NmpcController: no solver");
+  // After the options are checked, so that their own message comes first.
   patrols_ = PatrolMemory(PatrolMemory::Options{.parked_speed = options_.parked_speed});
 }
 

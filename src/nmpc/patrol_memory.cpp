@@ -2,13 +2,16 @@
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <string>
+
+#include "coopmmr/geometry/types.hpp"
 
 namespace coopmmr::nmpc {
 
 namespace {
 
-double Cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+using geometry::Cross;
 
 // At most this many turning points kept per obstacle: a patrol has two, one
 // that changes lines a few (the oldest are dropped first).
@@ -26,6 +29,11 @@ bool PatrolMemory::Options::IsValid(std::string* error) const {
   if (!(longest_gap > 0)) return fail("longest_gap must be > 0");
   if (!(parked_speed >= 0)) return fail("parked_speed must be >= 0");
   return true;
+}
+
+PatrolMemory::PatrolMemory(const Options& options) : options_(options) {
+  std::string error;
+  if (!options_.IsValid(&error)) throw std::invalid_argument("PatrolMemory: " + error);
 }
 
 void PatrolMemory::Learn(Track& track, const PredictedObstacle& now) const {

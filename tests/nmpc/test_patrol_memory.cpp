@@ -4,31 +4,35 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
 
 #include "coopmmr/nmpc/patrol_memory.hpp"
+#include "coopmmr/scenario/scenario.hpp"
+#include "coopmmr/sim/closed_loop.hpp"
 
 namespace coopmmr::nmpc {
 namespace {
 
-// A disc walking a..b and back at `speed`, `phase` s into its first leg.
+// A disc walking a = (2, 0.5) .. b = (2.5, 4.5) and back at 0.2 m/s (legs of
+// 20.16 s), 3 s into its first leg at t = 0: the scenario's own piecewise
+// linear motion, measured as the closed loop measures it.
 struct Patrol {
-  Vec2 a, b;
-  double speed = 0, phase = 0;
-  double Leg() const { return (b - a).norm() / speed; }
-  double Phase(double t) const { return std::fmod(phase + t, 2 * Leg()); }
-  Vec2 Position(double t) const {
-    const double p = Phase(t), f = p < Leg() ? p / Leg() : 2 - p / Leg();
-    return a + (b - a) * f;
+  Vec2 a{2.0, 0.5}, b{2.5, 4.5};
+  double speed = 0.2, phase = 3.0;
+  scenario::Scenario s;
+  Patrol() {
+    const double leg = (b - a).norm() / speed;
+    scenario::DynamicObstacle o{"patrol", 0.2, {{0.0, a + (b - a) * (phase / leg)}}};
+    bool forward = true;
+    for (double t = leg - phase; t < 300; t += leg, forward = !forward) o.waypoints.push_back({t, forward ? b : a});
+    s.dynamic_obstacles = {o};
   }
-  Vec2 Velocity(double t) const { return (b - a).normalized() * speed * (Phase(t) < Leg() ? 1.0 : -1.0); }
-  PredictedObstacle Measured(double t) const {
-    PredictedObstacle o{Position(t), Velocity(t), 0.2};
-    o.time = t;
-    return o;
-  }
+  Vec2 Position(double t) const { return s.dynamic_obstacles[0].PositionAt(t); }
+  Vec2 Velocity(double t) const { return s.dynamic_obstacles[0].VelocityAt(t); }
+  PredictedObstacle Measured(double t) const { return sim::MeasuredObstacles(s, t)[0]; }
 };
 
-const Patrol kPatrol{Vec2(2.0, 0.5), Vec2(2.5, 4.5), 0.2, 3.0};  // legs of 20.16 s
+const Patrol kPatrol;
 
 TEST(PatrolMemory, AConstantVelocityPredictionUntilTheMoverIsSeenToTurn) {
   PatrolMemory memory;
@@ -104,6 +108,7 @@ TEST(PatrolMemory, OptionsAreChecked) {
   EXPECT_TRUE(PatrolMemory::Options{}.IsValid(&error));
   EXPECT_FALSE(PatrolMemory::Options{.line_tolerance = 0}.IsValid(&error));
   EXPECT_EQ(error, "line_tolerance must be > 0");
+  EXPECT_THROW(PatrolMemory(PatrolMemory::Options{.longest_gap = 0}), std::invalid_argument);
 }
 
 }  // namespace

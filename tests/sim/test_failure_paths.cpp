@@ -1190,12 +1190,6 @@ TEST(FailurePaths, AnElasticPlanOutOfTimeThatStillIntrudesNeverRuns) {
   }
 }
 
-}  // namespace
-}  // namespace coopmmr
-
-namespace coopmmr {
-namespace {
-
 // compare's team with a walker 4 m ahead beside its route: the first plan,
 // the next one prepared for the walker going on, then that next horizon
 // with the walker measured as predicted or turned (still far away, so the
@@ -1212,8 +1206,7 @@ std::pair<double, nmpc::HorizonPlan> NextHorizonBarrier(bool turned, bool prepar
   const nmpc::HorizonPlan first = controller.Plan(c.x0, {walker});
   EXPECT_TRUE(first.executable);
   controller.Prepare({walker});
-  nmpc::PredictedObstacle measured = walker;
-  measured.position = walker.At(options.execute_steps * c.s.planner.dt);
+  nmpc::PredictedObstacle measured = walker.After(options.execute_steps * c.s.planner.dt);
   if (turned) measured.velocity = Eigen::Vector2d(0.1, 0.0);
   calls.clear();
   nmpc::HorizonPlan next = controller.Plan(first.states[static_cast<std::size_t>(options.execute_steps)], {measured});

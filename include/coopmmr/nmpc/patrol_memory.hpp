@@ -38,7 +38,8 @@ class PatrolMemory {
   };
 
   PatrolMemory() = default;
-  explicit PatrolMemory(const Options& options) : options_(options) {}
+  /// @throws std::invalid_argument if !options.IsValid().
+  explicit PatrolMemory(const Options& options);
 
   /// Takes in one horizon's measurements (by index, their `time` fields);
   /// those not later than the last taken are ignored.
